@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(perceptive VERSION 0.1.0
+  DESCRIPTION "Perceptive legged locomotion after Jenelten et al., RA-L 2020"
+  LANGUAGES CXX)
+
+# Options. Warnings-as-errors and sanitizers are set by the caller on the configure line (see run.sh);
+# nothing here is forced on consumers of the installed package.
+option(BUILD_SHARED_LIBS "Build libperceptive as a shared library" ON)
+option(PERCEPTIVE_BUILD_APPS "Build the simulator and controller apps (need MuJoCo and LCM)" ON)
+option(PERCEPTIVE_BUILD_TESTS "Build the unit tests" ON)
+option(PERCEPTIVE_BUILD_BENCH "Build the Google Benchmark executables" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(PerceptiveDependencies)
+
+add_subdirectory(src)
+
+if(PERCEPTIVE_BUILD_APPS OR PERCEPTIVE_BUILD_TESTS)
+  include(AppDependencies)
+  add_subdirectory(apps)
+endif()
+
+if(PERCEPTIVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
+
+if(PERCEPTIVE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+include(PerceptiveInstall)

@@ -1,0 +1,1 @@
+perceptive_add_test(common/legs_test.cpp)
