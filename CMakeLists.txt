@@ -10,6 +10,12 @@ option(PERCEPTIVE_BUILD_APPS "Build the simulator and controller apps (need MuJo
 option(PERCEPTIVE_BUILD_TESTS "Build the unit tests" ON)
 option(PERCEPTIVE_BUILD_BENCH "Build the Google Benchmark executables" ON)
 
+# Pipeline stages, in the order data flows (model beneath them all). Each is a folder of src/, include/,
+# test/ and a bench/<stage>.cmake. A developer may configure a subset, e.g.
+# -DPERCEPTIVE_STAGES="common;model", to build and test one stage alone; releases and CI build all.
+set(PERCEPTIVE_ALL_STAGES common config model map foothold gait planning control)
+set(PERCEPTIVE_STAGES "${PERCEPTIVE_ALL_STAGES}" CACHE STRING "Stages to build (developer subset)")
+
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -23,7 +29,7 @@ add_subdirectory(src)
 
 if(PERCEPTIVE_BUILD_APPS OR PERCEPTIVE_BUILD_TESTS)
   include(AppDependencies)
-  add_subdirectory(apps)
+  add_subdirectory(apps)  # also holds the LCM message types the tests use
 endif()
 
 if(PERCEPTIVE_BUILD_TESTS)

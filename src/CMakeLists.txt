@@ -1,6 +1,5 @@
 # libperceptive: one folder per pipeline stage (see docs/architecture.md). Sources are collected per
-# folder; adding a stage means adding its folder name here.
-set(PERCEPTIVE_STAGES common config model gait planning control map foothold)
+# folder of PERCEPTIVE_STAGES (root CMakeLists.txt).
 set(PERCEPTIVE_SOURCES)
 foreach(stage IN LISTS PERCEPTIVE_STAGES)
   file(GLOB stage_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${stage}/*.cpp")

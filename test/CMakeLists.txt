@@ -39,8 +39,10 @@ function(perceptive_add_test path)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${ARG_LABEL})
 endfunction()
 
-# Each stage lists its tests in test/<stage>/tests.cmake (kept per stage so stages evolve independently).
-file(GLOB stage_test_lists CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake")
-foreach(list_file IN LISTS stage_test_lists)
-  include(${list_file})
+# Each stage lists its tests in test/<stage>/tests.cmake (kept per stage so stages evolve independently);
+# test/apps and test/package hold the tests of the apps and of the installed package.
+foreach(dir IN LISTS PERCEPTIVE_STAGES ITEMS apps package)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/tests.cmake")
+    include("${CMAKE_CURRENT_SOURCE_DIR}/${dir}/tests.cmake")
+  endif()
 endforeach()
