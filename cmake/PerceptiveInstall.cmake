@@ -26,5 +26,7 @@ set(PERCEPTIVE_PC_LIBS_PRIVATE "")
 if(NOT BUILD_SHARED_LIBS)
   set(PERCEPTIVE_PC_LIBS_PRIVATE "-lipopt")
 endif()
+# The .pc file is relocatable: its prefix is computed from its own location (${pcfiledir}).
+file(RELATIVE_PATH PERCEPTIVE_PC_TO_PREFIX "/prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/prefix")
 configure_file("${PROJECT_SOURCE_DIR}/cmake/perceptive.pc.in" "${PROJECT_BINARY_DIR}/perceptive.pc" @ONLY)
 install(FILES "${PROJECT_BINARY_DIR}/perceptive.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
