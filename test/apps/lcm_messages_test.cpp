@@ -505,6 +505,29 @@ TEST(PointCloudMessage, DecodeIntoEmptyObjectAllocatesPerPoint) {
   expectSame(sent, received);
 }
 
+// A reused point cloud object of the same size is decoded into without allocating.
+TEST(PointCloudMessage, DecodeIntoReusedObjectOfSameSizeDoesNotAllocate) {
+  Filler filler(6);
+  msgs::point_cloud_t first{};
+  msgs::point_cloud_t second{};
+  fill(filler, first);
+  fill(filler, second);
+  const std::vector<std::uint8_t> first_buffer = encodeToBuffer(first);
+  const std::vector<std::uint8_t> second_buffer = encodeToBuffer(second);
+  const int size = static_cast<int>(second_buffer.size());
+
+  msgs::point_cloud_t received{};
+  ASSERT_EQ(received.decode(first_buffer.data(), 0, size), size);
+  int decoded = 0;
+  {
+    perceptive::test::AllocationCounter counter;
+    decoded = received.decode(second_buffer.data(), 0, size);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_EQ(decoded, size);
+  expectSame(second, received);
+}
+
 // The field comparison used throughout is sharp: one flipped bit in any one field is reported.
 TEST(LcmMessageTypes, FieldComparisonDetectsOneFlippedBit) {
   Filler filler(9);
