@@ -1,0 +1,1 @@
+perceptive_add_test(map/analytic_terrain_test.cpp)
