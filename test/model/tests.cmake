@@ -1,0 +1,2 @@
+perceptive_add_test(model/model_files_test.cpp MUJOCO LIBS perceptive_dep::urdfdom)
+perceptive_add_test(model/leg_kinematics_test.cpp)
