@@ -1,0 +1,24 @@
+# Foothold batch search (loaded by perceptive::loadFootholdConfig). SI units unless the key names one.
+# Equation numbers refer to Jenelten et al., RA-L 2020, Sec. IV.
+
+search_radius_m: 0.35   # Sec. IV-B: circle about the nominal foothold
+
+# Objective weights, Sec. IV-C, in the paper's descending order of weight.
+weights:
+  default_leg_configuration: 10.0   # eq. (2)
+  foothold_score: 4.0               # eq. (5)
+  push_over: 2.0                    # eq. (6)
+  support_area: 1.0                 # eq. (7)
+  previous_foothold: 0.5            # eq. (8)
+  leg_over_extension: 0.1           # eq. (9)
+
+# Foothold score, eq. (5): lambda_edges + lambda_slope + lambda_roughness must be 1.
+score:
+  lambda_edges: 0.4
+  lambda_slope: 0.3
+  lambda_roughness: 0.3
+  window_radius_m: 0.07   # neighbourhood (2 cells) for the slope std. dev. and the means
+
+max_step_height_m: 0.25    # h_max, eq. (10); also normalises the roughness term of eq. (5)
+min_foot_distance_m: 0.10  # d_min, eq. (11)
+k_o: 0.5                   # obstacle gain, eq. (14) [s/m]

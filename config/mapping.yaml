@@ -1,0 +1,33 @@
+# Elevation mapping parameters (loaded by perceptive::loadMappingConfig). SI units unless the key names
+# one. Sec. numbers refer to Jenelten et al., RA-L 2020.
+
+# Robot-centric grid, Sec. IV-B: 1.6 m x 1.6 m with 0.035 m square cells.
+grid:
+  length_x_m: 1.6
+  length_y_m: 1.6
+  resolution_m: 0.035
+
+# Depth camera (front, pitched down 30 deg; Sec. VI: point clouds at 6 Hz).
+# Height noise sigma_z(d) = sigma_const_m + sigma_quad_per_m * (d - quad_offset_m)^2,
+# lateral noise sigma_xy(d) = sigma_lateral * d (structured-light model of the paper's ref. [10]).
+sensor:
+  min_range_m: 0.3
+  max_range_m: 3.0
+  update_rate_hz: 6.0
+  sigma_const_m: 0.0012
+  sigma_quad_per_m: 0.0019
+  quad_offset_m: 0.4
+  sigma_lateral: 0.0014
+  foot_rejection_radius_m: 0.1   # Sec. III: reject points on the feet
+
+# Per-cell height variance.
+variance:
+  min_m2: 1.0e-6
+  max_m2: 0.01
+  process_noise_m2_per_s: 1.0e-4
+  mahalanobis_threshold: 2.5
+
+# Sec. III: height drift compensation against the latest scan.
+drift_compensation:
+  enabled: true
+  gain: 0.2

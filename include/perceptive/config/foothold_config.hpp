@@ -1,0 +1,55 @@
+#pragma once
+/// \file
+/// Foothold batch-search parameters (config/foothold.yaml), paper Sec. IV and eq. (14) of Sec. V-A.
+#include <string>
+
+namespace perceptive {
+
+/// Weights of the objectives of Sec. IV-C, which the paper lists in descending order of weight.
+/// Each >= 0 [-]; the objectives have their own units (m, score, 1/m), the weights make them comparable.
+struct FootholdWeights {
+  double default_leg_configuration = 10.0;  ///< eq. (2), distance to the default foothold pattern
+  double foothold_score = 4.0;              ///< foothold score s_f of eq. (5) at the cell
+  double push_over = 2.0;                   ///< eq. (6), max score between consecutive footholds
+  double support_area = 1.0;                ///< eq. (7), inverse distance sum to the other feet
+  double previous_foothold = 0.5;           ///< eq. (8), distance to the previous optimum
+  double leg_over_extension = 0.1;          ///< eq. (9), distance to the predicted thigh positions
+};
+
+/// Foothold score of eq. (5): s_f = λ1 σ(s) + λ2 s̄² + λ3 |h − h̄|, λ1 + λ2 + λ3 = 1 (checked to 1e-6).
+struct FootholdScoreConfig {
+  double lambda_edges = 0.4;      ///< λ1, weight of the slope standard deviation [-], in [0, 1]
+  double lambda_slope = 0.3;      ///< λ2, weight of the squared mean slope [-], in [0, 1]
+  double lambda_roughness = 0.3;  ///< λ3, weight of the height deviation [-], in [0, 1]
+  /// Radius of the neighbourhood over which σ(s), s̄ and h̄ are taken [m], > 0.
+  double window_radius_m = 0.07;
+};
+
+/// Immutable foothold optimisation parameters.
+struct FootholdConfig {
+  double search_radius_m = 0.35;  ///< radius of the search area S_i about the nominal foothold [m], > 0
+  FootholdWeights weights;
+  FootholdScoreConfig score;
+  /// h_max of eq. (10): max step height, also normalises the roughness term of eq. (5) [m], > 0.
+  double max_step_height_m = 0.25;
+  double min_foot_distance_m = 0.1;  ///< d_min of eq. (11): min distance to another foot [m], > 0
+  double k_o = 0.5;                  ///< k_o of eq. (14): swing time added per metre of h_max [s/m], >= 0
+};
+
+/// Loads config/foothold.yaml (or a file of the same layout):
+/// ```
+/// search_radius_m: 0.35
+/// weights: {default_leg_configuration, foothold_score, push_over, support_area, previous_foothold,
+///           leg_over_extension}
+/// score: {lambda_edges, lambda_slope, lambda_roughness, window_radius_m}
+/// max_step_height_m: 0.25     # eq. (10)
+/// min_foot_distance_m: 0.1    # eq. (11)
+/// k_o: 0.5                    # eq. (14), [s/m]
+/// ```
+/// All keys are required. \throws ConfigError (see yaml_reader.hpp for the message format) if the file is
+/// missing or malformed, a key is missing, of the wrong type, out of range or unknown, or the λ do not sum
+/// to 1 within 1e-6: `<file>: key 'score': expected lambda_edges + lambda_slope + lambda_roughness = 1
+/// (within 1e-06), got <sum>`.
+FootholdConfig loadFootholdConfig(const std::string& path);
+
+}  // namespace perceptive

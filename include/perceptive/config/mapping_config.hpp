@@ -1,0 +1,61 @@
+#pragma once
+/// \file
+/// Elevation mapping parameters (config/mapping.yaml), paper Sec. III and Sec. IV-B; the height filter
+/// follows Fankhauser et al. 2014 (the paper's ref. [10]).
+#include <string>
+
+namespace perceptive {
+
+/// Robot-centric elevation grid (paper Sec. IV-B: 1.6 m × 1.6 m, 0.035 m cells). The map stage decides
+/// how a length that is not a multiple of the resolution is rounded to whole cells.
+struct GridConfig {
+  double length_x_m = 1.6;     ///< extent along the map x axis [m], > 0
+  double length_y_m = 1.6;     ///< extent along the map y axis [m], > 0
+  double resolution_m = 0.035; ///< cell side [m], > 0
+};
+
+/// Depth sensor and its noise model. Height standard deviation of one point at depth d:
+/// σ_z(d) = sigma_const_m + sigma_quad_per_m · (d − quad_offset_m)²; lateral σ_xy(d) = sigma_lateral · d.
+struct SensorConfig {
+  double min_range_m = 0.3;       ///< points closer than this are discarded [m], >= 0
+  double max_range_m = 3.0;       ///< points farther than this are discarded [m], > min_range_m
+  double update_rate_hz = 6.0;    ///< point cloud rate [Hz], > 0 (paper Sec. VI: 6 Hz)
+  double sigma_const_m = 0.0012;  ///< constant part of σ_z [m], >= 0
+  double sigma_quad_per_m = 0.0019;  ///< quadratic coefficient of σ_z [1/m], >= 0
+  double quad_offset_m = 0.4;     ///< depth of the minimum of σ_z [m], >= 0
+  double sigma_lateral = 0.0014;  ///< lateral σ per metre of depth [-], >= 0
+  /// Points within this distance of a foot are rejected (paper Sec. III) [m], >= 0.
+  double foot_rejection_radius_m = 0.1;
+};
+
+/// Per-cell height variance (Kalman-style fusion of measurements).
+struct HeightVarianceConfig {
+  double min_m2 = 1e-6;                ///< lower clamp of the cell variance [m²], > 0
+  double max_m2 = 0.01;                ///< upper clamp; larger means "unknown" [m²], > min_m2
+  double process_noise_m2_per_s = 1e-4; ///< variance growth of unobserved cells [m²/s], >= 0
+  double mahalanobis_threshold = 2.5;  ///< gate beyond which a measurement replaces the cell [-], > 0
+};
+
+/// Height drift compensation (paper Sec. III): shift the map height to agree with the latest scan.
+struct DriftCompensationConfig {
+  bool enabled = true;  ///< on/off. Optional key, default true.
+  double gain = 0.2;    ///< fraction of the mean scan/map height offset corrected per scan [-], in [0, 1]
+};
+
+/// Immutable elevation mapping parameters.
+struct MappingConfig {
+  GridConfig grid;
+  SensorConfig sensor;
+  HeightVarianceConfig variance;
+  DriftCompensationConfig drift_compensation;
+};
+
+/// Loads config/mapping.yaml (or a file of the same layout: sections grid, sensor, variance,
+/// drift_compensation whose keys mirror the fields above). Optional key: `drift_compensation.enabled`
+/// (default true). Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
+/// `variance.min_m2`.
+/// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
+///   a key is missing, of the wrong type, out of range or unknown.
+MappingConfig loadMappingConfig(const std::string& path);
+
+}  // namespace perceptive

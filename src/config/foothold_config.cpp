@@ -1,0 +1,48 @@
+#include "perceptive/config/foothold_config.hpp"
+
+#include <cmath>
+
+#include "perceptive/config/yaml_reader.hpp"
+
+namespace perceptive {
+
+namespace {
+constexpr double kLambdaSumTolerance = 1e-6;
+}  // namespace
+
+FootholdConfig loadFootholdConfig(const std::string& path) {
+  const YamlFile file(path);
+  const YamlSection root = file.root();
+  FootholdConfig c;
+  c.search_radius_m = root.number("search_radius_m", ValueRange::positive());
+
+  const YamlSection w = root.section("weights");
+  c.weights.default_leg_configuration = w.number("default_leg_configuration", ValueRange::nonNegative());
+  c.weights.foothold_score = w.number("foothold_score", ValueRange::nonNegative());
+  c.weights.push_over = w.number("push_over", ValueRange::nonNegative());
+  c.weights.support_area = w.number("support_area", ValueRange::nonNegative());
+  c.weights.previous_foothold = w.number("previous_foothold", ValueRange::nonNegative());
+  c.weights.leg_over_extension = w.number("leg_over_extension", ValueRange::nonNegative());
+
+  // eq. (5)
+  const YamlSection s = root.section("score");
+  c.score.lambda_edges = s.number("lambda_edges", ValueRange::unitInterval());
+  c.score.lambda_slope = s.number("lambda_slope", ValueRange::unitInterval());
+  c.score.lambda_roughness = s.number("lambda_roughness", ValueRange::unitInterval());
+  const double sum = c.score.lambda_edges + c.score.lambda_slope + c.score.lambda_roughness;
+  if (std::abs(sum - 1.0) > kLambdaSumTolerance) {
+    s.fail("", "lambda_edges + lambda_slope + lambda_roughness = 1 (within " +
+                   YamlSection::formatNumber(kLambdaSumTolerance) + ")",
+           YamlSection::formatNumber(sum));
+  }
+  c.score.window_radius_m = s.number("window_radius_m", ValueRange::positive());
+
+  c.max_step_height_m = root.number("max_step_height_m", ValueRange::positive());      // eq. (10)
+  c.min_foot_distance_m = root.number("min_foot_distance_m", ValueRange::positive());  // eq. (11)
+  c.k_o = root.number("k_o", ValueRange::nonNegative());  // eq. (14)
+
+  file.checkNoUnknownKeys();
+  return c;
+}
+
+}  // namespace perceptive

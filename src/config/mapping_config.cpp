@@ -1,0 +1,41 @@
+#include "perceptive/config/mapping_config.hpp"
+
+#include "perceptive/config/yaml_reader.hpp"
+
+namespace perceptive {
+
+MappingConfig loadMappingConfig(const std::string& path) {
+  const YamlFile file(path);
+  const YamlSection root = file.root();
+  MappingConfig c;
+
+  const YamlSection grid = root.section("grid");
+  c.grid.length_x_m = grid.number("length_x_m", ValueRange::positive());
+  c.grid.length_y_m = grid.number("length_y_m", ValueRange::positive());
+  c.grid.resolution_m = grid.number("resolution_m", ValueRange::positive());
+
+  const YamlSection sensor = root.section("sensor");
+  c.sensor.min_range_m = sensor.number("min_range_m", ValueRange::nonNegative());
+  c.sensor.max_range_m = sensor.number("max_range_m", ValueRange::above(c.sensor.min_range_m));
+  c.sensor.update_rate_hz = sensor.number("update_rate_hz", ValueRange::positive());
+  c.sensor.sigma_const_m = sensor.number("sigma_const_m", ValueRange::nonNegative());
+  c.sensor.sigma_quad_per_m = sensor.number("sigma_quad_per_m", ValueRange::nonNegative());
+  c.sensor.quad_offset_m = sensor.number("quad_offset_m", ValueRange::nonNegative());
+  c.sensor.sigma_lateral = sensor.number("sigma_lateral", ValueRange::nonNegative());
+  c.sensor.foot_rejection_radius_m = sensor.number("foot_rejection_radius_m", ValueRange::nonNegative());
+
+  const YamlSection var = root.section("variance");
+  c.variance.min_m2 = var.number("min_m2", ValueRange::positive());
+  c.variance.max_m2 = var.number("max_m2", ValueRange::above(c.variance.min_m2));
+  c.variance.process_noise_m2_per_s = var.number("process_noise_m2_per_s", ValueRange::nonNegative());
+  c.variance.mahalanobis_threshold = var.number("mahalanobis_threshold", ValueRange::positive());
+
+  const YamlSection drift = root.section("drift_compensation");
+  c.drift_compensation.enabled = drift.booleanOr("enabled", c.drift_compensation.enabled);
+  c.drift_compensation.gain = drift.number("gain", ValueRange::unitInterval());
+
+  file.checkNoUnknownKeys();
+  return c;
+}
+
+}  // namespace perceptive

@@ -1,0 +1,1 @@
+perceptive_add_test(config/yaml_reader_test.cpp)
