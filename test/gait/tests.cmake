@@ -1,0 +1,1 @@
+perceptive_add_test(gait/contact_schedule_test.cpp)
