@@ -24,7 +24,6 @@
 
 namespace {
 
-using Eigen::Isometry3d;
 using Eigen::Matrix3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
@@ -82,11 +81,18 @@ bool isLeftLeg(std::size_t leg) { return leg == 0 || leg == 2; }
 
 Vector3d toEigen(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
 Quaterniond toEigen(const urdf::Rotation& r) { return Quaterniond(r.w, r.x, r.y, r.z); }
-Isometry3d toEigen(const urdf::Pose& p) {
-  Isometry3d T = Isometry3d::Identity();
-  T.linear() = toEigen(p.rotation).normalized().toRotationMatrix();
-  T.translation() = toEigen(p.position);
-  return T;
+// Rigid transform (rotation R, translation p); a plain struct rather than Eigen::Frame, whose
+// partially initialised 4x4 storage trips GCC 12's -Wmaybe-uninitialized under -Werror.
+struct Frame {
+  Matrix3d R = Matrix3d::Identity();
+  Vector3d p = Vector3d::Zero();
+  const Vector3d& translation() const { return p; }
+  const Matrix3d& linear() const { return R; }
+  Frame operator*(const Frame& b) const { return {R * b.R, R * b.p + p}; }
+  Vector3d operator*(const Vector3d& v) const { return R * v + p; }
+};
+Frame toEigen(const urdf::Pose& p) {
+  return {toEigen(p.rotation).normalized().toRotationMatrix(), toEigen(p.position)};
 }
 Vector3d mjVec(const mjtNum* v) { return {v[0], v[1], v[2]}; }
 Matrix3d mjMat(const mjtNum* m) {  // MuJoCo stores 3x3 matrices row-major
@@ -151,14 +157,13 @@ void expectSameInertia(const mjModel* m, int b, const Matrix3d& I, const std::st
 
 // Our own forward kinematics over the urdfdom tree, MuJoCo free-joint convention for q (dim 19):
 // world pose of `link` = T_WB(q[0..6]) * prod over the chain of (joint origin * rotation about axis).
-Isometry3d urdfLinkPose(const urdf::ModelInterface& model, const std::string& link, const double* qpos) {
+Frame urdfLinkPose(const urdf::ModelInterface& model, const std::string& link, const double* qpos) {
   std::vector<urdf::JointConstSharedPtr> chain;
   for (urdf::LinkConstSharedPtr l = model.getLink(link); l && l->parent_joint; l = l->getParent()) {
     chain.push_back(l->parent_joint);
   }
-  Isometry3d T = Isometry3d::Identity();
-  T.translation() = Vector3d(qpos[0], qpos[1], qpos[2]);
-  T.linear() = Quaterniond(qpos[3], qpos[4], qpos[5], qpos[6]).normalized().toRotationMatrix();
+  Frame T{Quaterniond(qpos[3], qpos[4], qpos[5], qpos[6]).normalized().toRotationMatrix(),
+          Vector3d(qpos[0], qpos[1], qpos[2])};
   for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
     const urdf::Joint& j = **it;
     T = T * toEigen(j.parent_to_joint_origin_transform);
@@ -171,7 +176,8 @@ Isometry3d urdfLinkPose(const urdf::ModelInterface& model, const std::string& li
       }
       EXPECT_LT(index, kNumJoints) << "unexpected revolute joint " << j.name;
       if (index >= kNumJoints) return T;
-      T = T * Eigen::AngleAxisd(qpos[7 + index], toEigen(j.axis).normalized());
+      T = T * Frame{Eigen::AngleAxisd(qpos[7 + index], toEigen(j.axis).normalized()).toRotationMatrix(),
+                    Vector3d::Zero()};
     }
   }
   return T;
@@ -386,7 +392,7 @@ TEST_F(ModelFilesTest, FootAndLinkPosesAgreeInKeyframeAndRandomConfigurations) {
     mj_kinematics(mj_, d.get());
     for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
       // FOOT point: URDF FOOT frame origin vs MJCF site <LEG>_FOOT.
-      const Isometry3d T_WF = urdfLinkPose(*urdf_, linkName(leg, "FOOT"), q.data());
+      const Frame T_WF = urdfLinkPose(*urdf_, linkName(leg, "FOOT"), q.data());
       const int site = mjId(mjOBJ_SITE, linkName(leg, "FOOT"));
       ASSERT_GE(site, 0);
       const double e = (T_WF.translation() - mjVec(d->site_xpos + 3 * site)).norm();
@@ -401,7 +407,7 @@ TEST_F(ModelFilesTest, FootAndLinkPosesAgreeInKeyframeAndRandomConfigurations) {
       EXPECT_EQ(mj_->geom_size[3 * geom], kFootRadius);
       // Every moving link frame: position and orientation.
       for (const char* part : {"HIP", "THIGH", "SHANK"}) {
-        const Isometry3d T = urdfLinkPose(*urdf_, linkName(leg, part), q.data());
+        const Frame T = urdfLinkPose(*urdf_, linkName(leg, part), q.data());
         const int b = mjId(mjOBJ_BODY, linkName(leg, part));
         EXPECT_LT((T.translation() - mjVec(d->xpos + 3 * b)).norm(), kTol) << linkName(leg, part);
         EXPECT_LT(maxAbs(T.linear() - mjMat(d->xmat + 9 * b)), kTol) << linkName(leg, part);
@@ -428,7 +434,7 @@ TEST_F(ModelFilesTest, StandingKeyframeTouchesGroundAndSensorsArePlaced) {
   }
   // Lowest point of every foot sphere exactly on z = 0, computed from the URDF.
   for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
-    const Isometry3d T_WF = urdfLinkPose(*urdf_, linkName(leg, "FOOT"), kq);
+    const Frame T_WF = urdfLinkPose(*urdf_, linkName(leg, "FOOT"), kq);
     const Vector3d p_WS = T_WF * Vector3d(0, 0, kFootSphereOffsetZ);
     EXPECT_NEAR(p_WS.z() - kFootRadius, 0.0, kTol) << kLegNames[leg];
   }
@@ -462,6 +468,97 @@ TEST_F(ModelFilesTest, StandingKeyframeTouchesGroundAndSensorsArePlaced) {
   // No floor in the robot file.
   for (int g = 0; g < mj_->ngeom; ++g) EXPECT_NE(mj_->geom_bodyid[g], 0) << "world geom in the robot file";
   expectNoMujocoWarnings(d.get());
+}
+
+// The parameters file also lists figures its author derived with separate scripts from the original S1
+// files (zero-configuration positions, touch-down heights of published poses, reach, principal moments).
+// Our files must reproduce them to their printed precision: this catches transcription errors that
+// URDF/MJCF agreement alone cannot, since both files carry the same numbers.
+TEST_F(ModelFilesTest, ReproducesDerivedFiguresOfTheParametersFile) {
+  constexpr double kPrinted = 6e-6;  // figures printed with 5 decimals
+  std::array<double, 19> q{};
+  q[3] = 1.0;  // base at the origin, level
+  const auto pos = [&](std::size_t leg, const char* part) {
+    return urdfLinkPose(*urdf_, linkName(leg, part), q.data()).translation();
+  };
+  const auto sphereCentre = [&](std::size_t leg) {
+    return urdfLinkPose(*urdf_, linkName(leg, "FOOT"), q.data()) * Vector3d(0, 0, kFootSphereOffsetZ);
+  };
+  const auto setPose = [&](const std::array<double, 4>& haa, double hfeFront, double kfeFront) {
+    for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
+      const double s = leg < 2 ? 1.0 : -1.0;
+      q[7 + 3 * leg] = haa[leg];
+      q[8 + 3 * leg] = s * hfeFront;
+      q[9 + 3 * leg] = s * kfeFront;
+    }
+  };
+  const auto touchDownHeight = [&]() {
+    double lowest = 0.0;
+    for (std::size_t leg = 0; leg < kNumLegs; ++leg) lowest = std::min(lowest, sphereCentre(leg).z() - kFootRadius);
+    return -lowest;
+  };
+
+  // §1.4, zero configuration (LF row; other legs mirrored by the signs of x and y).
+  for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
+    const Vector3d m(leg < 2 ? 1.0 : -1.0, isLeftLeg(leg) ? 1.0 : -1.0, 1.0);
+    EXPECT_LT((pos(leg, "HIP") - Vector3d(0.2999, 0.104, 0).cwiseProduct(m)).norm(), kPrinted);
+    EXPECT_LT((pos(leg, "THIGH") - Vector3d(0.3598, 0.18781, 0).cwiseProduct(m)).norm(), kPrinted);
+    EXPECT_LT((pos(leg, "SHANK") - Vector3d(0.3598, 0.28811, -0.285).cwiseProduct(m)).norm(), kPrinted);
+    EXPECT_LT((pos(leg, "FOOT") - Vector3d(0.44775, 0.30116, -0.62297).cwiseProduct(m)).norm(), kPrinted);
+    EXPECT_LT((sphereCentre(leg) - Vector3d(0.44775, 0.30116, -0.60047).cwiseProduct(m)).norm(), kPrinted);
+  }
+  EXPECT_NEAR(touchDownHeight(), 0.63047, kPrinted);
+
+  // §4.4, touch-down heights and FOOT (x, y) of published standing poses.
+  struct Pose {
+    std::array<double, 4> haa;
+    double hfe, kfe, height, footX, footY;
+  };
+  const std::array<Pose, 3> poses = {{
+      {{0, 0, 0, 0}, 0.5236, -0.7854, 0.55877, 0.38973, 0.30116},      // S2 mjx keyframe
+      {{0, 0, 0, 0}, 0.4, -0.8, 0.54882, 0.46143, 0.30116},            // S4 / S5 default pose
+      {{-0.1, 0.1, -0.1, 0.1}, 0.7, -1.0, 0.54059, 0.36010, 0.24877},  // S3 SRDF "standing"
+  }};
+  for (const Pose& p : poses) {
+    setPose(p.haa, p.hfe, p.kfe);
+    EXPECT_NEAR(touchDownHeight(), p.height, kPrinted) << "HFE " << p.hfe;
+    for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
+      const Vector3d f = pos(leg, "FOOT");
+      EXPECT_NEAR(std::abs(f.x()), p.footX, kPrinted) << "HFE " << p.hfe << " " << kLegNames[leg];
+      EXPECT_NEAR(std::abs(f.y()), p.footY, kPrinted) << "HFE " << p.hfe << " " << kLegNames[leg];
+    }
+  }
+
+  // §4.3, fully stretched leg (KFE = ±0.25458, HFE = 0): FOOT straight below the HFE, 0.64428 from it in
+  // 3D, and the sphere's lowest point 0.64245 below it.
+  setPose({0, 0, 0, 0}, 0.0, 0.25458);
+  for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
+    const Vector3d hfe = pos(leg, "THIGH");
+    const Vector3d foot = pos(leg, "FOOT");
+    EXPECT_NEAR(foot.x() - hfe.x(), 0.0, kPrinted) << kLegNames[leg];
+    EXPECT_NEAR((foot - hfe).norm(), 0.64428, kPrinted) << kLegNames[leg];
+    EXPECT_NEAR(hfe.z() - (sphereCentre(leg).z() - kFootRadius), 0.64245, kPrinted) << kLegNames[leg];
+  }
+
+  // §2.1, one leg weighs 6.44042 kg, and the principal moments of each lumped body (printed with
+  // 6 decimals, computed from S1's unrounded data; our tensors carry the 6-decimal table values).
+  const std::array<std::array<double, 3>, 3> principalLF = {{{0.003291, 0.004919, 0.005857},
+                                                             {0.004185, 0.029894, 0.030250},
+                                                             {0.001119, 0.009238, 0.010164}}};
+  const std::array<const char*, 3> parts = {"HIP", "THIGH", "SHANK"};
+  for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
+    double legMass = 0.0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto& in = *urdf_->getLink(linkName(leg, parts[k]))->inertial;
+      legMass += in.mass;
+      const Vector3d pm = Eigen::SelfAdjointEigenSolver<Matrix3d>(urdfInertiaInLink(in)).eigenvalues();
+      for (int i = 0; i < 3; ++i) {
+        // The RF/LH hips and thighs differ from LF/RH by at most 2e-6 in the table.
+        EXPECT_NEAR(pm(i), principalLF[k][i], 3e-6) << linkName(leg, parts[k]) << " moment " << i;
+      }
+    }
+    EXPECT_NEAR(legMass, 6.44042, kTol) << kLegNames[leg];
+  }
 }
 
 // MuJoCo's URDF importer is a second, independent reader of the URDF: it must load the file (with the
