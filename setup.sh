@@ -10,7 +10,8 @@ PACKAGES=(
   # library dependencies
   libeigen3-dev liburdfdom-dev coinor-libipopt-dev libopencv-dev libyaml-cpp-dev
   # apps: simulator, transport (lcm.pc needs glib's -dev package), offscreen depth rendering
-  libmujoco-dev liblcm-dev liblcm-bin libglib2.0-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
+  # libqhull-dev: Debian's MuJoCo CMake config names /usr/include/libqhull_r as an include directory
+  libmujoco-dev libqhull-dev liblcm-dev liblcm-bin libglib2.0-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
   # tests and benchmarks; iproute2 gives `ip` for the private network namespaces of multi-process tests
   libgtest-dev libbenchmark-dev iproute2 util-linux
 )
