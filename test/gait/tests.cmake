@@ -1,1 +1,2 @@
 perceptive_add_test(gait/contact_schedule_test.cpp)
+perceptive_add_test(gait/swing_trajectory_test.cpp)
