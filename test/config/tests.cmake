@@ -1,1 +1,7 @@
 perceptive_add_test(config/yaml_reader_test.cpp)
+perceptive_add_test(config/robot_config_test.cpp)
+perceptive_add_test(config/controller_config_test.cpp)
+perceptive_add_test(config/mapping_config_test.cpp)
+perceptive_add_test(config/foothold_config_test.cpp)
+perceptive_add_test(config/gait_config_test.cpp)
+perceptive_add_test(config/scenario_config_test.cpp)

@@ -1,0 +1,86 @@
+// config/foothold.yaml loads with the paper's search radius and a valid eq. (5) weighting, and malformed
+// copies (λ sum, unknown key, negative weight) fail with exact messages.
+#include "perceptive/config/foothold_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "config_test_util.hpp"
+
+namespace perceptive {
+namespace {
+
+using test::configError;
+using test::mutatedConfig;
+
+TEST(FootholdConfig, ShippedFileLoads) {
+  const FootholdConfig c = loadFootholdConfig(test::repoPath("config/foothold.yaml"));
+  EXPECT_EQ(c.search_radius_m, 0.35);  // paper Sec. IV-B
+  EXPECT_EQ(c.weights.default_leg_configuration, 10.0);
+  EXPECT_EQ(c.weights.foothold_score, 4.0);
+  EXPECT_EQ(c.weights.push_over, 2.0);
+  EXPECT_EQ(c.weights.support_area, 1.0);
+  EXPECT_EQ(c.weights.previous_foothold, 0.5);
+  EXPECT_EQ(c.weights.leg_over_extension, 0.1);
+  EXPECT_EQ(c.score.lambda_edges, 0.4);
+  EXPECT_EQ(c.score.lambda_slope, 0.3);
+  EXPECT_EQ(c.score.lambda_roughness, 0.3);
+  EXPECT_EQ(c.score.window_radius_m, 0.07);
+  EXPECT_EQ(c.max_step_height_m, 0.25);
+  EXPECT_EQ(c.min_foot_distance_m, 0.10);
+  EXPECT_EQ(c.k_o, 0.5);
+}
+
+TEST(FootholdConfig, ShippedWeightsFollowThePapersOrder) {
+  // Sec. IV-C lists the objectives (2), (5), (6), (7), (8), (9) in descending order of weight.
+  const FootholdConfig c = loadFootholdConfig(test::repoPath("config/foothold.yaml"));
+  const FootholdWeights& w = c.weights;
+  EXPECT_GT(w.default_leg_configuration, w.foothold_score);
+  EXPECT_GT(w.foothold_score, w.push_over);
+  EXPECT_GT(w.push_over, w.support_area);
+  EXPECT_GT(w.support_area, w.previous_foothold);
+  EXPECT_GT(w.previous_foothold, w.leg_over_extension);
+  EXPECT_GT(w.leg_over_extension, 0.0);
+  EXPECT_NEAR(c.score.lambda_edges + c.score.lambda_slope + c.score.lambda_roughness, 1.0, 1e-15);
+}
+
+TEST(FootholdConfig, LambdaSumViolation) {
+  const std::string p = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3", "lambda_roughness: 0.4");
+  EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
+            p + ": key 'score': expected lambda_edges + lambda_slope + lambda_roughness = 1 (within 1e-06), "
+                "got 1.1");
+}
+
+TEST(FootholdConfig, LambdaSumToleranceIs1e6) {
+  const std::string inside = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3", "lambda_roughness: 0.3000009");
+  EXPECT_NEAR(loadFootholdConfig(inside).score.lambda_roughness, 0.3000009, 1e-15);
+  const std::string outside = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3", "lambda_roughness: 0.299998");
+  EXPECT_EQ(configError([&] { loadFootholdConfig(outside); }),
+            outside + ": key 'score': expected lambda_edges + lambda_slope + lambda_roughness = 1 (within "
+                      "1e-06), got 0.999998");
+}
+
+TEST(FootholdConfig, UnknownTopLevelKey) {
+  const std::string p = mutatedConfig("foothold.yaml", "search_radius_m: 0.35", "search_radius: 0.35\nsearch_radius_m: 0.35");
+  EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
+            p + ": key 'search_radius': unknown key (allowed: search_radius_m, weights, score, max_step_height_m, "
+                "min_foot_distance_m, k_o)");
+}
+
+TEST(FootholdConfig, NegativeWeight) {
+  const std::string p = mutatedConfig("foothold.yaml", "push_over: 2.0", "push_over: -2.0");
+  EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
+            p + ": key 'weights.push_over': expected a number >= 0, got -2.0");
+}
+
+TEST(FootholdConfig, MissingSection) {
+  const std::string text = test::readText(test::repoPath("config/foothold.yaml"));
+  const std::size_t from = text.find("weights:");
+  const std::size_t to = text.find("# Foothold score");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  const std::string p = test::writeFixture("foothold.yaml", text.substr(0, from) + text.substr(to));
+  EXPECT_EQ(configError([&] { loadFootholdConfig(p); }), p + ": key 'weights': missing (expected a map)");
+}
+
+}  // namespace
+}  // namespace perceptive

@@ -1,0 +1,68 @@
+// config/mapping.yaml loads with the paper's grid, optional keys default as documented, and malformed
+// copies fail with exact messages.
+#include "perceptive/config/mapping_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "config_test_util.hpp"
+
+namespace perceptive {
+namespace {
+
+using test::configError;
+using test::mutatedConfig;
+
+TEST(MappingConfig, ShippedFileLoads) {
+  const MappingConfig c = loadMappingConfig(test::repoPath("config/mapping.yaml"));
+  EXPECT_EQ(c.grid.length_x_m, 1.6);  // paper Sec. IV-B
+  EXPECT_EQ(c.grid.length_y_m, 1.6);
+  EXPECT_EQ(c.grid.resolution_m, 0.035);
+  EXPECT_EQ(c.sensor.min_range_m, 0.3);
+  EXPECT_EQ(c.sensor.max_range_m, 3.0);
+  EXPECT_EQ(c.sensor.update_rate_hz, 6.0);  // paper Sec. VI
+  EXPECT_EQ(c.sensor.sigma_const_m, 0.0012);
+  EXPECT_EQ(c.sensor.sigma_quad_per_m, 0.0019);
+  EXPECT_EQ(c.sensor.quad_offset_m, 0.4);
+  EXPECT_EQ(c.sensor.sigma_lateral, 0.0014);
+  EXPECT_EQ(c.sensor.foot_rejection_radius_m, 0.1);
+  EXPECT_EQ(c.variance.min_m2, 1e-6);
+  EXPECT_EQ(c.variance.max_m2, 0.01);
+  EXPECT_EQ(c.variance.process_noise_m2_per_s, 1e-4);
+  EXPECT_EQ(c.variance.mahalanobis_threshold, 2.5);
+  EXPECT_TRUE(c.drift_compensation.enabled);
+  EXPECT_EQ(c.drift_compensation.gain, 0.2);
+}
+
+TEST(MappingConfig, DriftCompensationEnabledDefaultsToTrue) {
+  const std::string p = mutatedConfig("mapping.yaml", "  enabled: true\n", "");
+  EXPECT_TRUE(loadMappingConfig(p).drift_compensation.enabled);
+  const std::string q = mutatedConfig("mapping.yaml", "  enabled: true\n", "  enabled: false\n");
+  EXPECT_FALSE(loadMappingConfig(q).drift_compensation.enabled);
+}
+
+TEST(MappingConfig, NonBooleanSwitch) {
+  const std::string p = mutatedConfig("mapping.yaml", "  enabled: true\n", "  enabled: yes\n");
+  EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
+            p + ": key 'drift_compensation.enabled': expected a boolean (true or false), got 'yes'");
+}
+
+TEST(MappingConfig, UnknownNestedKey) {
+  const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n", "  resolution_m: 0.035\n  extra: 1\n");
+  EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
+            p + ": key 'grid.extra': unknown key (allowed: length_x_m, length_y_m, resolution_m)");
+}
+
+TEST(MappingConfig, MaxRangeMustExceedMinRange) {
+  const std::string p = mutatedConfig("mapping.yaml", "max_range_m: 3.0", "max_range_m: 0.2");
+  EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
+            p + ": key 'sensor.max_range_m': expected a number > 0.3, got 0.2");
+}
+
+TEST(MappingConfig, MissingNestedKey) {
+  const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n", "");
+  EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
+            p + ": key 'grid.resolution_m': missing (expected a number > 0)");
+}
+
+}  // namespace
+}  // namespace perceptive
