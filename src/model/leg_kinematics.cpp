@@ -1,5 +1,6 @@
 #include "perceptive/model/leg_kinematics.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -20,8 +21,10 @@ constexpr double kTinyLength = 1e-12;
 constexpr double kTieTolerance = 1e-12;
 // Samples per boundary circle before the golden-section refinement of the closest-point search.
 constexpr int kCircleSamples = 64;
-constexpr int kGoldenIterations = 60;
-constexpr int kNewtonIterations = 4;
+// DLS uses a Cholesky solve when λ² exceeds this fraction of trace(JJᵀ), the SVD otherwise.
+constexpr double kCholeskyMinDampingRatio = 1e-8;
+constexpr int kGoldenIterations = 30;  // bracket ~1e-7 rad, then Newton
+constexpr int kNewtonIterations = 6;
 
 /// x-z vector (x, z) of the planar leg problem.
 struct Vec2 {
@@ -102,12 +105,14 @@ double hfeAngle(const LegPlane& p, const Vec2& s, double q_kfe, double q_hfe_cur
 /// target (u + a_x, ρ) and the foot with leg-plane vector s = R (sin θ, cos θ) from the HFE.
 struct CircleProblem {
   double u, rho, d, az, radius;
-  double operator()(double theta) const {
-    const double x = u - radius * std::sin(theta);
-    const double z = az + radius * std::cos(theta);
+  /// f at the angle θ with sin θ = s, cos θ = c.
+  double at(double s, double c) const {
+    const double x = u - radius * s;
+    const double z = az + radius * c;
     const double e = rho - std::sqrt(d * d + z * z);
     return x * x + e * e;
   }
+  double operator()(double theta) const { return at(std::sin(theta), std::cos(theta)); }
 };
 
 double goldenMinimum(const CircleProblem& f, double lo, double hi) {
@@ -143,16 +148,17 @@ double circleDerivative(const CircleProblem& f, double theta) {
   return -2.0 * x * f.radius * c - 2.0 * e * dh;
 }
 
-/// Golden-section search gives θ only to ~sqrt(eps) (f is flat at its minimum); a few safeguarded
-/// Newton steps on f'(θ) = 0 (finite-difference f'') bring it to full precision.
-double polishMinimum(const CircleProblem& f, double theta, double lo, double hi) {
+/// Golden-section search gives θ only to ~sqrt(eps) (f is flat at its minimum), and stops at the
+/// bracket end if the minimum lies just outside; a few safeguarded Newton steps on f'(θ) = 0
+/// (finite-difference f''), each shorter than `max_step` and reducing |f'|, bring it to full precision.
+double polishMinimum(const CircleProblem& f, double theta, double max_step) {
   constexpr double kStep = 1e-6;
   double g = circleDerivative(f, theta);
   for (int i = 0; i < kNewtonIterations; ++i) {
     const double gg = (circleDerivative(f, theta + kStep) - circleDerivative(f, theta - kStep)) / (2.0 * kStep);
     if (!(gg > 0.0)) break;  // not locally convex: keep the golden-section result
     const double next = theta - g / gg;
-    if (!(next > lo && next < hi)) break;
+    if (!(std::abs(next - theta) < max_step)) break;
     const double next_g = circleDerivative(f, next);
     if (!(std::abs(next_g) < std::abs(g))) break;
     theta = next;
@@ -259,19 +265,24 @@ LegIkResult solveLegIk(const LegGeometry& g, const Eigen::Vector3d& p_B_foot,
         const CircleProblem f{u, rho, p.d, p.az, radius};
         std::array<double, 2> best_value{INFINITY, INFINITY};
         std::array<double, 2> best_theta{0.0, 0.0};
+        // Sample angles k·step, with sin/cos advanced by the rotation recurrence.
+        const double sin_step = std::sin(step), cos_step = std::cos(step);
+        double sin_k = 0.0, cos_k = 1.0;
         for (int k = 0; k < kCircleSamples; ++k) {
-          const double theta = k * step;
-          const std::size_t branch = p.az + radius * std::cos(theta) >= 0.0 ? 1 : 0;
-          const double value = f(theta);
+          const std::size_t branch = p.az + radius * cos_k >= 0.0 ? 1 : 0;
+          const double value = f.at(sin_k, cos_k);
           if (value < best_value[branch]) {
             best_value[branch] = value;
-            best_theta[branch] = theta;
+            best_theta[branch] = k * step;
           }
+          const double sin_next = sin_k * cos_step + cos_k * sin_step;
+          cos_k = cos_k * cos_step - sin_k * sin_step;
+          sin_k = sin_next;
         }
         for (std::size_t branch = 0; branch < 2; ++branch) {
           if (!std::isfinite(best_value[branch])) continue;
           const double lo = best_theta[branch] - step, hi = best_theta[branch] + step;
-          const double theta = polishMinimum(f, goldenMinimum(f, lo, hi), lo, hi);
+          const double theta = polishMinimum(f, goldenMinimum(f, lo, hi), step);
           Candidate& cand = candidates[2 * ci + branch];
           cand.s = {radius * std::sin(theta), radius * std::cos(theta)};
           cand.z = p.az + cand.s.z;
@@ -312,12 +323,18 @@ LegIkResult solveLegIk(const LegGeometry& g, const Eigen::Vector3d& p_B_foot,
 
 Eigen::Vector3d legDifferentialIk(const LegGeometry& g, const Eigen::Vector3d& q_leg,
                                   const Eigen::Vector3d& v_B_foot, double damping) {
-  // Sec. V-B: damped least squares q̇ = Jᵀ(JJᵀ + λ²I)⁻¹ v = Σ σ_i/(σ_i² + λ²) v_i u_iᵀ v.
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(legJacobian(g, q_leg),
-                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d& sigma = svd.singularValues();
+  // Sec. V-B: damped least squares q̇ = Jᵀ(JJᵀ + λ²I)⁻¹ v.
+  const Eigen::Matrix3d J = legJacobian(g, q_leg);
+  const Eigen::Matrix3d JJt = J * J.transpose();
   const double lambda_sq = damping * damping;
-  // Singular values this small relative to the largest count as zero (pseudo-inverse for λ = 0).
+  if (lambda_sq > kCholeskyMinDampingRatio * JJt.trace()) {
+    // JJᵀ + λ²I ⪰ λ²I is positive definite with condition number ≤ 1/kCholeskyMinDampingRatio.
+    return J.transpose() * (JJt + lambda_sq * Eigen::Matrix3d::Identity()).llt().solve(v_B_foot);
+  }
+  // Small or zero λ: Σ σ_i/(σ_i² + λ²) v_i u_iᵀ v from the SVD J = U Σ Vᵀ; singular values below
+  // 1e-12·σ_max count as zero, so λ = 0 gives the Moore–Penrose pseudo-inverse at singular J.
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(J, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const Eigen::Vector3d& sigma = svd.singularValues();
   const double threshold = 1e-12 * sigma(0);
   const Eigen::Vector3d utv = svd.matrixU().transpose() * v_B_foot;
   Eigen::Vector3d scaled = Eigen::Vector3d::Zero();

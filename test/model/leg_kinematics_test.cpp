@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <iomanip>
 #include <random>
 #include <string>
 #include <vector>
@@ -26,6 +28,12 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kThreePi = 9.42478;  // HFE/KFE limits of ANYmal C (anymal_c_parameters.md §3.1)
 
 double wrap(double a) { return std::remainder(a, 2.0 * kPi); }
+
+std::string scientific(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3e", value);
+  return buffer;
+}
 
 /// ANYmal C leg from anymal_c_parameters.md §1.2 (offsets) and §3.1 (limits).
 LegGeometry anymalLeg(Leg leg) {
@@ -154,6 +162,7 @@ TEST(LegKinematics, JacobianMatchesCentralDifferences) {
     }
   }
   EXPECT_LT(worst, 1e-8);
+  RecordProperty("worst_jacobian_error", scientific(worst));
 }
 
 TEST(LegKinematics, IkRoundTripReturnsOriginalConfiguration) {
@@ -199,8 +208,9 @@ TEST(LegKinematics, IkRoundTripReturnsOriginalConfiguration) {
     EXPECT_LT(worst_position, 1e-10) << leg.name;
     EXPECT_LT(worst_angle, 1e-9) << leg.name;
     EXPECT_GT(unique, 9 * samples / 10) << leg.name;
-    RecordProperty(leg.name + "_worst_position_m", std::to_string(worst_position));
-    RecordProperty(leg.name + "_worst_angle_rad", std::to_string(worst_angle));
+    RecordProperty(leg.name + "_worst_position_m", scientific(worst_position));
+    RecordProperty(leg.name + "_worst_angle_rad", scientific(worst_angle));
+    RecordProperty(leg.name + "_unique_samples", std::to_string(unique));
   }
 }
 
@@ -251,7 +261,7 @@ double bruteForceDistance(const LegGeometry& g, const Eigen::Vector3d& target) {
   std::partial_sort(coarse.begin(), coarse.begin() + 200, coarse.end(),
                     [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Eigen::Vector3d> seeds;
-  for (int c = 0; c < 200 && seeds.size() < 8; ++c) {
+  for (int c = 0; c < 200 && seeds.size() < 6; ++c) {
     bool distinct = true;
     for (const Eigen::Vector3d& s : seeds) {
       Eigen::Vector3d diff = coarse[c].second - s;
@@ -288,7 +298,7 @@ double bruteForceDistance(const LegGeometry& g, const Eigen::Vector3d& target) {
 TEST(LegKinematics, UnreachableTargetsGiveClosestWorkspacePoint) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double worst_gap = 0.0;
+  double worst_gap = 0.0, worst_gradient = 0.0;
   int far_count = 0, axis_count = 0, hole_count = 0;
   for (const NamedLeg& leg : allLegs()) {
     const LegGeometry g = withoutLimits(leg.geometry);
@@ -321,14 +331,17 @@ TEST(LegKinematics, UnreachableTargetsGiveClosestWorkspacePoint) {
         const double distance = (result.p_B_foot_reached - target).norm();
         const double reference = bruteForceDistance(g, target);
         // Our point is a workspace point, so distance ≥ true minimum; it must not exceed the reference.
-        EXPECT_LE(distance, reference + 1e-9) << leg.name << " kind " << kind;
-        EXPECT_GE(distance, reference - 1e-9) << leg.name << " kind " << kind;
+        EXPECT_LE(distance, reference + 1e-11) << leg.name << " kind " << kind;
+        EXPECT_GE(distance, reference - 1e-11) << leg.name << " kind " << kind;
         worst_gap = std::max(worst_gap, std::abs(distance - reference));
         // First-order optimality in HAA and HFE (the knee sits on its stretched/folded bound).
         const Eigen::Matrix3d J = legJacobian(g, result.q);
         const Eigen::Vector3d e = target - result.p_B_foot_reached;
-        EXPECT_LT(std::abs(J.col(0).dot(e)), 1e-8) << leg.name << " kind " << kind;
-        EXPECT_LT(std::abs(J.col(1).dot(e)), 1e-8) << leg.name << " kind " << kind;
+        const double gradient = std::max(std::abs(J.col(0).dot(e)), std::abs(J.col(1).dot(e)));
+        EXPECT_LT(gradient, 1e-12) << leg.name << " kind " << kind << std::setprecision(17)
+                                   << " target " << target.transpose() << " q_current "
+                                   << q_current.transpose();
+        worst_gradient = std::max(worst_gradient, gradient);
         if (kind == 0) {
           ++far_count;
           EXPECT_NEAR(wrap(result.q.z() - phi), 0.0, 1e-12);  // stretched toward the target
@@ -345,7 +358,8 @@ TEST(LegKinematics, UnreachableTargetsGiveClosestWorkspacePoint) {
     }
   }
   EXPECT_EQ(far_count + axis_count + hole_count, 90);
-  RecordProperty("worst_closest_point_gap_m", std::to_string(worst_gap));
+  RecordProperty("worst_closest_point_gap_m", scientific(worst_gap));
+  RecordProperty("worst_closest_point_gradient", scientific(worst_gradient));
 }
 
 TEST(LegKinematics, MirrorClosestPointsTieBreakTowardCurrentHaa) {
@@ -505,7 +519,7 @@ TEST(LegKinematics, WorldFrameRatesMatchFiniteDifferencesOfFootMotion) {
     }
   }
   EXPECT_LT(worst, 1e-6);
-  RecordProperty("worst_relative_rate_error", std::to_string(worst));
+  RecordProperty("worst_relative_rate_error", scientific(worst));
 }
 
 TEST(LegKinematics, RealTimeCallsDoNotAllocate) {
