@@ -350,8 +350,9 @@ Eigen::Vector3d YamlSection::vector3(const std::string& key, ValueRange range) c
 
 std::vector<double> YamlSection::numberList(const std::string& key, ValueRange range,
                                             std::size_t min_size) const {
-  const std::string expected =
-      min_size == 0 ? "a sequence of numbers" : "a sequence of at least " + std::to_string(min_size) + " numbers";
+  const std::string expected = min_size == 0
+                                   ? "a sequence of numbers"
+                                   : "a sequence of at least " + std::to_string(min_size) + " numbers";
   const YAML::Node n = lookup(impl_->node, *impl_->doc, impl_->path, key);
   if (!n) raiseMissing(*impl_->doc, keyPath(key), expected);
   if (!n.IsSequence() || n.size() < min_size) {

@@ -45,7 +45,8 @@ TEST(ControllerConfig, ShippedFileLoads) {
 
 TEST(ControllerConfig, OptionalKeysTakeDocumentedDefaults) {
   std::string text = test::readText(test::repoPath("config/controller.yaml"));
-  for (const std::string line : {"  enabled: true\n", "  touchdown_velocity_mps: 0.05   # downward foot speed at touch-down\n"}) {
+  for (const std::string line :
+       {"  enabled: true\n", "  touchdown_velocity_mps: 0.05   # downward foot speed at touch-down\n"}) {
     const std::size_t pos = text.find(line);
     ASSERT_NE(pos, std::string::npos) << line;
     text.erase(pos, line.size());
@@ -62,7 +63,8 @@ TEST(ControllerConfig, ImpedanceCanBeDisabled) {
 }
 
 TEST(ControllerConfig, NegativeImpedanceGain) {
-  const std::string p = mutatedConfig("controller.yaml", "kp: {HAA: 40.0, HFE: 40.0", "kp: {HAA: 40.0, HFE: -3");
+  const std::string p = mutatedConfig("controller.yaml", "kp: {HAA: 40.0, HFE: 40.0",
+                                      "kp: {HAA: 40.0, HFE: -3");
   EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
             p + ": key 'impedance.kp.HFE': expected a number > 0, got -3");
 }
@@ -75,7 +77,8 @@ TEST(ControllerConfig, GainVectorOfWrongLength) {
 
 TEST(ControllerConfig, KappaOutsideUnitInterval) {
   const std::string p = mutatedConfig("controller.yaml", "kappa: 0.5", "kappa: 1.5");
-  EXPECT_EQ(configError([&] { loadControllerConfig(p); }), p + ": key 'torso.kappa': expected a number in [0, 1], got 1.5");
+  EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
+            p + ": key 'torso.kappa': expected a number in [0, 1], got 1.5");
 }
 
 TEST(ControllerConfig, NonIntegerIterationCount) {
@@ -85,7 +88,8 @@ TEST(ControllerConfig, NonIntegerIterationCount) {
 }
 
 TEST(ControllerConfig, UnknownNestedKey) {
-  const std::string p = mutatedConfig("controller.yaml", "  apex_height_m: 0.10\n", "  apex_height_m: 0.10\n  apex_time: 0.5\n");
+  const std::string p = mutatedConfig("controller.yaml", "  apex_height_m: 0.10\n",
+                                      "  apex_height_m: 0.10\n  apex_time: 0.5\n");
   EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
             p + ": key 'swing.apex_time': unknown key (allowed: apex_height_m, obstacle_clearance_m, "
                 "touchdown_velocity_mps)");

@@ -51,19 +51,22 @@ TEST(FootholdConfig, LambdaSumViolation) {
 }
 
 TEST(FootholdConfig, LambdaSumToleranceIs1e6) {
-  const std::string inside = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3", "lambda_roughness: 0.3000009");
+  const std::string inside = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3",
+                                           "lambda_roughness: 0.3000009");
   EXPECT_NEAR(loadFootholdConfig(inside).score.lambda_roughness, 0.3000009, 1e-15);
-  const std::string outside = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3", "lambda_roughness: 0.299998");
+  const std::string outside = mutatedConfig("foothold.yaml", "lambda_roughness: 0.3",
+                                            "lambda_roughness: 0.299998");
   EXPECT_EQ(configError([&] { loadFootholdConfig(outside); }),
             outside + ": key 'score': expected lambda_edges + lambda_slope + lambda_roughness = 1 (within "
                       "1e-06), got 0.999998");
 }
 
 TEST(FootholdConfig, UnknownTopLevelKey) {
-  const std::string p = mutatedConfig("foothold.yaml", "search_radius_m: 0.35", "search_radius: 0.35\nsearch_radius_m: 0.35");
+  const std::string p = mutatedConfig("foothold.yaml", "search_radius_m: 0.35",
+                                      "search_radius: 0.35\nsearch_radius_m: 0.35");
   EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
-            p + ": key 'search_radius': unknown key (allowed: search_radius_m, weights, score, max_step_height_m, "
-                "min_foot_distance_m, k_o)");
+            p + ": key 'search_radius': unknown key (allowed: search_radius_m, weights, score, "
+                "max_step_height_m, min_foot_distance_m, k_o)");
 }
 
 TEST(FootholdConfig, NegativeWeight) {

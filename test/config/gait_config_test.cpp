@@ -91,23 +91,27 @@ TEST(Gaits, ShippedGaitsHaveTheirNamedStructure) {
 
 TEST(Gaits, DuplicateGaitName) {
   const std::string p = mutatedConfig("gaits.yaml", "\npace:\n", "\ntrot:\n");
-  EXPECT_EQ(configError([&] { loadGaits(p); }), p + ": key 'trot': duplicate key (expected each key once per map)");
+  EXPECT_EQ(configError([&] { loadGaits(p); }),
+            p + ": key 'trot': duplicate key (expected each key once per map)");
 }
 
 TEST(Gaits, UnknownLeg) {
   const std::string p = mutatedConfig("gaits.yaml", "    RH: {liftoff_phase: 0.0, swing_fraction: 0.45}",
                                       "    RX: {liftoff_phase: 0.0, swing_fraction: 0.45}");
-  EXPECT_EQ(configError([&] { loadGaits(p); }), p + ": key 'trot.legs.RX': unknown key (allowed: LF, RF, LH, RH)");
+  EXPECT_EQ(configError([&] { loadGaits(p); }),
+            p + ": key 'trot.legs.RX': unknown key (allowed: LF, RF, LH, RH)");
 }
 
 TEST(Gaits, MissingLeg) {
-  const std::string p = mutatedConfig("gaits.yaml", "    LH: {liftoff_phase: 0.0,  swing_fraction: 0.25}\n", "");
+  const std::string p = mutatedConfig("gaits.yaml", "    LH: {liftoff_phase: 0.0,  swing_fraction: 0.25}\n",
+                                      "");
   EXPECT_EQ(configError([&] { loadGaits(p); }), p + ": key 'static_walk.legs.LH': missing (expected a map)");
 }
 
 TEST(Gaits, CycleOfWrongType) {
   const std::string p = mutatedConfig("gaits.yaml", "  cycle_s: 0.8\n", "  cycle_s: fast\n");
-  EXPECT_EQ(configError([&] { loadGaits(p); }), p + ": key 'trot.cycle_s': expected a number > 0, got 'fast'");
+  EXPECT_EQ(configError([&] { loadGaits(p); }),
+            p + ": key 'trot.cycle_s': expected a number > 0, got 'fast'");
 }
 
 TEST(Gaits, SwingFractionMustBeBelowOne) {
@@ -119,12 +123,14 @@ TEST(Gaits, SwingFractionMustBeBelowOne) {
 
 TEST(Gaits, UnknownKeyInGait) {
   const std::string p = mutatedConfig("gaits.yaml", "  cycle_s: 0.6\n", "  cycle_s: 0.6\n  duty: 0.5\n");
-  EXPECT_EQ(configError([&] { loadGaits(p); }), p + ": key 'pace.duty': unknown key (allowed: cycle_s, legs)");
+  EXPECT_EQ(configError([&] { loadGaits(p); }),
+            p + ": key 'pace.duty': unknown key (allowed: cycle_s, legs)");
 }
 
 TEST(Gaits, EmptyFileHasNoGait) {
   const std::string p = test::writeFixture("gaits.yaml", "{}\n");
-  EXPECT_EQ(configError([&] { loadGaits(p); }), p + ": top level: expected at least one gait, got an empty map");
+  EXPECT_EQ(configError([&] { loadGaits(p); }),
+            p + ": top level: expected at least one gait, got an empty map");
 }
 
 }  // namespace

@@ -47,7 +47,8 @@ TEST(MappingConfig, NonBooleanSwitch) {
 }
 
 TEST(MappingConfig, UnknownNestedKey) {
-  const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n", "  resolution_m: 0.035\n  extra: 1\n");
+  const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n",
+                                      "  resolution_m: 0.035\n  extra: 1\n");
   EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
             p + ": key 'grid.extra': unknown key (allowed: length_x_m, length_y_m, resolution_m)");
 }

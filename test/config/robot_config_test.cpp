@@ -61,7 +61,8 @@ TEST(RobotConfig, NegativeTorqueLimit) {
 }
 
 TEST(RobotConfig, StandingAngleOutOfRange) {
-  const std::string p = mutatedConfig("robot.yaml", "hind:  {HAA: 0.0, HFE: -0.6", "hind:  {HAA: 0.0, HFE: -4");
+  const std::string p = mutatedConfig("robot.yaml", "hind:  {HAA: 0.0, HFE: -0.6",
+                                      "hind:  {HAA: 0.0, HFE: -4");
   EXPECT_EQ(configError([&] { loadRobotConfig(p); }),
             p + ": key 'standing_pose_rad.hind.HFE': expected a number in [-3.14159265358979, "
                 "3.14159265358979], got -4");

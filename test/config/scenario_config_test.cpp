@@ -87,7 +87,8 @@ TEST(Scenarios, OptionalKeysDefaultToZero) {
 }
 
 TEST(Scenarios, SceneWithBothMjcfAndGenerator) {
-  const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}", "scene: {generator: flat, mjcf: a.xml}");
+  const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}",
+                                      "scene: {generator: flat, mjcf: a.xml}");
   EXPECT_EQ(configError([&] { loadScenarios(p); }),
             p + ": key 'flat.scene': expected exactly one of 'mjcf' and 'generator', got both");
 }
@@ -99,13 +100,15 @@ TEST(Scenarios, SceneWithNeither) {
 }
 
 TEST(Scenarios, UnknownGenerator) {
-  const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}", "scene: {generator: stairs}");
+  const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}",
+                                      "scene: {generator: stairs}");
   EXPECT_EQ(configError([&] { loadScenarios(p); }),
             p + ": key 'flat.scene.generator': expected one of 'flat', 'slope', 'blocks', got 'stairs'");
 }
 
 TEST(Scenarios, ParameterOfAnotherGenerator) {
-  const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}", "scene: {generator: flat, angle_deg: 5}");
+  const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}",
+                                      "scene: {generator: flat, angle_deg: 5}");
   EXPECT_EQ(configError([&] { loadScenarios(p); }),
             p + ": key 'flat.scene.angle_deg': unknown key (allowed: mjcf, generator)");
 }
@@ -124,13 +127,15 @@ TEST(Scenarios, BlockHeightsOrdered) {
 
 TEST(Scenarios, DuplicateScenarioName) {
   const std::string p = mutatedConfig("scenarios.yaml", "\nslope:\n", "\nflat:\n");
-  EXPECT_EQ(configError([&] { loadScenarios(p); }), p + ": key 'flat': duplicate key (expected each key once per map)");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'flat': duplicate key (expected each key once per map)");
 }
 
 TEST(Scenarios, GoalOfWrongLength) {
   // The goal is a map {x, y}; a sequence is a type error at that key.
   const std::string p = mutatedConfig("scenarios.yaml", "  goal: {x: 6.0, y: 0.0}", "  goal: [6.0, 0.0]");
-  EXPECT_EQ(configError([&] { loadScenarios(p); }), p + ": key 'slope.goal': expected a map, got a sequence of 2");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'slope.goal': expected a map, got a sequence of 2");
 }
 
 }  // namespace

@@ -44,7 +44,8 @@ TEST(YamlFile, UnterminatedFlowSequence) {
 
 TEST(YamlFile, TopLevelMustBeAMap) {
   const std::string empty = writeFixture("empty.yaml", "# only a comment\n");
-  EXPECT_EQ(configError([&] { YamlFile f(empty); }), empty + ": top level: expected a map, got an empty document");
+  EXPECT_EQ(configError([&] { YamlFile f(empty); }),
+            empty + ": top level: expected a map, got an empty document");
   const std::string seq = writeFixture("seq.yaml", "- 1\n- 2\n");
   EXPECT_EQ(configError([&] { YamlFile f(seq); }), seq + ": top level: expected a map, got a sequence of 2");
 }
@@ -150,7 +151,8 @@ TEST(YamlSection, MissingKeyNamesPathAndExpectation) {
   EXPECT_EQ(configError([&] { r.boolean("enabled"); }),
             p + ": key 'enabled': missing (expected a boolean (true or false))");
   EXPECT_EQ(configError([&] { r.section("impedance"); }), p + ": key 'impedance': missing (expected a map)");
-  EXPECT_EQ(configError([&] { r.vector3("kp"); }), p + ": key 'kp': missing (expected a sequence of 3 numbers)");
+  EXPECT_EQ(configError([&] { r.vector3("kp"); }),
+            p + ": key 'kp': missing (expected a sequence of 3 numbers)");
   EXPECT_EQ(configError([&] { r.sections("items", 1); }),
             p + ": key 'items': missing (expected a sequence of at least 1 maps)");
   EXPECT_EQ(configError([&] { r.choice("generator", {"flat", "slope"}); }),
@@ -190,7 +192,8 @@ TEST(YamlSection, WrongTypeEchoesWhatWasFound) {
   EXPECT_EQ(configError([&] { r.choice("kind", {"flat", "slope", "blocks"}); }),
             p + ": key 'kind': expected one of 'flat', 'slope', 'blocks', got 'stairs'");
   EXPECT_EQ(configError([&] { r.sections("seq"); }), p + ": key 'seq[0]': expected a map, got 1");
-  EXPECT_EQ(configError([&] { r.sections("map"); }), p + ": key 'map': expected a sequence of maps, got a map");
+  EXPECT_EQ(configError([&] { r.sections("map"); }),
+            p + ": key 'map': expected a sequence of maps, got a map");
 }
 
 // ------------------------------------------------------------------------------------------------ ranges
@@ -222,7 +225,8 @@ TEST(YamlSection, OutOfRangeStatesTheInterval) {
   EXPECT_EQ(configError([&] { r.integer("iters", ValueRange::atLeast(1)); }),
             p + ": key 'iters': expected an integer >= 1, got 0");
   const ValueRange at_most_3{-std::numeric_limits<double>::infinity(), 3.0, true, true};
-  EXPECT_EQ(configError([&] { r.number("top", at_most_3); }), p + ": key 'top': expected a number <= 3, got 4");
+  EXPECT_EQ(configError([&] { r.number("top", at_most_3); }),
+            p + ": key 'top': expected a number <= 3, got 4");
 }
 
 TEST(ValueRange, ContainsAndDescribe) {
@@ -276,12 +280,14 @@ TEST(YamlFile, UnknownTopLevelKeyListsAllowedKeys) {
 }
 
 TEST(YamlFile, UnknownNestedKey) {
-  const std::string p = writeFixture("u.yaml", "grid:\n  length_m:\n    x: 1.6\n    extra: 2\n  res: 0.035\n");
+  const std::string p =
+      writeFixture("u.yaml", "grid:\n  length_m:\n    x: 1.6\n    extra: 2\n  res: 0.035\n");
   const YamlFile f(p);
   const YamlSection grid = f.root().section("grid");
   grid.section("length_m").number("x");
   grid.number("res");
-  EXPECT_EQ(configError([&] { f.checkNoUnknownKeys(); }), p + ": key 'grid.length_m.extra': unknown key (allowed: x)");
+  EXPECT_EQ(configError([&] { f.checkNoUnknownKeys(); }),
+            p + ": key 'grid.length_m.extra': unknown key (allowed: x)");
 }
 
 TEST(YamlFile, UnknownKeyInSequenceElementAndUnreadSection) {
@@ -294,7 +300,8 @@ TEST(YamlFile, UnknownKeyInSequenceElementAndUnreadSection) {
   const YamlFile g(q);
   g.root().number("used");
   EXPECT_TRUE(g.root().has("section"));  // known, but nothing inside it was read
-  EXPECT_EQ(configError([&] { g.checkNoUnknownKeys(); }), q + ": key 'section.k': unknown key (allowed: none)");
+  EXPECT_EQ(configError([&] { g.checkNoUnknownKeys(); }),
+            q + ": key 'section.k': unknown key (allowed: none)");
 }
 
 TEST(YamlSection, RequireKeysAmongRejectsOthers) {
@@ -307,7 +314,8 @@ TEST(YamlSection, RequireKeysAmongRejectsOthers) {
 TEST(YamlSection, FailFormatsCrossFieldErrors) {
   const std::string p = writeFixture("f.yaml", "score: {a: 1}\n");
   const YamlSection s = YamlFile(p).root().section("score");
-  EXPECT_EQ(configError([&] { s.fail("", "a + b = 1", "1.1"); }), p + ": key 'score': expected a + b = 1, got 1.1");
+  EXPECT_EQ(configError([&] { s.fail("", "a + b = 1", "1.1"); }),
+            p + ": key 'score': expected a + b = 1, got 1.1");
   EXPECT_EQ(configError([&] { s.fail("a", "a unique name", "'x'"); }),
             p + ": key 'score.a': expected a unique name, got 'x'");
 }

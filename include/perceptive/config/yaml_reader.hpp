@@ -18,7 +18,8 @@
 /// After reading, YamlFile::checkNoUnknownKeys() walks the whole document and reports the first key (in
 /// file order) that no getter asked for. A loader therefore reads its file completely, then calls it.
 ///
-/// Configuration-time code: allocates, throws; never use it in a real-time path.
+/// Configuration-time code: allocates, throws; never use it in a real-time path. Not thread-safe: getters
+/// record keys in the shared document, so one file is read by one thread.
 #include <array>
 #include <cstddef>
 #include <cstdint>
