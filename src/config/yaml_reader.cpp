@@ -139,9 +139,8 @@ void checkDuplicates(const YamlDocument& doc, const YAML::Node& node, const std:
 
 void checkKnown(const YamlDocument& doc, const YAML::Node& node, const std::string& path) {
   if (node.IsMap()) {
-    static const std::vector<std::string> kNone;
     const auto it = doc.known.find(path);
-    const std::vector<std::string>& known = it == doc.known.end() ? kNone : it->second;
+    const std::vector<std::string> known = it == doc.known.end() ? std::vector<std::string>{} : it->second;
     for (const auto& kv : node) {
       const std::string k = keyText(kv.first);
       if (std::find(known.begin(), known.end(), k) == known.end()) {
@@ -231,7 +230,7 @@ bool YamlSection::has(const std::string& key) const {
 
 namespace {
 
-// Looks `key` up in `s`, recording it as known. Returns an undefined node when absent.
+// Looks `key` up in `map` (the section at path `section`), recording it as known. Returns an undefined node when absent.
 YAML::Node lookup(const YAML::Node& map, YamlDocument& doc, const std::string& section,
                   const std::string& key) {
   doc.markKnown(section, key);
