@@ -6,12 +6,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace perceptive {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // Targets this close to the workspace boundary [m] are treated as reachable (acos argument clamped);
 // the resulting foot-position error is at most this value.
 constexpr double kReachTolerance = 1e-10;
@@ -254,7 +256,7 @@ LegIkResult solveLegIk(const LegGeometry& g, const Eigen::Vector3d& p_B_foot,
       best = {s_level, 0.0, kneeAngle(n_level), abs_d - rho, true};
     } else {
       // Per circle and per HAA branch (sign of the hip-frame height z): best of kCircleSamples samples,
-      // refined by golden-section search over one sample spacing either side.
+      // refined by golden-section search over one sample spacing either side, then Newton-polished.
       std::array<Candidate, 4> candidates{};
       const std::array<double, 2> radii{p.r_max, p.r_min};
       const std::array<double, 2> knees{p.phi, p.phi + kPi};  // stretched, fully folded
@@ -263,7 +265,7 @@ LegIkResult solveLegIk(const LegGeometry& g, const Eigen::Vector3d& p_B_foot,
         const double radius = radii[ci];
         if (radius < kTinyLength) continue;
         const CircleProblem f{u, rho, p.d, p.az, radius};
-        std::array<double, 2> best_value{INFINITY, INFINITY};
+        std::array<double, 2> best_value{kInfinity, kInfinity};
         std::array<double, 2> best_theta{0.0, 0.0};
         // Sample angles k·step, with sin/cos advanced by the rotation recurrence.
         const double sin_step = std::sin(step), cos_step = std::cos(step);

@@ -245,6 +245,38 @@ TEST(LegKinematics, KneeBranchFollowsCurrentConfiguration) {
   }
 }
 
+TEST(LegKinematics, ArbitraryCurrentConfigurationKeepsKneeSideAndReachesTarget) {
+  // q_current anywhere (not near the solution): the knee stays on q_current's side of the stretched
+  // angle, and whenever no limit is hit the target is reproduced.
+  std::mt19937_64 rng(9);
+  for (const NamedLeg& leg : allLegs()) {
+    const LegGeometry& g = leg.geometry;
+    const double phi = stretchedKnee(g);
+    int reached = 0;
+    for (int k = 0; k < 5000; ++k) {
+      const Eigen::Vector3d p = legForwardKinematics(g, randomQ(g, rng));
+      const Eigen::Vector3d q_current = randomQ(g, rng);
+      const LegIkResult result = solveLegIk(g, p, q_current);
+      ASSERT_FALSE(hasFlag(result.status, LegIkStatus::kUnreachable));
+      const double side_current = wrap(q_current.z() - phi);
+      const double side_result = wrap(result.q.z() - phi);
+      if (std::abs(side_result) > 1e-9 && std::abs(std::abs(side_result) - kPi) > 1e-9) {
+        EXPECT_EQ(side_result > 0.0, side_current >= 0.0) << leg.name;
+      }
+      if (result.status == LegIkStatus::kOk) {
+        ++reached;
+        EXPECT_LT((result.p_B_foot_reached - p).norm(), 1e-10) << leg.name;
+      } else {
+        EXPECT_EQ(result.status, LegIkStatus::kJointLimit);
+      }
+    }
+    // The rest are targets whose HAA branch nearest q_current lies outside the HAA limits (clamped,
+    // kJointLimit): a few percent for q_current drawn independently of the target.
+    EXPECT_GT(reached, 4500) << leg.name;
+    RecordProperty(leg.name + "_reached_of_5000", std::to_string(reached));
+  }
+}
+
 /// Brute-force closest workspace point (joint limits ignored): full grid over q ∈ [−π, π)³, then a
 /// shrinking local grid around the best distinct coarse cells. Returns the minimum distance [m].
 double bruteForceDistance(const LegGeometry& g, const Eigen::Vector3d& target) {

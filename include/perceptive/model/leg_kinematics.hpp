@@ -68,7 +68,8 @@ Eigen::Matrix3d legJacobian(const LegGeometry& geometry, const Eigen::Vector3d& 
 /// Branch selection, using q_current (3) [rad] (normally the measured or previous joint angles):
 ///  - knee: KFE = φ + σ·acos(·) with σ = sign(wrap(q_current_KFE − φ)) (σ = +1 if exactly stretched),
 ///    i.e. the knee stays on the side ("knee forward/backward") it is currently on;
-///  - HAA: of the (up to two) branches that reach the target, the one nearest q_current_HAA;
+///  - HAA: of the (up to two) branches that reach the target, the one nearest q_current_HAA (even if it
+///    violates the HAA limits and the other branch does not: no jumps between branches);
 ///  - every angle is shifted by multiples of 2π to the equivalent nearest q_current that lies within
 ///    [q_min, q_max] (if none lies within, the equivalent nearest q_current is used).
 ///
@@ -92,6 +93,7 @@ LegIkResult solveLegIk(const LegGeometry& geometry, const Eigen::Vector3d& p_B_f
 /// inverse for regular J and the Moore–Penrose pseudo-inverse at singular J (zero singular values
 /// contribute nothing). For λ > 0, ‖q̇‖ ≤ ‖v_B_foot‖ / (2λ) for every q_leg, including the stretched
 /// singularity; directions with σ_i ≫ λ are tracked almost exactly. Typical λ: 0.01–0.05 m.
+/// (For λ² > 1e-8·trace(JJᵀ) the same value is computed with a 3x3 Cholesky solve of JJᵀ + λ²I.)
 Eigen::Vector3d legDifferentialIk(const LegGeometry& geometry, const Eigen::Vector3d& q_leg,
                                   const Eigen::Vector3d& v_B_foot, double damping);
 
