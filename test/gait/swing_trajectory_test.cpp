@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -126,9 +127,11 @@ TEST(SwingTrajectory, ApexClearsABoxOnThePath) {
     }
   }
   EXPECT_GT(over_box, 100);
-  // Over the whole box top the foot stays above 0.9 of the clearance margin (apex is exactly it).
+  // Over the whole box top the foot stays above 0.9 of the clearance margin (apex is exactly it;
+  // measured 47.9 mm at the box's edges).
   EXPECT_GT(min_clearance, 0.9 * 0.05);
   EXPECT_LT(min_clearance, 0.05);
+  RecordProperty("min_clearance_mm", std::to_string(1e3 * min_clearance));
   // On flat ground the nominal apex above the higher endpoint applies.
   const FlatTerrain flat(0.02);
   ASSERT_EQ(s.start(0.0, 0.5, Vector3d(0, 0, 0.02), Vector3d(0.3, 0, 0.02), flat), SwingStatus::kOk);
@@ -178,7 +181,8 @@ TEST(SwingTrajectory, ReplanEveryTickUnderMovingTargetIsContinuous) {
   EXPECT_LT(max_jump_v, 1e-12);
   EXPECT_LT(max_jump_a, 1e-9);
   EXPECT_LT(max_step, 0.01);  // < 4 m/s foot speed between ticks
-  EXPECT_LT(max_acc, 120.0);  // bounded accelerations despite the jump
+  EXPECT_LT(max_acc, 60.0);  // bounded accelerations despite the jump (measured 52.2 m/s^2)
+  RecordProperty("max_acc", std::to_string(max_acc));
   Vector3d p, v, a;
   s.evaluate(t_td, p, v, a);
   EXPECT_LT((p - last_accepted).norm(), 1e-12);

@@ -1,2 +1,3 @@
 perceptive_add_test(gait/contact_schedule_test.cpp)
 perceptive_add_test(gait/swing_trajectory_test.cpp)
+perceptive_add_test(gait/terrain_adaptation_test.cpp)

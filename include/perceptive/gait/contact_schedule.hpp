@@ -66,6 +66,8 @@ enum class ScheduleStatus {
   kInvalidInput,    ///< non-finite argument; nothing changed
 };
 
+/// Per-leg contact timing of a periodic gait with terrain-aware swing extension (see the file
+/// comment). Holds a copy of its parameters and its fixed-size state; no heap memory at all.
 class ContactSchedule {
  public:
   /// Time value of an event that will not happen (standing, stopped). Equal to +infinity.
