@@ -9,7 +9,7 @@ namespace perceptive {
 
 /// A configuration file is missing, malformed, or holds a key of the wrong type, out of range, or unknown.
 /// what() names the file, the key path and what was expected, e.g.
-/// `config/robot.yaml: key 'impedance.kp': expected a positive number, got -3`.
+/// `config/controller.yaml: key 'impedance.kp.HFE': expected a number > 0, got -3`.
 class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
