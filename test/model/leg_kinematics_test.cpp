@@ -278,7 +278,9 @@ TEST(LegKinematics, ArbitraryCurrentConfigurationKeepsKneeSideAndReachesTarget) 
 }
 
 /// Brute-force closest workspace point (joint limits ignored): full grid over q ∈ [−π, π)³, then a
-/// shrinking local grid around the best distinct coarse cells. Returns the minimum distance [m].
+/// shrinking local grid around the best distinct coarse cells. Returns the minimum distance [m]. Uses
+/// legForwardKinematics (checked against the transform chain above) for speed; the search itself
+/// shares nothing with the solver.
 double bruteForceDistance(const LegGeometry& g, const Eigen::Vector3d& target) {
   constexpr int n = 48;
   const double step = 2.0 * kPi / n;
@@ -288,7 +290,7 @@ double bruteForceDistance(const LegGeometry& g, const Eigen::Vector3d& target) {
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k) {
         const Eigen::Vector3d q(-kPi + i * step, -kPi + j * step, -kPi + k * step);
-        coarse.emplace_back((referenceFk(g, q) - target).norm(), q);
+        coarse.emplace_back((legForwardKinematics(g, q) - target).norm(), q);
       }
   std::partial_sort(coarse.begin(), coarse.begin() + 200, coarse.end(),
                     [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -307,19 +309,19 @@ double bruteForceDistance(const LegGeometry& g, const Eigen::Vector3d& target) {
     double half_width = step;
     double centre_value = (referenceFk(g, centre) - target).norm();
     // Pattern search: shrink the local grid only when its centre is the best point.
-    for (int iteration = 0; iteration < 400 && half_width > 1e-12; ++iteration) {
+    for (int iteration = 0; iteration < 2000 && half_width > 1e-12; ++iteration) {
       Eigen::Vector3d level_best = centre;
-      for (int i = -4; i <= 4; ++i)
-        for (int j = -4; j <= 4; ++j)
-          for (int k = -4; k <= 4; ++k) {
-            const Eigen::Vector3d q = centre + half_width / 4.0 * Eigen::Vector3d(i, j, k);
-            const double value = (referenceFk(g, q) - target).norm();
+      for (int i = -2; i <= 2; ++i)
+        for (int j = -2; j <= 2; ++j)
+          for (int k = -2; k <= 2; ++k) {
+            const Eigen::Vector3d q = centre + half_width / 2.0 * Eigen::Vector3d(i, j, k);
+            const double value = (legForwardKinematics(g, q) - target).norm();
             if (value < centre_value) {
               centre_value = value;
               level_best = q;
             }
           }
-      if (level_best == centre) half_width /= 3.0;
+      if (level_best == centre) half_width /= 2.0;
       centre = level_best;
     }
     best = std::min(best, centre_value);
