@@ -1,2 +1,5 @@
 # Tests of the apps: LCM message types and channels (apps/msgs). memq:// only, never the network.
 perceptive_add_test(apps/lcm_messages_test.cpp LCM)
+# sim_anymal (apps/sim_anymal, library sim_anymal_core): depth camera, scene composition, watchdog and
+# actuator law, trial monitor, in-process lockstep over memq://.
+perceptive_add_test(apps/sim_camera_test.cpp MUJOCO LIBS sim_anymal_core)

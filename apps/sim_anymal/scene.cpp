@@ -1,0 +1,338 @@
+#include "scene.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "perceptive/common/errors.hpp"
+#include "perceptive/common/legs.hpp"
+
+namespace perceptive::sim {
+
+namespace {
+constexpr int kLegs = 4;    // legs LF, RF, LH, RH
+constexpr int kJoints = 12; // joints, order LF,RF,LH,RH x HAA,HFE,KFE
+}  // namespace
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kLegPrefix[4] = {"LF", "RF", "LH", "RH"};
+constexpr const char* kJointNames[3] = {"HAA", "HFE", "KFE"};
+
+// Terrain geom attributes: group 0, colliding with the robot's collision geoms (contype/conaffinity 1).
+constexpr const char* kTerrainAttrs = R"(group="0" contype="1" conaffinity="1" condim="3")";
+
+std::string fmt(double x) {
+  std::ostringstream s;
+  s << std::setprecision(17) << x;
+  return s.str();
+}
+
+// Directory removed (with its contents) when the guard goes out of scope.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (fs::temp_directory_path() / "sim_anymal_XXXXXX").string();
+    if (mkdtemp(pattern.data()) == nullptr) {
+      throw ConfigError("sim_anymal: cannot create a temporary directory from " + pattern);
+    }
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+void writeFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw ConfigError("sim_anymal: cannot write " + path.string());
+}
+
+std::string readFile(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path.string() + ": cannot open the scene file (expected an MJCF file)");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+MjModelPtr compile(const fs::path& file, const std::string& what) {
+  char error[1024] = "";
+  MjModelPtr m(mj_loadXML(file.string().c_str(), nullptr, error, sizeof error));
+  if (!m) throw ConfigError(what + ": MuJoCo failed to compile it: " + error);
+  return m;
+}
+
+// True if a <compiler ...> element of the text sets angle="degree".
+bool setsDegrees(const std::string& text) {
+  for (std::size_t pos = text.find("<compiler"); pos != std::string::npos;
+       pos = text.find("<compiler", pos + 1)) {
+    const std::size_t end = text.find('>', pos);
+    const std::string element = text.substr(pos, end == std::string::npos ? end : end - pos);
+    if (element.find("angle=\"degree\"") != std::string::npos ||
+        element.find("angle='degree'") != std::string::npos) {
+      return true;
+    }
+  }
+  return false;
+}
+
+int requireId(const mjModel& m, mjtObj type, const std::string& name, const char* what) {
+  const int id = mj_name2id(&m, type, name.c_str());
+  if (id < 0) {
+    throw ModelError("scene model: expected " + std::string(what) + " '" + name +
+                     "' of models/anymal_c/anymal_c.xml, found none");
+  }
+  return id;
+}
+
+int sensorAdr(const mjModel& m, const std::string& name, mjtSensor type, int dim) {
+  const int id = requireId(m, mjOBJ_SENSOR, name, "sensor");
+  if (m.sensor_type[id] != type || m.sensor_dim[id] != dim) {
+    throw ModelError("scene model: sensor '" + name + "': expected type " + std::to_string(type) +
+                     " of dimension " + std::to_string(dim) + ", found type " +
+                     std::to_string(m.sensor_type[id]) + " of dimension " +
+                     std::to_string(m.sensor_dim[id]));
+  }
+  return m.sensor_adr[id];
+}
+
+}  // namespace
+
+SceneIndex SceneIndex::build(const mjModel& m) {
+  SceneIndex ix;
+  ix.base_body = requireId(m, mjOBJ_BODY, "base", "body");
+  const int free_joint = requireId(m, mjOBJ_JOINT, "base_free", "joint");
+  if (m.jnt_type[free_joint] != mjJNT_FREE || m.jnt_qposadr[free_joint] != 0 ||
+      m.jnt_dofadr[free_joint] != 0) {
+    throw ModelError("scene model: joint 'base_free': expected a free joint at qpos/qvel address 0");
+  }
+  const int key = requireId(m, mjOBJ_KEY, "standing", "keyframe");
+  for (int leg = 0; leg < kLegs; ++leg) {
+    for (int j = 0; j < 3; ++j) {
+      const int k = 3 * leg + j;
+      const std::string name = std::string(kLegPrefix[leg]) + "_" + kJointNames[j];
+      const int jid = requireId(m, mjOBJ_JOINT, name, "joint");
+      if (m.jnt_type[jid] != mjJNT_HINGE) {
+        throw ModelError("scene model: joint '" + name + "': expected a hinge joint");
+      }
+      ix.joint_qpos[k] = m.jnt_qposadr[jid];
+      ix.joint_dof[k] = m.jnt_dofadr[jid];
+      ix.actuator[k] = requireId(m, mjOBJ_ACTUATOR, name, "actuator");
+      if (m.actuator_trntype[ix.actuator[k]] != mjTRN_JOINT || m.actuator_trnid[2 * ix.actuator[k]] != jid) {
+        throw ModelError("scene model: actuator '" + name + "': expected a motor on joint '" + name + "'");
+      }
+      ix.standing_q[k] = m.key_qpos[key * m.nq + ix.joint_qpos[k]];
+    }
+    ix.foot_geom[leg] = requireId(m, mjOBJ_GEOM, std::string(kLegPrefix[leg]) + "_foot", "geom");
+  }
+  ix.camera_site = requireId(m, mjOBJ_SITE, "depth_camera", "site");
+  ix.gyro_adr = sensorAdr(m, "imu_gyro", mjSENS_GYRO, 3);
+  ix.accelerometer_adr = sensorAdr(m, "imu_accelerometer", mjSENS_ACCELEROMETER, 3);
+  ix.imu_quat_adr = sensorAdr(m, "imu_orientation", mjSENS_FRAMEQUAT, 4);
+
+  ix.is_robot_geom.assign(static_cast<std::size_t>(m.ngeom), 0);
+  for (int g = 0; g < m.ngeom; ++g) {
+    const int body = m.geom_bodyid[g];
+    const bool robot = m.body_rootid[body] == ix.base_body;
+    ix.is_robot_geom[static_cast<std::size_t>(g)] = robot ? 1 : 0;
+    if (!robot) {
+      if (m.geom_contype[g] != 0 || m.geom_conaffinity[g] != 0) ix.terrain_collision_geoms.push_back(g);
+      ix.camera_geoms.push_back(g);
+    }
+  }
+  for (int leg = 0; leg < kLegs; ++leg) ix.camera_geoms.push_back(ix.foot_geom[leg]);
+  return ix;
+}
+
+std::string generateTerrainXml(const SceneConfig& scene) {
+  std::ostringstream x;
+  x << "<mujoco model=\"generated_terrain\">\n"
+    << "  <asset>\n"
+    << "    <texture name=\"sim_grid\" type=\"2d\" builtin=\"checker\" rgb1=\"0.45 0.5 0.55\" "
+       "rgb2=\"0.35 0.4 0.45\" width=\"512\" height=\"512\"/>\n"
+    << "    <material name=\"sim_grid\" texture=\"sim_grid\" texrepeat=\"1 1\" texuniform=\"true\"/>\n"
+    << "  </asset>\n"
+    << "  <worldbody>\n"
+    << "    <light name=\"sim_sun\" pos=\"0 0 4\" dir=\"0 0 -1\" directional=\"true\" diffuse=\"0.8 0.8 0.8\"/>\n"
+    << "    <geom name=\"sim_floor\" type=\"plane\" size=\"0 0 0.05\" material=\"sim_grid\" " << kTerrainAttrs
+    << "/>\n";
+  switch (scene.kind) {
+    case SceneConfig::Kind::kFlat:
+      break;
+    case SceneConfig::Kind::kSlope: {
+      const SlopeSceneParams& s = scene.slope;
+      const double a = s.angle_rad;
+      const double rise = s.ramp_length_m * std::tan(a);
+      const double half_thickness = 0.05;
+      const double half_length = 0.5 * s.ramp_length_m / std::cos(a);
+      const double half_width = 0.5 * s.width_m;
+      // A ramp is a box whose top face is exactly the inclined surface: centre = midpoint of the top
+      // face minus half_thickness along the face normal. Up-ramp normal (-sin a, 0, cos a).
+      const double x_up = s.start_x_m + 0.5 * s.ramp_length_m;
+      x << "    <geom name=\"ramp_up\" type=\"box\" size=\"" << fmt(half_length) << " " << fmt(half_width)
+        << " " << fmt(half_thickness) << "\" pos=\"" << fmt(x_up + half_thickness * std::sin(a)) << " 0 "
+        << fmt(0.5 * rise - half_thickness * std::cos(a)) << "\" euler=\"0 " << fmt(-a) << " 0\" "
+        << kTerrainAttrs << " rgba=\"0.6 0.6 0.55 1\"/>\n";
+      const double x_plateau0 = s.start_x_m + s.ramp_length_m;
+      if (s.plateau_length_m > 0.0) {
+        x << "    <geom name=\"plateau\" type=\"box\" size=\"" << fmt(0.5 * s.plateau_length_m) << " "
+          << fmt(half_width) << " " << fmt(0.5 * rise) << "\" pos=\""
+          << fmt(x_plateau0 + 0.5 * s.plateau_length_m) << " 0 " << fmt(0.5 * rise) << "\" " << kTerrainAttrs
+          << " rgba=\"0.6 0.6 0.55 1\"/>\n";
+      }
+      // Down-ramp normal (sin a, 0, cos a).
+      const double x_down = x_plateau0 + s.plateau_length_m + 0.5 * s.ramp_length_m;
+      x << "    <geom name=\"ramp_down\" type=\"box\" size=\"" << fmt(half_length) << " " << fmt(half_width)
+        << " " << fmt(half_thickness) << "\" pos=\"" << fmt(x_down - half_thickness * std::sin(a)) << " 0 "
+        << fmt(0.5 * rise - half_thickness * std::cos(a)) << "\" euler=\"0 " << fmt(a) << " 0\" "
+        << kTerrainAttrs << " rgba=\"0.6 0.6 0.55 1\"/>\n";
+      break;
+    }
+    case SceneConfig::Kind::kBlocks: {
+      const BlocksSceneParams& b = scene.blocks;
+      std::mt19937 rng(b.seed);
+      std::uniform_real_distribution<double> ux(b.x_min_m, b.x_max_m);
+      std::uniform_real_distribution<double> uy(b.y_min_m, b.y_max_m);
+      std::uniform_real_distribution<double> uh(b.min_height_m, b.max_height_m);
+      for (std::int64_t i = 0; i < b.count; ++i) {
+        const double cx = ux(rng);
+        const double cy = uy(rng);
+        const double h = b.max_height_m > b.min_height_m ? uh(rng) : b.min_height_m;
+        x << "    <geom name=\"block_" << i << "\" type=\"box\" size=\"" << fmt(0.5 * b.size_m) << " "
+          << fmt(0.5 * b.size_m) << " " << fmt(0.5 * h) << "\" pos=\"" << fmt(cx) << " " << fmt(cy) << " "
+          << fmt(0.5 * h) << "\" " << kTerrainAttrs << " rgba=\"0.55 0.5 0.45 1\"/>\n";
+      }
+      break;
+    }
+    case SceneConfig::Kind::kMjcf:
+      throw ConfigError("generateTerrainXml: scene kind 'mjcf' has no generator (expected flat, slope or blocks)");
+  }
+  x << "  </worldbody>\n</mujoco>\n";
+  return x.str();
+}
+
+ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,
+                           const std::string& robot_xml_path, const std::string& main_dir) {
+  ComposedScene out;
+  // MuJoCo 2.2 prefixes every include / asset path with the main file's directory, absolute or not.
+  const auto relative = [&](const fs::path& p) { return fs::relative(p, main_dir).generic_string(); };
+  std::ostringstream main;
+  main << "<mujoco model=\"sim_anymal_scene\">\n";
+  if (scene.kind == SceneConfig::Kind::kMjcf) {
+    fs::path file(scene.mjcf);
+    if (file.is_relative()) file = fs::path(repo_dir) / file;
+    file = fs::absolute(file).lexically_normal();
+    const std::string text = readFile(file);
+    if (setsDegrees(text)) {
+      throw ConfigError(file.string() + ": element 'compiler': expected angle=\"radian\" (the robot model "
+                        "models/anymal_c/anymal_c.xml needs radians for the whole scene), got angle=\"degree\"");
+    }
+    const MjModelPtr alone = compile(file, file.string());
+    bool has_plane = false;
+    for (int g = 0; g < alone->ngeom; ++g) has_plane = has_plane || alone->geom_type[g] == mjGEOM_PLANE;
+    out.terrain_file = file.string();
+    out.floor_added = !has_plane;
+    const std::string dir = relative(file.parent_path());
+    main << "  <compiler meshdir=\"" << dir << "\" texturedir=\"" << dir << "\"/>\n";
+    main << "  <include file=\"" << relative(robot_xml_path) << "\"/>\n";
+    main << "  <include file=\"" << relative(file) << "\"/>\n";
+    if (out.floor_added) {
+      main << "  <worldbody>\n"
+           << "    <geom name=\"sim_floor\" type=\"plane\" size=\"0 0 0.05\" rgba=\"0.4 0.45 0.5 1\" "
+           << kTerrainAttrs << "/>\n"
+           << "  </worldbody>\n";
+    }
+  } else {
+    out.terrain_xml = generateTerrainXml(scene);
+    main << "  <include file=\"" << relative(robot_xml_path) << "\"/>\n";
+    main << "  <include file=\"terrain.xml\"/>\n";  // written next to the main file
+  }
+  main << "</mujoco>\n";
+  out.main_xml = main.str();
+  return out;
+}
+
+SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir) {
+  const fs::path robot = fs::absolute(fs::path(repo_dir) / "models/anymal_c/anymal_c.xml").lexically_normal();
+  if (!fs::exists(robot)) {
+    throw ConfigError(robot.string() + ": robot model not found (expected models/anymal_c/anymal_c.xml below "
+                      "the repository root '" + repo_dir + "')");
+  }
+  TempDir tmp;
+  const ComposedScene composed = composeScene(scene, repo_dir, robot.string(), tmp.path().string());
+  if (!composed.terrain_xml.empty()) writeFile(tmp.path() / "terrain.xml", composed.terrain_xml);
+  const fs::path main_file = tmp.path() / "scene.xml";
+  writeFile(main_file, composed.main_xml);
+
+  SimScene out;
+  out.description = composed.terrain_file.empty() ? "generated terrain" : composed.terrain_file;
+  out.model = compile(main_file, "composed scene (" + out.description + ")");
+  out.index = SceneIndex::build(*out.model);
+  out.floor_added = composed.floor_added;
+  return out;
+}
+
+void setStartPose(const mjModel& m, const SceneIndex& index, const StartPose& start, mjData& d) {
+  mj_resetData(&m, &d);
+  d.qpos[0] = start.p_WB.x();
+  d.qpos[1] = start.p_WB.y();
+  d.qpos[2] = start.p_WB.z();
+  d.qpos[3] = std::cos(0.5 * start.yaw);
+  d.qpos[4] = 0.0;
+  d.qpos[5] = 0.0;
+  d.qpos[6] = std::sin(0.5 * start.yaw);
+  for (int k = 0; k < kJoints; ++k) d.qpos[index.joint_qpos[k]] = index.standing_q[k];
+  mj_forward(&m, &d);
+}
+
+double castRay(const mjModel& m, const mjData& d, const std::vector<int>& geoms, const double p[3],
+               const double vec[3], int* hit_geom) {
+  double best = -1.0;
+  int best_geom = -1;
+  for (const int g : geoms) {
+    double t;
+    switch (m.geom_type[g]) {
+      case mjGEOM_HFIELD:
+        t = mj_rayHfield(&m, &d, g, p, vec);
+        break;
+      case mjGEOM_MESH:
+        t = mj_rayMesh(&m, &d, g, p, vec);
+        break;
+      default:
+        t = mju_rayGeom(d.geom_xpos + 3 * g, d.geom_xmat + 9 * g, m.geom_size + 3 * g, p, vec,
+                        m.geom_type[g]);
+        break;
+    }
+    if (t >= 0.0 && (best < 0.0 || t < best)) {
+      best = t;
+      best_geom = g;
+    }
+  }
+  if (hit_geom != nullptr) *hit_geom = best_geom;
+  return best;
+}
+
+double baseHeightAboveTerrain(const mjModel& m, const SceneIndex& index, const mjData& d) {
+  const double* p = d.xpos + 3 * index.base_body;
+  const double down[3] = {0.0, 0.0, -1.0};
+  const double t = castRay(m, d, index.terrain_collision_geoms, p, down);
+  return t < 0.0 ? std::numeric_limits<double>::infinity() : t;
+}
+
+}  // namespace perceptive::sim

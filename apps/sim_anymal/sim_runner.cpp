@@ -1,0 +1,315 @@
+#include "sim_runner.hpp"
+
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <perceptive_lcm/imu_t.hpp>
+#include <perceptive_lcm/joint_command_t.hpp>
+#include <perceptive_lcm/robot_state_t.hpp>
+
+#include "channels.hpp"
+
+namespace perceptive::sim {
+
+namespace {
+
+namespace ch = perceptive::lcm_channels;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Receives JOINT_COMMAND into a single slot (the LCM thread of the runner is the caller's thread).
+struct CommandInbox {
+  perceptive_lcm::joint_command_t latest{};
+  bool fresh = false;  // set on reception, cleared when taken
+  double receive_s = 0.0;
+  Clock::time_point t0;
+  void onCommand(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::joint_command_t* msg) {
+    latest = *msg;
+    fresh = true;
+    receive_s = secondsSince(t0);
+  }
+};
+
+// Camera frames cast off the physics thread (real-time mode): the loop hands over a qpos snapshot,
+// the worker runs mj_kinematics on its own mjData, casts, and publishes.
+class CameraWorker {
+ public:
+  CameraWorker(const mjModel& m, DepthCamera& camera, lcm::LCM& lcm, double drift_z_mps)
+      : m_(m), camera_(camera), lcm_(lcm), drift_z_mps_(drift_z_mps), d_(mj_makeData(&m)),
+        qpos_(static_cast<std::size_t>(m.nq)), thread_([this] { run(); }) {}
+  ~CameraWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+  /// Returns false (frame skipped) if the previous frame is still being cast.
+  bool request(const mjData& d) {
+    std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+    if (!lock.owns_lock() || pending_ || busy_) return false;
+    for (int i = 0; i < m_.nq; ++i) qpos_[static_cast<std::size_t>(i)] = d.qpos[i];
+    time_ = d.time;
+    pending_ = true;
+    cv_.notify_one();
+    return true;
+  }
+
+ private:
+  void run() {
+    std::vector<double> qpos(qpos_.size());
+    for (;;) {
+      double t;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [this] { return pending_ || quit_; });
+        if (quit_) return;
+        qpos = qpos_;
+        t = time_;
+        pending_ = false;
+        busy_ = true;
+      }
+      for (int i = 0; i < m_.nq; ++i) d_->qpos[i] = qpos[static_cast<std::size_t>(i)];
+      mj_kinematics(&m_, d_.get());
+      camera_.capture(*d_, frame_);
+      toPointCloudMsg(frame_, std::llround(t * 1e6), drift_z_mps_ * t, msg_);
+      lcm_.publish(ch::POINT_CLOUD, &msg_);
+      std::lock_guard<std::mutex> lock(mutex_);
+      busy_ = false;
+    }
+  }
+
+  const mjModel& m_;
+  DepthCamera& camera_;
+  lcm::LCM& lcm_;
+  double drift_z_mps_;
+  MjDataPtr d_;
+  std::vector<double> qpos_;
+  double time_ = 0.0;
+  bool pending_ = false;
+  bool busy_ = false;
+  bool quit_ = false;
+  DepthFrame frame_;
+  perceptive_lcm::point_cloud_t msg_{};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::thread thread_;  // last: starts after the other members exist
+};
+
+void addNs(timespec& t, std::int64_t ns) {
+  t.tv_nsec += ns;
+  while (t.tv_nsec >= 1000000000L) {
+    t.tv_nsec -= 1000000000L;
+    ++t.tv_sec;
+  }
+}
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+std::string num(double x) {
+  if (!std::isfinite(x)) return "null";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+}  // namespace
+
+void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
+                     perceptive_lcm::point_cloud_t& msg) {
+  msg.utime = utime;
+  msg.p_WS[0] = frame.p_WS.x();
+  msg.p_WS[1] = frame.p_WS.y();
+  msg.p_WS[2] = frame.p_WS.z() + drift_z_m;
+  msg.quat_WS[0] = frame.q_WS.w();
+  msg.quat_WS[1] = frame.q_WS.x();
+  msg.quat_WS[2] = frame.q_WS.y();
+  msg.quat_WS[3] = frame.q_WS.z();
+  msg.num_points = static_cast<std::int32_t>(frame.points.size());
+  msg.points.resize(frame.points.size());
+  for (std::size_t i = 0; i < frame.points.size(); ++i) {
+    msg.points[i].resize(3);
+    for (int k = 0; k < 3; ++k) msg.points[i][static_cast<std::size_t>(k)] = frame.points[i][k];
+  }
+}
+
+RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, const std::atomic<bool>* stop) {
+  TrialMonitorConfig monitor_config = config.monitor;
+  monitor_config.period_s = core.controlPeriod();
+  TrialMonitor monitor(monitor_config);
+  std::unique_ptr<DepthCamera> camera;
+  if (config.camera_enabled) camera = std::make_unique<DepthCamera>(core.model(), core.index(), config.camera);
+
+  const Clock::time_point wall0 = Clock::now();
+  CommandInbox inbox;
+  inbox.t0 = wall0;
+  lcm::Subscription* sub = lcm.subscribe(ch::JOINT_COMMAND, &CommandInbox::onCommand, &inbox);
+
+  RunSummary summary;
+  std::unique_ptr<CameraWorker> worker;
+  if (camera && !config.lockstep) {
+    worker = std::make_unique<CameraWorker>(core.model(), *camera, lcm, core.config().drift_z_mps);
+  }
+  DepthFrame frame;
+  perceptive_lcm::point_cloud_t cloud_msg{};
+  perceptive_lcm::robot_state_t state_msg{};
+  perceptive_lcm::imu_t imu_msg{};
+  const double camera_period = 1.0 / config.camera.rate_hz;
+  std::int64_t next_capture = 0;  // index of the next capture time next_capture · camera_period
+
+  timespec deadline{};
+  clock_gettime(CLOCK_MONOTONIC, &deadline);
+  const std::int64_t period_ns = std::llround(core.controlPeriod() * 1e9);
+  bool interrupted = false;
+
+  for (;;) {
+    const std::int64_t k = core.tick();
+    const int contact_geom = core.bodyContactGeom();
+    const char* contact_name = contact_geom >= 0 ? mj_id2name(&core.model(), mjOBJ_GEOM, contact_geom) : nullptr;
+    if (contact_geom >= 0 && contact_name == nullptr) contact_name = "unnamed";
+    if (monitor.update(k, core.basePosition(), core.baseRotation(), core.heightAboveTerrain(), contact_name) !=
+        Outcome::kRunning) {
+      break;
+    }
+    if (stop != nullptr && stop->load()) {
+      interrupted = true;
+      break;
+    }
+    core.fillRobotState(state_msg);
+    core.fillImu(imu_msg);
+    lcm.publish(ch::ROBOT_STATE, &state_msg);
+    lcm.publish(ch::IMU, &imu_msg);
+    if (camera && core.time() + 1e-9 >= static_cast<double>(next_capture) * camera_period) {
+      ++next_capture;
+      if (worker) {
+        if (worker->request(core.data())) {
+          ++summary.camera_frames;
+        } else {
+          ++summary.camera_frames_skipped;
+        }
+      } else {
+        camera->capture(core.data(), frame);
+        toPointCloudMsg(frame, state_msg.utime, core.config().drift_z_mps * core.time(), cloud_msg);
+        lcm.publish(ch::POINT_CLOUD, &cloud_msg);
+        ++summary.camera_frames;
+      }
+    }
+
+    if (config.lockstep) {
+      const Clock::time_point give_up =
+          Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.lockstep_timeout_s));
+      bool answered = false;
+      while (!answered) {
+        const auto remaining = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - Clock::now()).count();
+        if (remaining <= 0) break;
+        if (lcm.handleTimeout(static_cast<int>(std::min<long long>(remaining, 100))) < 0) break;
+        if (inbox.fresh) {
+          inbox.fresh = false;
+          answered = inbox.latest.state_seq == k;
+        }
+        if (stop != nullptr && stop->load()) break;
+      }
+      if (!answered) {
+        if (stop != nullptr && stop->load()) {
+          interrupted = true;
+        } else {
+          monitor.setControllerTimeout();
+        }
+        break;
+      }
+      core.setCommand(inbox.latest, inbox.receive_s);
+      core.step(secondsSince(wall0));
+    } else {
+      while (lcm.handleTimeout(0) > 0) {
+      }
+      if (inbox.fresh) {
+        inbox.fresh = false;
+        core.setCommand(inbox.latest, inbox.receive_s);
+      }
+      core.step(secondsSince(wall0));
+      addNs(deadline, period_ns);
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
+      }
+    }
+  }
+  worker.reset();
+  lcm.unsubscribe(sub);
+
+  summary.outcome = monitor.outcome();
+  summary.failure_reason = monitor.failureReason();
+  if (interrupted) {
+    summary.outcome = Outcome::kTimeout;
+    summary.failure_reason = "interrupted";
+  }
+  summary.sim_time_s = core.time();
+  summary.final_base = core.basePosition();
+  summary.distance_m = (summary.final_base.head<2>() - config.start.p_WB.head<2>()).norm();
+  summary.mean_velocity_mps = summary.sim_time_s > 0.0 ? summary.distance_m / summary.sim_time_s : 0.0;
+  summary.start = config.start;
+  summary.goal = config.monitor.goal_xy;
+  summary.watchdog_trips = core.watchdogTrips();
+  summary.wall_time_s = secondsSince(wall0);
+  summary.ticks = core.tick();
+  summary.mujoco_warnings = core.warningCount();
+  summary.mujoco_warning_text = core.warningText();
+  return summary;
+}
+
+std::string summaryJson(const RunSummary& s) {
+  std::ostringstream o;
+  o << "{\n"
+    << "  \"success\": " << (s.outcome == Outcome::kGoal ? "true" : "false") << ",\n"
+    << "  \"outcome\": " << jsonString(outcomeName(s.outcome)) << ",\n"
+    << "  \"failure_reason\": " << jsonString(s.failure_reason) << ",\n"
+    << "  \"sim_time_s\": " << num(s.sim_time_s) << ",\n"
+    << "  \"distance_m\": " << num(s.distance_m) << ",\n"
+    << "  \"duration_s\": " << num(s.sim_time_s) << ",\n"
+    << "  \"mean_velocity_mps\": " << num(s.mean_velocity_mps) << ",\n"
+    << "  \"start\": [" << num(s.start.p_WB.x()) << ", " << num(s.start.p_WB.y()) << ", " << num(s.start.p_WB.z())
+    << ", " << num(s.start.yaw) << "],\n"
+    << "  \"goal\": [" << num(s.goal.x()) << ", " << num(s.goal.y()) << "],\n"
+    << "  \"final_base\": [" << num(s.final_base.x()) << ", " << num(s.final_base.y()) << ", "
+    << num(s.final_base.z()) << "],\n"
+    << "  \"watchdog_trips\": " << s.watchdog_trips << ",\n"
+    << "  \"wall_time_s\": " << num(s.wall_time_s) << ",\n"
+    << "  \"camera_frames\": " << s.camera_frames << ",\n"
+    << "  \"camera_frames_skipped\": " << s.camera_frames_skipped << ",\n"
+    << "  \"ticks\": " << s.ticks << ",\n"
+    << "  \"mujoco_warnings\": " << s.mujoco_warnings << ",\n"
+    << "  \"mujoco_warning_text\": " << jsonString(s.mujoco_warning_text) << "\n"
+    << "}\n";
+  return o.str();
+}
+
+}  // namespace perceptive::sim

@@ -1,0 +1,77 @@
+#pragma once
+/// \file
+/// The LCM runners of sim_anymal (sim ⇄ controller ⇄ launcher protocol) and the run summary.
+///
+/// Per control tick k (time t_k = k·T): the trial monitor checks state k (ends the run on goal, fall,
+/// stuck or timeout), then ROBOT_STATE (seq k) and IMU are published, POINT_CLOUD when a camera frame is
+/// due (t_k >= next capture time; capture times advance by 1 / rate_hz from t = 0), then
+///   lockstep   the runner waits (wall clock, at most lockstep_timeout_s) for a JOINT_COMMAND with
+///              state_seq == k, applies it and steps; none in time ends the run ("controller_timeout").
+///              The camera runs on the same thread, so a run is deterministic for a seed.
+///   real time  the runner applies whatever command arrived last (watchdog in SimCore), steps, and sleeps
+///              until the absolute deadline t_start + (k+1)·T (clock_nanosleep, CLOCK_MONOTONIC). The
+///              camera casts its rays on a worker thread from a snapshot of qpos (its own mjData, running
+///              mj_kinematics), so the 400 Hz loop is never delayed by it; a frame still being cast when
+///              the next is due is skipped (counted in camera_frames_skipped).
+/// Point clouds carry the sensor pose of the capture state with the same odometry drift in z as the
+/// published base position (the sim plays the state estimator for both).
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+#include <perceptive_lcm/point_cloud_t.hpp>
+
+#include "depth_camera.hpp"
+#include "sim_core.hpp"
+#include "trial_monitor.hpp"
+
+namespace perceptive::sim {
+
+/// Parameters of a run.
+struct RunConfig {
+  bool lockstep = true;
+  double lockstep_timeout_s = 5.0;  ///< wall-clock wait for the answer to one state [s]
+  bool camera_enabled = true;
+  DepthCameraConfig camera;
+  TrialMonitorConfig monitor;       ///< start/goal/duration; period_s is overwritten with the core's
+  StartPose start;                  ///< reported in the summary
+};
+
+/// What the run did (written as JSON by summaryJson).
+struct RunSummary {
+  Outcome outcome = Outcome::kRunning;
+  std::string failure_reason;
+  double sim_time_s = 0.0;
+  double distance_m = 0.0;          ///< straight-line xy distance of the base from its start [m]
+  double mean_velocity_mps = 0.0;   ///< distance_m / sim_time_s
+  StartPose start;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  Eigen::Vector3d final_base = Eigen::Vector3d::Zero();  ///< ground truth (no drift)
+  int watchdog_trips = 0;
+  double wall_time_s = 0.0;
+  int camera_frames = 0;
+  int camera_frames_skipped = 0;
+  std::int64_t ticks = 0;
+  int mujoco_warnings = 0;
+  std::string mujoco_warning_text;  ///< e.g. "mjWARN_CONTACTFULL x3"; "" if none
+};
+
+/// Converts a depth frame to the message: utime, p_WS (+ drift_z_m on z), quat_WS, points.
+void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
+                     perceptive_lcm::point_cloud_t& msg);
+
+/// Runs the simulation until the monitor ends it, `stop` becomes true (if given; outcome "timeout",
+/// failure_reason "interrupted"), or in lockstep no command arrives in time. Publishes and subscribes on
+/// `lcm` (channels of channels.hpp). Never throws once started (LCM publish errors are ignored like
+/// dropped packets).
+/// \throws ConfigError from the DepthCamera / TrialMonitor constructors before the run starts.
+RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
+                         const std::atomic<bool>* stop = nullptr);
+
+/// The summary JSON of the protocol: {"success", "outcome", "failure_reason", "sim_time_s", "distance_m",
+/// "duration_s", "mean_velocity_mps", "start", "goal", "final_base", "watchdog_trips", "wall_time_s",
+/// "camera_frames"} plus "camera_frames_skipped", "ticks", "mujoco_warnings", "mujoco_warning_text".
+std::string summaryJson(const RunSummary& summary);
+
+}  // namespace perceptive::sim
