@@ -3,3 +3,7 @@ perceptive_add_test(apps/lcm_messages_test.cpp LCM)
 # sim_anymal (apps/sim_anymal, library sim_anymal_core): depth camera, scene composition, watchdog and
 # actuator law, trial monitor, in-process lockstep over memq://.
 perceptive_add_test(apps/sim_camera_test.cpp MUJOCO LIBS sim_anymal_core)
+# perceptive_controller loop (apps/common): stats, control tick, lockstep/real-time node over memq://, JSON.
+if(TARGET perceptive_app_common)
+  perceptive_add_test(apps/controller_loop_test.cpp LCM LIBS perceptive_app_common)
+endif()

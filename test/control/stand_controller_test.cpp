@@ -215,6 +215,7 @@ struct StandResult {
   double drift = 0.0;           // xy displacement of the base [m]
   double maxSpeed = 0.0;        // |v|∞ at the end
   int nonFootContacts = 0;
+  int mujocoWarnings = 0;       // any simulator warning fails the test
   double maxTorque = 0.0;
   double maxTorqueFfDeviation = 0.0;  // |τ_applied − τ_stand|∞ at the end
 };
@@ -278,6 +279,7 @@ StandResult simulateStand(const StandControllerParams& p, const JointVector& qj0
     res.maxJointError = std::max(res.maxJointError, std::abs(d->qpos[7 + j] - f.robot.q_j_stand(j)));
     res.maxTorqueFfDeviation = std::max(res.maxTorqueFfDeviation, std::abs(d->ctrl[j] - c.standingTorques()(j)));
   }
+  for (int w = 0; w < mjNWARNING; ++w) res.mujocoWarnings += d->warning[w].number;
   res.baseHeight = d->qpos[2];
   res.tilt = Eigen::AngleAxisd(Eigen::Quaterniond(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6])).angle();
   res.drift = std::hypot(d->qpos[0], d->qpos[1]);
@@ -289,6 +291,7 @@ TEST(StandControllerTest, StandsUpFromCrouchInMuJoCoAndHoldsThePose) {
   const JointVector crouch = crouchedState(0.0).q_j;
   const StandResult r = simulateStand(StandControllerParams{}, crouch, 0.005, 3.0);
   EXPECT_EQ(r.nonFootContacts, 0);
+  EXPECT_EQ(r.mujocoWarnings, 0);
   EXPECT_LT(r.maxJointError, 0.01);
   // Stance height of the pose (0.5406 m, feet touching) minus the rubber feet's compression.
   EXPECT_NEAR(r.baseHeight, 0.5406, 0.01);
@@ -314,6 +317,7 @@ TEST(StandControllerTest, FeedForwardShrinksTheSteadyStateJointError) {
   const StandResult b = simulateStand(without, stand, 0.02, 2.0);
   EXPECT_EQ(a.nonFootContacts, 0);
   EXPECT_EQ(b.nonFootContacts, 0);
+  EXPECT_EQ(a.mujocoWarnings + b.mujocoWarnings, 0);
   // Without feed-forward the knees sag by about τ_stand / kp; with it the pose is held far closer.
   const double sag =
       StandController(fixture().model, fixture().robot).standingTorques().cwiseAbs().maxCoeff() / 400.0;

@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// Small helpers shared by the apps: command-line values, locating the repository and the executables.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace perceptive::app {
+
+/// Default LCM URL of the protocol: $LCM_DEFAULT_URL if set and non-empty, else
+/// "udpm://239.255.76.67:7667?ttl=0".
+std::string defaultLcmUrl();
+
+/// Parses "a,b,c" into numbers; nullopt if any element is not a finite number or the count is not in
+/// [min_count, max_count].
+std::optional<std::vector<double>> parseNumberList(const std::string& text, std::size_t min_count,
+                                                   std::size_t max_count);
+/// Parses a whole string as a finite double / a decimal integer; nullopt otherwise.
+std::optional<double> parseNumber(const std::string& text);
+std::optional<long long> parseInteger(const std::string& text);
+
+/// Absolute path of the running executable (/proc/self/exe), "" if unknown.
+std::string executablePath();
+/// Directory part of a path ("." if none).
+std::string dirName(const std::string& path);
+/// True if `path` names an existing regular file that is executable by us.
+bool isExecutableFile(const std::string& path);
+/// True if `path` names an existing file or directory.
+bool pathExists(const std::string& path);
+
+/// The repository root: the first of `start_dir` and its ancestors that holds config/robot.yaml and
+/// models/anymal_c; "" if none does.
+std::string findRepoRoot(const std::string& start_dir);
+/// findRepoRoot from the executable's directory, then from the current directory; "" if neither.
+std::string defaultRepoRoot();
+
+}  // namespace perceptive::app

@@ -1,0 +1,164 @@
+#include "control_tick.hpp"
+
+#include <lcm/lcm.h>
+
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "channels.hpp"
+#include "lcm_convert.hpp"
+
+namespace perceptive::app {
+
+std::int64_t steadyNowNs() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+LcmCommandSink::LcmCommandSink(lcm_t* lcm)
+    : lcm_(lcm), buffer_(static_cast<std::size_t>(perceptive_lcm::joint_command_t().getEncodedSize())) {}
+
+void LcmCommandSink::publish(const perceptive_lcm::joint_command_t& msg) noexcept {
+  const int n = msg.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+  if (n < 0 || lcm_publish(lcm_, lcm_channels::JOINT_COMMAND, buffer_.data(), static_cast<unsigned>(n)) != 0) {
+    ++errors_;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+LoopStats::LoopStats(NowFn now) : now_(now) {
+  names_.reserve(kMaxStages);
+  stages_.reserve(kMaxStages);
+  addStage("decode");
+  addStage("update");
+  addStage("encode_publish");
+}
+
+int LoopStats::addStage(const std::string& name) {
+  if (static_cast<int>(stages_.size()) >= kMaxStages) {
+    throw std::length_error("LoopStats::addStage('" + name + "'): at most " + std::to_string(kMaxStages) +
+                            " stages");
+  }
+  names_.push_back(name);
+  stages_.emplace_back();
+  return static_cast<int>(stages_.size()) - 1;
+}
+
+void LoopStats::begin(int id) noexcept {
+  if (id >= 0 && id < static_cast<int>(stages_.size())) begin_ns_[static_cast<std::size_t>(id)] = now_();
+}
+
+void LoopStats::end(int id) noexcept {
+  if (id >= 0 && id < static_cast<int>(stages_.size())) {
+    recordStage(id, 1e-3 * static_cast<double>(now_() - begin_ns_[static_cast<std::size_t>(id)]));
+  }
+}
+
+void LoopStats::recordStage(int id, double us) noexcept {
+  if (id >= 0 && id < static_cast<int>(stages_.size())) stages_[static_cast<std::size_t>(id)].add(us);
+}
+
+void LoopStats::recordTick(double compute_us, double late_us, double period_us) noexcept {
+  tick_.add(compute_us);
+  const bool late = late_us > period_us;
+  if (late) ++late_starts_;
+  if (compute_us > period_us || late) ++overruns_;
+}
+
+void LoopStats::recordStatus(ControlStatus status) noexcept {
+  const auto i = static_cast<std::size_t>(status);
+  if (i < status_counts_.size()) ++status_counts_[i];
+}
+
+namespace {
+Json percentiles(const LatencyHistogram& h, bool with_p99) {
+  Json j = Json::object();
+  j["p50"] = h.percentile(50.0);
+  if (with_p99) j["p99"] = h.percentile(99.0);
+  j["max"] = h.max();
+  return j;
+}
+}  // namespace
+
+Json LoopStats::toJson() const {
+  Json j = Json::object();
+  j["ticks"] = ticks();
+  j["overruns"] = overruns_;
+  j["late_starts"] = late_starts_;
+  j["stale_state_ticks"] = stale_state_ticks_;
+  j["no_state_ticks"] = no_state_ticks_;
+  j["control_tick_us"] = percentiles(tick_, true);
+  Json stages = Json::object();
+  for (std::size_t i = 0; i < stages_.size(); ++i) stages[names_[i]] = percentiles(stages_[i], true);
+  j["stages_us"] = std::move(stages);
+  // Filled once the foothold search and the mapper exist (protocol: zeros until then).
+  j["foothold_search_us"] = Json::object();
+  j["foothold_search_us"]["p50"] = 0.0;
+  j["foothold_search_us"]["max"] = 0.0;
+  j["map_update_ms"] = Json::object();
+  j["map_update_ms"]["p50"] = 0.0;
+  j["map_update_ms"]["max"] = 0.0;
+  Json counts = Json::object();
+  counts["ok"] = statusCount(ControlStatus::kOk);
+  counts["solver_failed"] = statusCount(ControlStatus::kSolverFailed);
+  counts["invalid_state"] = statusCount(ControlStatus::kInvalidState);
+  j["controller_status_counts"] = std::move(counts);
+  return j;
+}
+
+std::string LoopStats::summaryText() const {
+  std::ostringstream os;
+  char line[160];
+  std::snprintf(line, sizeof line, "%-16s %10s %10s %10s %10s\n", "stage [us]", "p50", "p99", "max", "count");
+  os << line;
+  const auto row = [&](const std::string& name, const LatencyHistogram& h) {
+    std::snprintf(line, sizeof line, "%-16s %10.1f %10.1f %10.1f %10llu\n", name.c_str(), h.percentile(50.0),
+                  h.percentile(99.0), h.max(), static_cast<unsigned long long>(h.count()));
+    os << line;
+  };
+  for (std::size_t i = 0; i < stages_.size(); ++i) row(names_[i], stages_[i]);
+  row("control_tick", tick_);
+  os << "ticks " << ticks() << ", overruns " << overruns_ << " (late starts " << late_starts_ << "), stale "
+     << stale_state_ticks_ << ", status ok/solver_failed/invalid_state " << statusCount(ControlStatus::kOk) << "/"
+     << statusCount(ControlStatus::kSolverFailed) << "/" << statusCount(ControlStatus::kInvalidState) << "\n";
+  return os.str();
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+ControlTick::ControlTick(Controller& controller, LoopStats& stats, NowFn now)
+    : controller_(controller), stats_(stats), now_(now) {
+  if (auto* timed = dynamic_cast<StageTimedController*>(&controller)) timed->attachStageTimer(stats);
+}
+
+double ControlTick::run(const perceptive_lcm::robot_state_t& state, CommandSink& sink) noexcept {
+  const std::int64_t t0 = now_();
+  decodeState(state, state_);
+  const std::int64_t t1 = now_();
+  if (!started_ || state.seq < last_seq_) {
+    controller_.reset(state_);
+    started_ = true;
+    ++resets_;
+  } else if (state.seq == last_seq_) {
+    stats_.recordStaleState();
+  }
+  last_seq_ = state.seq;
+  status_ = controller_.update(state_, operator_command_, command_);
+  stats_.recordStatus(status_);
+  const std::int64_t t2 = now_();
+  encodeCommand(command_, state.seq, state.utime, message_);
+  sink.publish(message_);
+  const std::int64_t t3 = now_();
+  stats_.recordStage(LoopStats::kDecode, 1e-3 * static_cast<double>(t1 - t0));
+  stats_.recordStage(LoopStats::kUpdate, 1e-3 * static_cast<double>(t2 - t1));
+  stats_.recordStage(LoopStats::kEncodePublish, 1e-3 * static_cast<double>(t3 - t2));
+  return 1e-3 * static_cast<double>(t3 - t0);
+}
+
+}  // namespace perceptive::app

@@ -1,0 +1,175 @@
+#pragma once
+/// \file
+/// One control tick of the perceptive_controller app and its statistics, shared by the lockstep and the
+/// real-time drivers and by the tests:
+///   robot_state_t --decode--> RobotState --Controller::update--> JointCommand --encode--> joint_command_t
+///   --CommandSink::publish--> (LCM)
+/// Each stage is timed into a fixed-capacity histogram; after construction nothing here allocates.
+#include <perceptive_lcm/joint_command_t.hpp>
+#include <perceptive_lcm/robot_state_t.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "json.hpp"
+#include "latency_stats.hpp"
+#include "perceptive/control/controller_interface.hpp"
+
+struct _lcm_t;  // lcm_t of the LCM C API
+
+namespace perceptive::app {
+
+/// Monotonic clock reading [ns] (std::chrono::steady_clock, i.e. CLOCK_MONOTONIC).
+std::int64_t steadyNowNs() noexcept;
+/// Clock used for stage timing; tests may substitute a fake one.
+using NowFn = std::int64_t (*)() noexcept;
+
+/// Hook through which a controller reports its own sub-stage timings (e.g. contact schedule, footholds,
+/// ZMP hand-off, swing, WBC, impedance) without reading a clock itself: the runner owns the clock.
+/// Stages are registered at setup time; begin()/end() are real-time safe.
+class StageTimer {
+ public:
+  virtual ~StageTimer() = default;
+  /// Registers a stage called `name` and returns its id (setup time only; may allocate).
+  /// \throws std::length_error when the timer's fixed capacity is exhausted.
+  virtual int addStage(const std::string& name) = 0;
+  /// Marks the start of stage `id` in the current tick. Unknown ids are ignored. Never allocates.
+  virtual void begin(int id) noexcept = 0;
+  /// Marks the end of stage `id` and records its duration since the matching begin(). Never allocates.
+  virtual void end(int id) noexcept = 0;
+};
+
+/// Optional second interface of a Controller that reports sub-stages; the runner finds it with
+/// dynamic_cast and calls attachStageTimer() once at setup.
+class StageTimedController {
+ public:
+  virtual ~StageTimedController() = default;
+  /// Registers the controller's stages with `timer` and keeps the reference for update().
+  virtual void attachStageTimer(StageTimer& timer) = 0;
+};
+
+/// Receives the command message of each tick.
+class CommandSink {
+ public:
+  virtual ~CommandSink() = default;
+  /// Delivers `msg` (e.g. publishes it on JOINT_COMMAND). Must not throw.
+  virtual void publish(const perceptive_lcm::joint_command_t& msg) noexcept = 0;
+};
+
+/// Publishes on lcm_channels::JOINT_COMMAND through the LCM C API with an encode buffer sized once
+/// (lcm::LCM::publish(msg) would allocate a buffer and a std::string per call).
+class LcmCommandSink final : public CommandSink {
+ public:
+  /// `lcm` is the underlying lcm_t of an lcm::LCM (getUnderlyingLCM()); it must outlive the sink.
+  explicit LcmCommandSink(_lcm_t* lcm);
+  void publish(const perceptive_lcm::joint_command_t& msg) noexcept override;
+  /// Number of failed encodes or publishes.
+  std::uint64_t errors() const { return errors_; }
+
+ private:
+  _lcm_t* lcm_;
+  std::vector<std::uint8_t> buffer_;
+  std::uint64_t errors_ = 0;
+};
+
+/// Timing and outcome statistics of the loop: per-stage histograms, whole-tick histogram, overruns,
+/// controller status counts. Implements StageTimer for controller sub-stages.
+class LoopStats final : public StageTimer {
+ public:
+  static constexpr int kMaxStages = 16;
+  /// Ids of the loop's own stages.
+  static constexpr int kDecode = 0;         ///< robot_state_t → RobotState
+  static constexpr int kUpdate = 1;         ///< Controller::update
+  static constexpr int kEncodePublish = 2;  ///< JointCommand → joint_command_t → CommandSink
+
+  /// Registers the loop's own stages "decode", "update", "encode_publish". `now` times begin()/end().
+  explicit LoopStats(NowFn now = steadyNowNs);
+
+  int addStage(const std::string& name) override;
+  void begin(int id) noexcept override;
+  void end(int id) noexcept override;
+
+  /// Records a duration [µs] for stage `id` (ignored if unknown).
+  void recordStage(int id, double us) noexcept;
+  /// Records one whole tick: compute+publish time and how late the tick started (0 in lockstep), both
+  /// [µs]. An overrun is a tick whose compute+publish exceeded `period_us` or that started more than one
+  /// period late.
+  void recordTick(double compute_us, double late_us, double period_us) noexcept;
+  /// Counts one controller outcome.
+  void recordStatus(ControlStatus status) noexcept;
+  /// Counts a tick that reused the state of the previous tick (real time: no fresh state arrived).
+  void recordStaleState() noexcept { ++stale_state_ticks_; }
+  /// Counts a real-time tick skipped because no state had arrived yet.
+  void recordNoState() noexcept { ++no_state_ticks_; }
+
+  std::uint64_t ticks() const { return tick_.count(); }
+  std::uint64_t overruns() const { return overruns_; }
+  std::uint64_t lateStarts() const { return late_starts_; }
+  std::uint64_t staleStateTicks() const { return stale_state_ticks_; }
+  std::uint64_t noStateTicks() const { return no_state_ticks_; }
+  std::uint64_t statusCount(ControlStatus s) const { return status_counts_[static_cast<std::size_t>(s)]; }
+  const LatencyHistogram& tickHistogram() const { return tick_; }
+  int numStages() const { return static_cast<int>(stages_.size()); }
+  const std::string& stageName(int id) const { return names_[static_cast<std::size_t>(id)]; }
+  const LatencyHistogram& stage(int id) const { return stages_[static_cast<std::size_t>(id)]; }
+
+  /// The stats JSON of the protocol: ticks, overruns, control_tick_us {p50, p99, max},
+  /// stages_us {name: {p50, p99, max}}, foothold_search_us {p50, max}, map_update_ms {p50, max},
+  /// controller_status_counts, late_starts, stale_state_ticks, no_state_ticks.
+  Json toJson() const;
+  /// Human-readable table of the same figures (for stderr at exit).
+  std::string summaryText() const;
+
+ private:
+  NowFn now_;
+  std::vector<std::string> names_;
+  std::vector<LatencyHistogram> stages_;
+  std::array<std::int64_t, kMaxStages> begin_ns_{};
+  LatencyHistogram tick_;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t late_starts_ = 0;
+  std::uint64_t stale_state_ticks_ = 0;
+  std::uint64_t no_state_ticks_ = 0;
+  std::array<std::uint64_t, 3> status_counts_{};
+};
+
+/// decode → Controller::update → encode → publish, timed into a LoopStats. The first state, and any
+/// state whose seq is lower than the previous one (the simulator restarted), resets the controller.
+class ControlTick {
+ public:
+  /// References must outlive the tick. If `controller` also implements StageTimedController, it is
+  /// attached to `stats` here.
+  ControlTick(Controller& controller, LoopStats& stats, NowFn now = steadyNowNs);
+
+  /// Operator command used from the next tick on.
+  void setOperatorCommand(const OperatorCommand& command) { operator_command_ = command; }
+
+  /// Runs one tick on `state` and hands the command, with state_seq = state.seq and utime = state.utime,
+  /// to `sink`. Returns the compute+publish duration [µs] (also recorded as stages). The caller records
+  /// the tick (LoopStats::recordTick), since only it knows the period and the start lateness.
+  /// Never allocates (given a controller and a sink that do not), never throws.
+  double run(const perceptive_lcm::robot_state_t& state, CommandSink& sink) noexcept;
+
+  const JointCommand& lastCommand() const { return command_; }
+  const perceptive_lcm::joint_command_t& lastMessage() const { return message_; }
+  ControlStatus lastStatus() const { return status_; }
+  std::int64_t lastSeq() const { return last_seq_; }
+  std::uint64_t resets() const { return resets_; }
+
+ private:
+  Controller& controller_;
+  LoopStats& stats_;
+  NowFn now_;
+  OperatorCommand operator_command_;
+  RobotState state_;
+  JointCommand command_;
+  perceptive_lcm::joint_command_t message_{};
+  ControlStatus status_ = ControlStatus::kOk;
+  std::int64_t last_seq_ = -1;
+  bool started_ = false;
+  std::uint64_t resets_ = 0;
+};
+
+}  // namespace perceptive::app

@@ -1,0 +1,461 @@
+// Tests of the perceptive_controller loop (apps/common): latency statistics, the control tick (decode →
+// Controller::update → encode → publish), the lockstep LCM node on an in-process memq:// LCM (never the
+// network), the lock-free state hand-off, and the JSON writer/reader the stats go through.
+#include <perceptive_lcm/joint_command_t.hpp>
+#include <perceptive_lcm/robot_state_t.hpp>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "channels.hpp"
+#include "control_tick.hpp"
+#include "controller_node.hpp"
+#include "json.hpp"
+#include "latency_stats.hpp"
+#include "lcm_convert.hpp"
+#include "perceptive/config/robot_config.hpp"
+#include "perceptive/control/stand_controller.hpp"
+#include "perceptive/model/robot_model.hpp"
+#include "triple_buffer.hpp"
+
+namespace {
+
+using perceptive::ControlStatus;
+using perceptive::JointCommand;
+using perceptive::kNumJoints;
+using perceptive::app::ControlTick;
+using perceptive::app::Json;
+using perceptive::app::LatencyHistogram;
+using perceptive::app::LoopStats;
+namespace msgs = perceptive_lcm;
+
+const std::string kRoot = PERCEPTIVE_SOURCE_DIR;
+
+// --- LatencyHistogram --------------------------------------------------------------------------------
+
+TEST(LatencyHistogramTest, NearestRankPercentilesAreExactOnAKnownSeries) {
+  // 1, 2, …, 1000 µs in shuffled order: nearest rank p50 = 500, p99 = 990, p100 = max = 1000.
+  std::vector<double> xs;
+  for (int i = 1; i <= 1000; ++i) xs.push_back(i);
+  std::shuffle(xs.begin(), xs.end(), std::mt19937(7));
+  LatencyHistogram h(1.0, 5000.0);
+  for (double x : xs) h.add(x);
+  EXPECT_EQ(h.count(), 1000u);
+  EXPECT_EQ(h.percentile(50.0), 500.0);
+  EXPECT_EQ(h.percentile(99.0), 990.0);
+  EXPECT_EQ(h.percentile(99.9), 999.0);
+  EXPECT_EQ(h.percentile(100.0), 1000.0);
+  EXPECT_EQ(h.percentile(0.0), 1.0);
+  EXPECT_EQ(h.max(), 1000.0);
+  EXPECT_DOUBLE_EQ(h.mean(), 500.5);
+}
+
+TEST(LatencyHistogramTest, TenthMicrosecondGridAndOverflow) {
+  LatencyHistogram h(0.1, 100.0);
+  // 0.1, 0.2, …, 1.0 (values that are not exact in binary still land in their bin).
+  for (int i = 1; i <= 10; ++i) h.add(0.1 * i);
+  EXPECT_DOUBLE_EQ(h.percentile(50.0), 0.5);
+  EXPECT_DOUBLE_EQ(h.percentile(90.0), 0.9);
+  EXPECT_DOUBLE_EQ(h.percentile(91.0), 1.0);
+  // Samples beyond the range: counted, the exact max is reported where the rank falls there.
+  h.add(250.0);
+  h.add(4000.5);
+  EXPECT_EQ(h.overflowCount(), 2u);
+  EXPECT_EQ(h.count(), 12u);
+  EXPECT_EQ(h.percentile(100.0), 4000.5);
+  EXPECT_EQ(h.percentile(99.0), 4000.5);
+  EXPECT_DOUBLE_EQ(h.percentile(50.0), 0.6);  // rank 6 of 12
+  // Negative and NaN samples count as zero.
+  LatencyHistogram z(0.1, 10.0);
+  z.add(-3.0);
+  z.add(std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(z.count(), 2u);
+  EXPECT_EQ(z.percentile(50.0), 0.0);
+  EXPECT_EQ(z.max(), 0.0);
+  LatencyHistogram empty;
+  EXPECT_EQ(empty.percentile(50.0), 0.0);
+  h.clear();
+  EXPECT_EQ(h.count(), 0u);
+  EXPECT_EQ(h.percentile(99.0), 0.0);
+}
+
+TEST(LoopStatsTest, OverrunsCountSlowTicksAndLateStarts) {
+  LoopStats s;
+  const double period = 2500.0;
+  s.recordTick(100.0, 0.0, period);   // fine
+  s.recordTick(2600.0, 0.0, period);  // too slow
+  s.recordTick(10.0, 2600.0, period); // started more than a period late
+  s.recordTick(2500.0, 2500.0, period);  // exactly one period: not an overrun
+  s.recordTick(3000.0, 3000.0, period);  // both: one overrun
+  EXPECT_EQ(s.ticks(), 5u);
+  EXPECT_EQ(s.overruns(), 3u);
+  EXPECT_EQ(s.lateStarts(), 2u);
+  EXPECT_EQ(s.tickHistogram().max(), 3000.0);
+  s.recordStatus(ControlStatus::kOk);
+  s.recordStatus(ControlStatus::kInvalidState);
+  s.recordStatus(ControlStatus::kInvalidState);
+  const Json j = Json::parse(s.toJson().dump());
+  EXPECT_EQ(j.at("ticks").asNumber(), 5.0);
+  EXPECT_EQ(j.at("overruns").asNumber(), 3.0);
+  EXPECT_EQ(j.at("control_tick_us").at("max").asNumber(), 3000.0);
+  EXPECT_EQ(j.at("control_tick_us").at("p50").asNumber(), 2500.0);
+  EXPECT_EQ(j.at("controller_status_counts").at("invalid_state").asNumber(), 2.0);
+  EXPECT_EQ(j.at("controller_status_counts").at("ok").asNumber(), 1.0);
+  EXPECT_EQ(j.at("foothold_search_us").at("max").asNumber(), 0.0);
+  EXPECT_EQ(j.at("map_update_ms").at("p50").asNumber(), 0.0);
+  const auto& stages = j.at("stages_us").members();
+  ASSERT_EQ(stages.size(), 3u);
+  EXPECT_EQ(stages[0].first, "decode");
+  EXPECT_EQ(stages[1].first, "update");
+  EXPECT_EQ(stages[2].first, "encode_publish");
+}
+
+// A fake clock: each reading advances by 1.5 µs, so every timed stage lasts exactly 1.5 µs.
+std::atomic<std::int64_t> g_fake_ns{0};
+std::int64_t fakeNow() noexcept { return g_fake_ns.fetch_add(1500); }
+
+// A controller with sub-stages reported through the StageTimer hook.
+class TimedEcho final : public perceptive::Controller, public perceptive::app::StageTimedController {
+ public:
+  void attachStageTimer(perceptive::app::StageTimer& t) override {
+    timer_ = &t;
+    wbc_ = t.addStage("wbc");
+  }
+  void reset(const perceptive::RobotState&) override { ++resets; }
+  ControlStatus update(const perceptive::RobotState& s, const perceptive::OperatorCommand& c,
+                       JointCommand& out) noexcept override {
+    timer_->begin(wbc_);
+    out.mode = JointCommand::Mode::kTorque;
+    out.q_des = s.q_j;
+    out.tau_ff.setConstant(c.vx_mps);
+    timer_->end(wbc_);
+    return ControlStatus::kOk;
+  }
+  int resets = 0;
+
+ private:
+  perceptive::app::StageTimer* timer_ = nullptr;
+  int wbc_ = -1;
+};
+
+struct CollectSink final : perceptive::app::CommandSink {
+  void publish(const msgs::joint_command_t& m) noexcept override { last = m; ++count; }
+  msgs::joint_command_t last{};
+  int count = 0;
+};
+
+TEST(LoopStatsTest, StageTimerHookRecordsControllerSubStages) {
+  LoopStats stats(fakeNow);
+  TimedEcho controller;
+  ControlTick tick(controller, stats, fakeNow);
+  CollectSink sink;
+  msgs::robot_state_t st{};
+  st.quat_WB[0] = 1.0;
+  for (int k = 0; k < 4; ++k) {
+    st.seq = k;
+    tick.run(st, sink);
+  }
+  ASSERT_EQ(stats.numStages(), 4);
+  EXPECT_EQ(stats.stageName(3), "wbc");
+  EXPECT_EQ(stats.stage(3).count(), 4u);
+  EXPECT_DOUBLE_EQ(stats.stage(3).max(), 1.5);
+  EXPECT_DOUBLE_EQ(stats.stage(LoopStats::kDecode).max(), 1.5);
+  // update spans the controller's own begin/end readings: 3 clock steps.
+  EXPECT_DOUBLE_EQ(stats.stage(LoopStats::kUpdate).max(), 4.5);
+  EXPECT_EQ(controller.resets, 1);
+}
+
+// --- Control tick with the StandController -----------------------------------------------------------
+
+struct StandStack {
+  perceptive::RobotConfig robot = perceptive::loadRobotConfig(kRoot + "/config/robot.yaml");
+  perceptive::RobotModel model = perceptive::RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf);
+  perceptive::StandController controller{model, robot};
+};
+
+msgs::robot_state_t fakeState(std::int64_t seq, double t) {
+  msgs::robot_state_t s{};
+  s.seq = seq;
+  s.utime = static_cast<std::int64_t>(std::llround(t * 1e6));
+  s.p_WB[2] = 0.5;
+  s.quat_WB[0] = 1.0;
+  for (int j = 0; j < 12; ++j) {
+    s.q[j] = 0.1 * std::sin(0.3 * j + t);
+    s.qd[j] = 0.01 * j;
+  }
+  s.contact[0] = s.contact[3] = 1;
+  return s;
+}
+
+TEST(ControlTickTest, DecodeEncodeRoundTripTheProtocolFields) {
+  const msgs::robot_state_t s = fakeState(42, 1.25);
+  perceptive::RobotState rs;
+  perceptive::app::decodeState(s, rs);
+  EXPECT_EQ(rs.t_s, 1.25);
+  EXPECT_EQ(rs.q_WB.w(), 1.0);
+  EXPECT_EQ(rs.p_WB.z(), 0.5);
+  for (int j = 0; j < 12; ++j) {
+    EXPECT_EQ(rs.q_j(j), s.q[j]);
+    EXPECT_EQ(rs.qd_j(j), s.qd[j]);
+  }
+  EXPECT_TRUE(rs.contact[0]);
+  EXPECT_FALSE(rs.contact[1]);
+  JointCommand c;
+  c.mode = JointCommand::Mode::kTorque;
+  for (int j = 0; j < 12; ++j) {
+    c.q_des(j) = j;
+    c.qd_des(j) = -j;
+    c.tau_ff(j) = 2 * j;
+    c.kp(j) = 3 * j;
+    c.kd(j) = 4 * j;
+  }
+  msgs::joint_command_t m{};
+  perceptive::app::encodeCommand(c, 42, 1250000, m);
+  EXPECT_EQ(m.state_seq, 42);
+  EXPECT_EQ(m.utime, 1250000);
+  EXPECT_EQ(m.mode, msgs::joint_command_t::MODE_TORQUE);
+  EXPECT_EQ(m.tau_ff[5], 10.0);
+  EXPECT_EQ(m.kd[11], 44.0);
+  c.mode = JointCommand::Mode::kDamping;
+  perceptive::app::encodeCommand(c, 43, 0, m);
+  EXPECT_EQ(m.mode, msgs::joint_command_t::MODE_DAMPING);
+}
+
+TEST(ControlTickTest, NonFiniteStateIsAnsweredWithDamping) {
+  StandStack stack;
+  LoopStats stats;
+  ControlTick tick(stack.controller, stats);
+  CollectSink sink;
+  tick.run(fakeState(0, 0.0), sink);
+  EXPECT_EQ(sink.last.mode, msgs::joint_command_t::MODE_TORQUE);
+  msgs::robot_state_t bad = fakeState(1, 0.0025);
+  bad.q[7] = std::numeric_limits<double>::quiet_NaN();
+  tick.run(bad, sink);
+  EXPECT_EQ(tick.lastStatus(), ControlStatus::kInvalidState);
+  EXPECT_EQ(sink.last.state_seq, 1);
+  EXPECT_EQ(sink.last.mode, msgs::joint_command_t::MODE_DAMPING);
+  for (int j = 0; j < 12; ++j) {
+    EXPECT_EQ(sink.last.kd[j], 5.0);
+    EXPECT_EQ(sink.last.kp[j], 0.0);
+    EXPECT_EQ(sink.last.tau_ff[j], 0.0);
+  }
+  EXPECT_EQ(stats.statusCount(ControlStatus::kInvalidState), 1u);
+  EXPECT_EQ(stats.statusCount(ControlStatus::kOk), 1u);
+}
+
+TEST(ControlTickTest, TickDoesNotAllocateAfterWarmUp) {
+  StandStack stack;
+  LoopStats stats;
+  ControlTick tick(stack.controller, stats);
+  CollectSink sink;
+  msgs::robot_state_t s = fakeState(0, 0.0);
+  tick.run(s, sink);  // warm-up (first tick resets the controller)
+  msgs::robot_state_t bad = fakeState(0, 0.0);
+  bad.qd[0] = std::numeric_limits<double>::infinity();
+  {
+    perceptive::test::AllocationCounter counter;
+    for (int k = 1; k <= 2000; ++k) {
+      s = fakeState(k, 0.0025 * k);
+      const double us = tick.run(s, sink);
+      stats.recordTick(us, 0.0, 2500.0);
+    }
+    bad.seq = 2001;
+    tick.run(bad, sink);
+    // Restart (lower seq) resets the controller inside the tick: still no allocation.
+    tick.run(fakeState(0, 0.0), sink);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  EXPECT_EQ(tick.resets(), 2u);
+  EXPECT_EQ(sink.count, 2003);
+  EXPECT_EQ(stats.ticks(), 2000u);
+}
+
+// The lockstep node, LCM in-process: every state published is answered by exactly one command that
+// echoes its seq and utime, in order.
+TEST(ControllerNodeTest, LockstepAnswersEveryStateWithItsSeq) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  StandStack stack;
+  perceptive::OperatorCommand cmd;
+  perceptive::app::ControllerNode node(lcm, stack.controller, cmd, 0.0025);
+  node.startLockstep();
+
+  struct Recorder {
+    std::vector<msgs::joint_command_t> got;
+    void on(const lcm::ReceiveBuffer*, const std::string&, const msgs::joint_command_t* m) { got.push_back(*m); }
+  } rec;
+  lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &Recorder::on, &rec);
+
+  // Seqs with a gap (dropped states are fine: each command answers the state it used).
+  const std::vector<std::int64_t> seqs = {0, 1, 2, 3, 7, 8, 9, 10, 11, 12};
+  for (const std::int64_t seq : seqs) {
+    const msgs::robot_state_t s = fakeState(seq, 0.0025 * static_cast<double>(seq));
+    ASSERT_EQ(lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s), 0);
+    ASSERT_EQ(lcm.handleTimeout(1000), 1);  // the state → tick → command published
+    ASSERT_EQ(lcm.handleTimeout(1000), 1);  // the command → recorder
+  }
+  // Garbage on the state channel is counted, not answered.
+  const char junk[5] = {1, 2, 3, 4, 5};
+  lcm.publish(perceptive::lcm_channels::ROBOT_STATE, junk, sizeof junk);
+  EXPECT_EQ(lcm.handleTimeout(1000), 1);
+  EXPECT_EQ(lcm.handleTimeout(20), 0);
+  node.stop();
+
+  ASSERT_EQ(rec.got.size(), seqs.size());
+  for (std::size_t i = 0; i < seqs.size(); ++i) {
+    EXPECT_EQ(rec.got[i].state_seq, seqs[i]);
+    EXPECT_EQ(rec.got[i].utime, std::llround(0.0025 * static_cast<double>(seqs[i]) * 1e6));
+    EXPECT_EQ(rec.got[i].mode, msgs::joint_command_t::MODE_TORQUE);
+  }
+  // The first command holds the first state's joint angles (start of the stand ramp).
+  const msgs::robot_state_t s0 = fakeState(0, 0.0);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(rec.got[0].q_des[j], s0.q[j]);
+  EXPECT_EQ(node.decodeErrors(), 1u);
+  EXPECT_EQ(node.statesReceived(), seqs.size());
+  EXPECT_EQ(node.stats().ticks(), seqs.size());
+  EXPECT_EQ(node.stats().statusCount(ControlStatus::kOk), seqs.size());
+  EXPECT_EQ(node.tick().resets(), 1u);
+  EXPECT_GT(node.stats().tickHistogram().max(), 0.0);
+}
+
+// Real-time node: ticks on its own thread at 400 Hz from the latest state; commands answer the
+// latest seq it had. No timing assertions (those are for benchmarks), only the hand-off semantics.
+TEST(ControllerNodeTest, RealtimeTicksOnTheLatestState) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  StandStack stack;
+  perceptive::app::ControllerNode node(lcm, stack.controller, perceptive::OperatorCommand{}, 0.0025);
+  perceptive::app::RealtimeOptions ro;
+  ro.fifo_priority = 0;
+  const std::string sched = node.startRealtime(ro);
+  EXPECT_NE(sched.find("default scheduler"), std::string::npos) << sched;
+  std::vector<std::int64_t> answered;
+  struct Recorder {
+    std::vector<std::int64_t>* out;
+    void on(const lcm::ReceiveBuffer*, const std::string&, const msgs::joint_command_t* m) {
+      out->push_back(m->state_seq);
+    }
+  } rec{&answered};
+  lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &Recorder::on, &rec);
+  for (std::int64_t seq = 0; seq < 20; ++seq) {
+    const msgs::robot_state_t s = fakeState(seq, 0.0025 * static_cast<double>(seq));
+    lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s);
+    lcm.handleTimeout(100);  // delivers the state to the node's LCM-side handler
+  }
+  // Drain commands for a while; the last ones must answer seq 19 (the latest state).
+  for (int k = 0; k < 200 && (answered.empty() || answered.back() != 19); ++k) lcm.handleTimeout(20);
+  node.stop();
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  ASSERT_FALSE(answered.empty());
+  EXPECT_EQ(answered.back(), 19);
+  EXPECT_TRUE(std::is_sorted(answered.begin(), answered.end()));
+  EXPECT_EQ(node.statesReceived(), 20u);
+  EXPECT_GT(node.stats().ticks(), 0u);
+}
+
+// --- TripleBuffer --------------------------------------------------------------------------------------
+
+TEST(TripleBufferTest, ConsumerSeesLatestCompleteValueAcrossThreads) {
+  struct Pair {
+    std::int64_t a = 0, b = 0;  // always written equal: a torn read would differ
+  };
+  perceptive::app::TripleBuffer<Pair> tb;
+  EXPECT_FALSE(tb.fetch());
+  tb.writeSlot() = {5, 5};
+  tb.publish();
+  tb.writeSlot() = {6, 6};
+  tb.publish();
+  ASSERT_TRUE(tb.fetch());
+  EXPECT_EQ(tb.read().a, 6);  // latest, not oldest
+  EXPECT_FALSE(tb.fetch());
+  EXPECT_EQ(tb.read().a, 6);
+
+  std::atomic<bool> done{false};
+  const std::int64_t n = 200000;
+  std::thread producer([&] {
+    for (std::int64_t i = 1; i <= n; ++i) {
+      tb.writeSlot() = {i, i};
+      tb.publish();
+    }
+    done = true;
+  });
+  std::int64_t last = 0;
+  bool monotone = true, consistent = true;
+  while (!done.load()) {
+    tb.fetch();
+    const Pair p = tb.read();
+    consistent = consistent && p.a == p.b;
+    monotone = monotone && p.a >= last;
+    last = p.a;
+  }
+  producer.join();
+  tb.fetch();
+  EXPECT_TRUE(consistent);
+  EXPECT_TRUE(monotone);
+  EXPECT_EQ(tb.read().a, n);
+}
+
+// --- JSON -----------------------------------------------------------------------------------------------
+
+TEST(JsonTest, WritesAndReadsBack) {
+  Json j = Json::object();
+  j["success"] = true;
+  j["failure_reason"] = "";
+  j["distance_m"] = 0.1;
+  j["ticks"] = std::uint64_t{1200};
+  j["start"] = Json::numbers({0.0, -1.5, 0.56, 3.141592653589793});
+  j["nested"]["text"] = "quote \" backslash \\ tab \t newline \n é";
+  j["nested"]["nothing"] = Json();
+  j["nan"] = std::numeric_limits<double>::quiet_NaN();
+  for (int indent : {-1, 2}) {
+    const Json r = Json::parse(j.dump(indent));
+    EXPECT_TRUE(r.at("success").asBool());
+    EXPECT_EQ(r.at("failure_reason").asString(), "");
+    EXPECT_EQ(r.at("distance_m").asNumber(), 0.1);  // shortest round-trip form
+    EXPECT_EQ(r.at("ticks").asNumber(), 1200.0);
+    ASSERT_EQ(r.at("start").items().size(), 4u);
+    EXPECT_EQ(r.at("start").items()[3].asNumber(), 3.141592653589793);
+    EXPECT_EQ(r.at("nested").at("text").asString(), "quote \" backslash \\ tab \t newline \n é");
+    EXPECT_TRUE(r.at("nested").at("nothing").isNull());
+    EXPECT_TRUE(r.at("nan").isNull());
+    EXPECT_EQ(r.members().front().first, "success");  // insertion order kept
+  }
+  EXPECT_EQ(j.at("ticks").dump(), "1200");
+  EXPECT_EQ(Json::numbers({1, 2.5}).dump(), "[1, 2.5]");
+}
+
+TEST(JsonTest, ParsesStandardTextAndRejectsMalformed) {
+  const Json r = Json::parse(R"( {"a": [1, -2.5e3, true, false, null, "\u00e9\ud83d\ude00"], "b": {}} )");
+  EXPECT_EQ(r.at("a").items()[1].asNumber(), -2500.0);
+  EXPECT_EQ(r.at("a").items()[5].asString(), "\xc3\xa9\xf0\x9f\x98\x80");
+  EXPECT_TRUE(r.at("b").members().empty());
+  const auto error = [](const std::string& text) {
+    try {
+      Json::parse(text);
+    } catch (const perceptive::app::JsonError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("{\"a\": 1,}"), "JSON: at byte 8: expected a string key, got '}'");
+  EXPECT_EQ(error("[1 2]"), "JSON: at byte 3: expected ',' or ']', got '2'");
+  EXPECT_EQ(error("01"), "JSON: at byte 1: expected end of input, got '1'");
+  EXPECT_EQ(error("\"abc"), "JSON: at byte 4: expected '\"', got end of input");
+  EXPECT_EQ(error("nul"), "JSON: at byte 0: expected a value, got 'n'");
+  EXPECT_EQ(error("{\"k\": 1, \"k\": 2}"), "JSON: at byte 14: expected unique keys (duplicate 'k'), got '2'");
+  EXPECT_THROW(r.at("missing"), perceptive::app::JsonError);
+  EXPECT_THROW(r.at("a").asNumber(), perceptive::app::JsonError);
+}
+
+}  // namespace
