@@ -1,0 +1,166 @@
+// Lockstep smoke test of sim_anymal in one process over memq:// (never the network): the sim runner
+// (apps/sim_anymal/sim_runner.hpp) and a tiny joint-PD responder on the same LCM instance. The
+// responder answers every ROBOT_STATE with a JOINT_COMMAND (state_seq = seq) holding the standing pose
+// for 2 s of simulated time: the base must stay within 3 cm of its standing height, every state must be
+// answered in order, the point clouds must arrive at 6 Hz with the state's time stamps, and a second run
+// must reproduce the first bit for bit. Without a responder the run ends with "controller_timeout".
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm-cpp.hpp>
+#include <perceptive_lcm/imu_t.hpp>
+#include <perceptive_lcm/joint_command_t.hpp>
+#include <perceptive_lcm/point_cloud_t.hpp>
+#include <perceptive_lcm/robot_state_t.hpp>
+
+#include "channels.hpp"
+#include "sim_runner.hpp"
+
+namespace {
+
+using namespace perceptive;
+using namespace perceptive::sim;
+namespace ch = perceptive::lcm_channels;
+
+const std::string kRepo = PERCEPTIVE_SOURCE_DIR;
+constexpr double kStandingZ = 0.5406096502978484;  // keyframe "standing"
+
+struct Responder {
+  lcm::LCM* lcm = nullptr;
+  std::array<double, 12> q_ref{};
+  std::vector<double> z;
+  std::vector<std::int64_t> seqs;
+  std::vector<std::int64_t> state_utimes;
+  std::vector<std::int64_t> cloud_utimes;
+  std::vector<int> cloud_sizes;
+  perceptive_lcm::imu_t last_imu{};
+  perceptive_lcm::robot_state_t last_state{};
+  void onState(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::robot_state_t* s) {
+    z.push_back(s->p_WB[2]);
+    seqs.push_back(s->seq);
+    state_utimes.push_back(s->utime);
+    last_state = *s;
+    perceptive_lcm::joint_command_t c{};
+    c.utime = s->utime;
+    c.state_seq = s->seq;
+    c.mode = perceptive_lcm::joint_command_t::MODE_TORQUE;
+    for (int j = 0; j < 12; ++j) {
+      c.q_des[j] = q_ref[static_cast<std::size_t>(j)];
+      c.kp[j] = 400.0;
+      c.kd[j] = 10.0;
+    }
+    lcm->publish(ch::JOINT_COMMAND, &c);
+  }
+  void onImu(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::imu_t* m) { last_imu = *m; }
+  void onCloud(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::point_cloud_t* m) {
+    cloud_utimes.push_back(m->utime);
+    cloud_sizes.push_back(m->num_points);
+  }
+};
+
+struct StandRun {
+  RunSummary summary;
+  Responder responder;
+  perceptive_lcm::robot_state_t final_state{};
+};
+
+StandRun runStand(bool with_responder, double lockstep_timeout_s = 5.0) {
+  SceneConfig flat;
+  StartPose start;
+  start.p_WB = Eigen::Vector3d(0.0, 0.0, kStandingZ);
+  SimCoreConfig core_cfg;
+  core_cfg.watchdog_enabled = false;
+  SimCore core(loadScene(flat, kRepo), start, core_cfg);
+  RunConfig run;
+  run.lockstep = true;
+  run.lockstep_timeout_s = lockstep_timeout_s;
+  run.start = start;
+  run.camera.seed = 5;
+  run.monitor.start_xy = start.p_WB.head<2>();
+  run.monitor.goal_xy = Eigen::Vector2d(5.0, 0.0);
+  run.monitor.duration_s = 2.0;
+
+  lcm::LCM lcm("memq://");
+  EXPECT_TRUE(lcm.good());
+  StandRun out;
+  out.responder.lcm = &lcm;
+  out.responder.q_ref = core.index().standing_q;
+  std::vector<lcm::Subscription*> subs;
+  if (with_responder) {
+    subs.push_back(lcm.subscribe(ch::ROBOT_STATE, &Responder::onState, &out.responder));
+    subs.push_back(lcm.subscribe(ch::IMU, &Responder::onImu, &out.responder));
+    subs.push_back(lcm.subscribe(ch::POINT_CLOUD, &Responder::onCloud, &out.responder));
+  }
+  out.summary = runSimulation(core, lcm, run);
+  // Deliver what is still queued (the last state's cloud, if any).
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  core.fillRobotState(out.final_state);
+  for (auto* s : subs) lcm.unsubscribe(s);
+  return out;
+}
+
+TEST(SimLockstep, PdResponderHoldsStandingHeightForTwoSeconds) {
+  const StandRun r = runStand(true);
+  const RunSummary& s = r.summary;
+  EXPECT_EQ(s.outcome, Outcome::kTimeout);
+  EXPECT_EQ(s.failure_reason, "timeout");
+  EXPECT_EQ(s.ticks, 800);
+  EXPECT_DOUBLE_EQ(s.sim_time_s, 2.0);
+  // States 0..799 published and answered in order (state 800 ends the run before publishing).
+  ASSERT_EQ(r.responder.seqs.size(), 800u);
+  for (std::size_t k = 0; k < r.responder.seqs.size(); ++k) {
+    ASSERT_EQ(r.responder.seqs[k], static_cast<std::int64_t>(k));
+    ASSERT_EQ(r.responder.state_utimes[k], static_cast<std::int64_t>(2500 * k));
+  }
+  double z_min = 1.0, z_max = 0.0;
+  for (const double z : r.responder.z) {
+    z_min = std::min(z_min, z);
+    z_max = std::max(z_max, z);
+  }
+  EXPECT_GT(z_min, kStandingZ - 0.03);
+  EXPECT_LT(z_max, kStandingZ + 0.03);
+  EXPECT_NEAR(s.final_base.z(), kStandingZ, 0.03);
+  EXPECT_LT(s.distance_m, 0.005);
+  for (int leg = 0; leg < 4; ++leg) EXPECT_TRUE(r.final_state.contact[leg]) << leg;
+  // IMU at rest: specific force +g along z.
+  EXPECT_NEAR(r.responder.last_imu.a_I[2], 9.81, 0.05);
+  // Camera: 6 Hz from t = 0 -> frames at k/6 s for k = 0..11 (t < 2 s), stamped with the state time.
+  EXPECT_EQ(s.camera_frames, 12);
+  ASSERT_EQ(r.responder.cloud_utimes.size(), 12u);
+  for (std::size_t i = 0; i < 12; ++i) {
+    const double t = r.responder.cloud_utimes[i] * 1e-6;
+    EXPECT_GE(t + 1e-9, static_cast<double>(i) / 6.0);
+    EXPECT_LT(t, static_cast<double>(i) / 6.0 + 0.0025);
+    EXPECT_GT(r.responder.cloud_sizes[i], 50000) << i;  // 424 x 240 on flat ground
+  }
+  EXPECT_EQ(s.mujoco_warnings, 0) << s.mujoco_warning_text;
+  const std::string json = summaryJson(s);
+  EXPECT_NE(json.find("\"success\": false"), std::string::npos);
+  EXPECT_NE(json.find("\"outcome\": \"timeout\""), std::string::npos);
+  EXPECT_NE(json.find("\"camera_frames\": 12"), std::string::npos);
+  EXPECT_NE(json.find("\"start\": [0, 0, 0.54060965, 0]"), std::string::npos) << json;
+  std::printf("[ info ] lockstep stand 2 s: base z in [%.4f, %.4f] (standing %.4f), wall %.2f s\n", z_min, z_max,
+              kStandingZ, s.wall_time_s);
+
+  // Deterministic: a second run gives the same trajectory bit for bit.
+  const StandRun r2 = runStand(true);
+  ASSERT_EQ(r2.responder.z.size(), r.responder.z.size());
+  for (std::size_t k = 0; k < r.responder.z.size(); ++k) ASSERT_EQ(r2.responder.z[k], r.responder.z[k]) << k;
+  EXPECT_EQ(r2.responder.cloud_sizes, r.responder.cloud_sizes);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(r2.final_state.q[j], r.final_state.q[j]);
+}
+
+TEST(SimLockstep, NoControllerEndsWithControllerTimeout) {
+  const StandRun r = runStand(false, 0.05);
+  EXPECT_EQ(r.summary.outcome, Outcome::kControllerTimeout);
+  EXPECT_EQ(r.summary.failure_reason, "controller_timeout");
+  EXPECT_EQ(r.summary.ticks, 0);
+  EXPECT_GE(r.summary.wall_time_s, 0.05);
+  EXPECT_NE(summaryJson(r.summary).find("\"outcome\": \"controller_timeout\""), std::string::npos);
+}
+
+}  // namespace
