@@ -533,6 +533,29 @@ ZmpPlanStatus ZmpPlanner::Impl::validate(const ZmpPlanRequest& r) {
     }
     regions.push_back(reg);
   }
+  // The ZMP at the first sample (tau = 0) is fixed by the current state: if it lies outside the
+  // first support region no spline can help, so report it without running Ipopt (whose restoration
+  // phase cannot move fixed quantities and would only run into its iteration limit).
+  const SupportRegion& reg = regions.front();
+  const double g = r.gravity_mps2, h = r.com_height_m;
+  const double tol = 10.0 * params.constraint_tolerance;
+  const Eigen::Vector2d& p = r.p_W_com_xy;
+  const Eigen::Vector2d& a = r.a_W_com_xy;
+  if (!params.terrain_following) {
+    const Eigen::Vector2d zmp = p - h / g * a;
+    for (std::size_t i = 0; i < reg.num_rows; ++i) {
+      if (reg.n[i].dot(zmp) > reg.b[i] + tol) return ZmpPlanStatus::kInfeasible;
+    }
+  } else if (reg.num_rows > 0) {
+    const double da = r.terrain_a - reg.plane_a, db = r.terrain_b - reg.plane_b;
+    const double D = g + da * a.x() + db * a.y();
+    const double N = da * p.x() + db * p.y() + r.terrain_c - reg.plane_c + h;
+    if (D / g < params.min_load_ratio - tol) return ZmpPlanStatus::kInfeasible;
+    for (std::size_t i = 0; i < reg.num_rows; ++i) {
+      const double P = reg.n[i].dot(p), Q = reg.n[i].dot(a);
+      if ((P * D - N * Q - reg.b[i] * D) / g > tol) return ZmpPlanStatus::kInfeasible;
+    }
+  }
   return ZmpPlanStatus::kSolved;
 }
 
@@ -627,6 +650,9 @@ ZmpPlanner::ZmpPlanner(const ZmpPlannerParams& p) : impl_(std::make_unique<Impl>
   o->SetStringValue("hessian_constant", linear);
   o->SetStringValue("jac_c_constant", "yes");  // equalities are linear in both modes
   o->SetStringValue("jac_d_constant", linear);
+  // Approximate minimum degree ordering: the KKT systems are tiny, so MUMPS' cheapest analysis is
+  // the fastest (measured ~20 % faster re-plans than the automatic choice).
+  o->SetIntegerValue("mumps_pivot_order", 0);
   // Initialise from an empty option stream: Initialize() would read ./ipopt.opt (no file I/O here).
   std::istringstream no_options;
   if (m.app->Initialize(no_options) != Ipopt::Solve_Succeeded) {

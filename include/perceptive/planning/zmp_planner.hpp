@@ -38,7 +38,7 @@ namespace perceptive {
 
 /// Immutable parameters of the planner. Validated by the ZmpPlanner constructor.
 struct ZmpPlannerParams {
-  std::size_t max_phases = 8;          ///< capacity: most phases per request, 1..ComPlan::kMaxPhases
+  std::size_t max_phases = 16;         ///< capacity: most phases per request, 1..ComPlan::kMaxPhases
   std::size_t samples_per_phase = 10;  ///< ZMP/regulariser samples per phase incl. both ends, >= 2
   double margin_m = 0.02;              ///< polygon shrink and segment end-cap margin [m], >= 0
   double line_tolerance_m = 0.02;      ///< half-width of the band about a 2-foot segment [m], > 0
@@ -47,9 +47,12 @@ struct ZmpPlannerParams {
   bool terrain_following = false;      ///< COM height follows terrain plane, ZMP on inclined plane
   double min_load_ratio = 0.2;         ///< terrain mode: D / g >= this at every sample, in (0, 1]
   int max_iterations = 100;            ///< Ipopt max_iter, >= 1
-  double max_cpu_time_s = 0.05;        ///< Ipopt max_cpu_time [s] (Ipopt 3.11 has no wall-time limit)
-  double tolerance = 1e-8;             ///< Ipopt tol, > 0
-  double constraint_tolerance = 1e-7;  ///< Ipopt constr_viol_tol [m], > 0
+  /// Ipopt max_cpu_time [s]: a backstop only. Ipopt 3.11 has no wall-time limit, and its CPU time
+  /// is that of the whole process (getrusage), so the 400 Hz loop's own CPU time counts too; enforce
+  /// the real deadline from the app's clock with ZmpPlanner::requestStop().
+  double max_cpu_time_s = 1.0;
+  double tolerance = 1e-6;             ///< Ipopt tol, > 0
+  double constraint_tolerance = 1e-6;  ///< Ipopt constr_viol_tol [m], > 0
   bool warm_start = true;              ///< warm start from the previous accepted solution
   double warm_mu_init = 1e-6;          ///< Ipopt mu_init for warm starts, > 0
 };
@@ -76,7 +79,9 @@ struct ZmpPlanRequest {
 /// Outcome of a solve.
 enum class ZmpPlanStatus {
   kSolved,          ///< optimal (or Ipopt's acceptable level); the plan was accepted
-  kInfeasible,      ///< Ipopt found no point satisfying the ZMP/continuity constraints
+  kInfeasible,      ///< no plan satisfies the constraints: the current state's ZMP lies outside the
+                    ///< first support region (checked before Ipopt runs), or Ipopt found the
+                    ///< problem locally infeasible (Infeasible_Problem_Detected, Restoration_Failed)
   kIterationLimit,  ///< max_iterations reached
   kTimeLimit,       ///< max_cpu_time_s reached or requestStop() was called
   kInvalidInput,    ///< request malformed: NaN/inf, no or too many phases, bad duration/height/g

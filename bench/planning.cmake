@@ -1,0 +1,1 @@
+perceptive_add_bench(planning planning_zmp_bench.cpp)
