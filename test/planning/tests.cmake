@@ -1,0 +1,4 @@
+perceptive_add_test(planning/zmp_planner_test.cpp)
+perceptive_add_test(planning/terrain_plane_test.cpp)
+perceptive_add_test(planning/support_region_test.cpp)
+perceptive_add_test(planning/com_plan_test.cpp)
