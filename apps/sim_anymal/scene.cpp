@@ -153,7 +153,10 @@ SceneIndex SceneIndex::build(const mjModel& m) {
     ix.is_robot_geom[static_cast<std::size_t>(g)] = robot ? 1 : 0;
     if (!robot) {
       if (m.geom_contype[g] != 0 || m.geom_conaffinity[g] != 0) ix.terrain_collision_geoms.push_back(g);
-      ix.camera_geoms.push_back(g);
+      // Invisible geoms (alpha 0 of the geom, or of its material) are not seen, as in mj_ray.
+      const int mat = m.geom_matid[g];
+      const float alpha = mat >= 0 ? m.mat_rgba[4 * mat + 3] : m.geom_rgba[4 * g + 3];
+      if (alpha > 0.0f) ix.camera_geoms.push_back(g);
     }
   }
   for (int leg = 0; leg < kLegs; ++leg) ix.camera_geoms.push_back(ix.foot_geom[leg]);

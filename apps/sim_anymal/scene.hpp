@@ -67,7 +67,9 @@ struct SceneIndex {
   int imu_quat_adr = -1;                 ///< sensordata address of `imu_orientation` (4, w x y z)
   std::vector<char> is_robot_geom;       ///< (ngeom) 1 if the geom's body is in the robot's tree
   std::vector<int> terrain_collision_geoms;  ///< non-robot geoms with contype or conaffinity != 0
-  std::vector<int> camera_geoms;  ///< what the depth camera sees: every non-robot geom + the 4 feet
+  /// What the depth camera sees: every visible non-robot geom (alpha of geom or material > 0, as in
+  /// mj_ray) plus the four foot spheres; the robot's other geoms (collision shells, visuals) are not seen.
+  std::vector<int> camera_geoms;
 
   /// Builds the index of a scene model holding anymal_c.xml.
   /// \throws ModelError if a body, joint, actuator, geom, site, sensor or the keyframe `standing` of

@@ -5,6 +5,7 @@
 // configuration errors name the file and what was expected.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -169,11 +170,13 @@ TEST(SimScene, UserFileWithoutFloorGetsOneWithFloorDoesNot) {
   EXPECT_GE(mj_name2id(a.model.get(), mjOBJ_GEOM, "step"), 0);
   EXPECT_GE(mj_name2id(a.model.get(), mjOBJ_GEOM, "rock"), 0);
   EXPECT_EQ(a.index.terrain_collision_geoms.size(), 3u);
+  EXPECT_EQ(a.index.camera_geoms.size(), 3u + 4u);
   expectTerrainCollidesWithRobot(a);
 
   TerrainFile with_floor(R"(<mujoco><worldbody>
   <geom name="my_ground" type="plane" size="5 5 0.1" pos="0 0 -0.1"/>
   <geom name="step" type="box" size="0.5 1 0.1" pos="2 0 0.0"/>
+  <geom name="invisible_wall" type="box" size="0.1 1 0.5" pos="4 0 0.5" rgba="1 1 1 0"/>
 </worldbody></mujoco>)");
   c.mjcf = with_floor.path();
   const SimScene b = loadScene(c, kRepo);
@@ -184,6 +187,11 @@ TEST(SimScene, UserFileWithoutFloorGetsOneWithFloorDoesNot) {
   mj_forward(b.model.get(), d.get());
   EXPECT_NEAR(terrainHeight(b, *d, 0.5, 0.0), -0.1, 1e-12);  // the user's floor, not one at z = 0
   EXPECT_NEAR(terrainHeight(b, *d, 2.0, 0.0), 0.1, 1e-12);
+  // The invisible wall collides but the camera does not see it (as mj_ray).
+  const int wall = mj_name2id(b.model.get(), mjOBJ_GEOM, "invisible_wall");
+  EXPECT_EQ(b.index.terrain_collision_geoms.size(), 3u);
+  EXPECT_EQ(std::count(b.index.camera_geoms.begin(), b.index.camera_geoms.end(), wall), 0);
+  EXPECT_EQ(b.index.camera_geoms.size(), 2u + 4u);
 
   // The composed main file includes both by relative path and adds no floor when there is one.
   const ComposedScene text = composeScene(c, kRepo, kRepo + "/models/anymal_c/anymal_c.xml", fs::temp_directory_path().string());
