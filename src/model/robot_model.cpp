@@ -46,29 +46,43 @@ void rotateColumns(Matrix3d& R, std::size_t k, double c, double s) {
   }
 }
 
-// Spatial inertia times motion: [I_O ω + h × v; m v − h × ω].
+// Spatial inertia times motion: [I_O ω + h × v; m v − h × ω]. Written out in scalars: the Eigen
+// segment/cross expressions cost several times the 30 flops here (measured with callgrind).
 Vector6d apply(const SpatialInertia& I, const Vector6d& m) {
+  const double w0 = m[0], w1 = m[1], w2 = m[2], v0 = m[3], v1 = m[4], v2 = m[5];
+  const double h0 = I.h[0], h1 = I.h[1], h2 = I.h[2];
+  const Matrix3d& J = I.I;
   Vector6d f;
-  const Vector3d w = m.head<3>();
-  const Vector3d v = m.tail<3>();
-  f.head<3>() = I.I * w + I.h.cross(v);
-  f.tail<3>() = I.m * v - I.h.cross(w);
+  f[0] = J(0, 0) * w0 + J(0, 1) * w1 + J(0, 2) * w2 + (h1 * v2 - h2 * v1);
+  f[1] = J(1, 0) * w0 + J(1, 1) * w1 + J(1, 2) * w2 + (h2 * v0 - h0 * v2);
+  f[2] = J(2, 0) * w0 + J(2, 1) * w1 + J(2, 2) * w2 + (h0 * v1 - h1 * v0);
+  f[3] = I.m * v0 - (h1 * w2 - h2 * w1);
+  f[4] = I.m * v1 - (h2 * w0 - h0 * w2);
+  f[5] = I.m * v2 - (h0 * w1 - h1 * w0);
   return f;
 }
 
-// Motion cross product  a × b  (Featherstone crm).
+// Motion cross product  a × b  (Featherstone crm): [ω_a × ω_b; ω_a × v_b + v_a × ω_b].
 Vector6d crossMotion(const Vector6d& a, const Vector6d& b) {
   Vector6d r;
-  r.head<3>() = a.head<3>().cross(b.head<3>());
-  r.tail<3>() = a.head<3>().cross(b.tail<3>()) + a.tail<3>().cross(b.head<3>());
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+  r[3] = (a[1] * b[5] - a[2] * b[4]) + (a[4] * b[2] - a[5] * b[1]);
+  r[4] = (a[2] * b[3] - a[0] * b[5]) + (a[5] * b[0] - a[3] * b[2]);
+  r[5] = (a[0] * b[4] - a[1] * b[3]) + (a[3] * b[1] - a[4] * b[0]);
   return r;
 }
 
-// Force cross product  a ×* f  (Featherstone crf).
+// Force cross product  a ×* f  (Featherstone crf): [ω × n + v × f; ω × f].
 Vector6d crossForce(const Vector6d& a, const Vector6d& f) {
   Vector6d r;
-  r.head<3>() = a.head<3>().cross(f.head<3>()) + a.tail<3>().cross(f.tail<3>());
-  r.tail<3>() = a.head<3>().cross(f.tail<3>());
+  r[0] = (a[1] * f[2] - a[2] * f[1]) + (a[4] * f[5] - a[5] * f[4]);
+  r[1] = (a[2] * f[0] - a[0] * f[2]) + (a[5] * f[3] - a[3] * f[5]);
+  r[2] = (a[0] * f[1] - a[1] * f[0]) + (a[3] * f[4] - a[4] * f[3]);
+  r[3] = a[1] * f[5] - a[2] * f[4];
+  r[4] = a[2] * f[3] - a[0] * f[5];
+  r[5] = a[0] * f[4] - a[1] * f[3];
   return r;
 }
 
@@ -211,22 +225,27 @@ void crbaFromInertias(const RobotModel& model, RobotData& d) {
 
 // Backward pass of the RNEA (Featherstone 2008, §5.3): body forces f = I (A + A_offset) + V ×* I V from
 // the body accelerations A, accumulated towards the base and projected on the joint axes. A_offset is
-// added to every body acceleration (gravity as a fictitious upward acceleration). Writes τ (ours, not τ').
+// added to every body acceleration (gravity as a fictitious upward acceleration). Writes τ (ours, not τ')
+// and data.momentum_B = Σ I_b V_b.
 void rneaBackward(RobotData& d, const std::array<Vector6d, kNumBodies>& A, const Vector6d& A_offset,
                   Vector18d& tau) {
-  Vector6d F_base = apply(d.inertia_B[kBaseBody], A[kBaseBody] + A_offset) +
-                    crossForce(d.twist_B[kBaseBody], apply(d.inertia_B[kBaseBody], d.twist_B[kBaseBody]));
+  const Vector6d IV0 = apply(d.inertia_B[kBaseBody], d.twist_B[kBaseBody]);
+  Vector6d H = IV0;  // total spatial momentum, a by-product for computeAllTerms
+  Vector6d F_base = apply(d.inertia_B[kBaseBody], A[kBaseBody] + A_offset) + crossForce(d.twist_B[kBaseBody], IV0);
   for (std::size_t l = 0; l < kNumLegs; ++l) {
     Vector6d F = Vector6d::Zero();
     for (std::size_t k = kJointsPerLeg; k-- > 0;) {
       const std::size_t j = kJointsPerLeg * l + k;
       const std::size_t b = 1 + j;
       const SpatialInertia& I = d.inertia_B[b];
-      F += apply(I, A[b] + A_offset) + crossForce(d.twist_B[b], apply(I, d.twist_B[b]));
+      const Vector6d IV = apply(I, d.twist_B[b]);
+      H += IV;
+      F += apply(I, A[b] + A_offset) + crossForce(d.twist_B[b], IV);
       tau[6 + j] = d.S_B[j].dot(F);
     }
     F_base += F;
   }
+  d.momentum_B = H;
   tau.head<3>().noalias() = d.R_WB * F_base.tail<3>();
   tau.segment<3>(3) = F_base.head<3>();
 }
@@ -294,16 +313,22 @@ void footJdotV(RobotData& d) {
   }
 }
 
-// Centroidal momentum from Σ I_b V_b = I^c_total V_0 + Σ_j (I^c_j S_j) q̇_j, about O, then about the COM.
-void centroidal(RobotData& d, const Eigen::Ref<const Vector18d>& v) {
-  Vector6d H = apply(d.composite_base, d.twist_B[kBaseBody]);
-  for (std::size_t j = 0; j < kNumJoints; ++j) H += apply(d.composite_B[j], d.S_B[j]) * v[6 + j];
+// Centroidal quantities from the total spatial momentum H = [L_O; p] (base coordinates, about O).
+void centroidalFromMomentum(RobotData& d, const Vector6d& H) {
   const Vector3d com_B = d.composite_base.h / d.composite_base.m;
   d.com_W.noalias() = d.p_WB + d.R_WB * com_B;
   d.vcom_W.noalias() = d.R_WB * H.tail<3>() / d.composite_base.m;
   d.h_G.head<3>() = d.composite_base.m * d.vcom_W;
   const Vector3d L_G = H.head<3>() - com_B.cross(H.tail<3>());
   d.h_G.tail<3>().noalias() = d.R_WB * L_G;
+}
+
+// Σ I_b V_b = I^c_total V_0 + Σ_j (I^c_j S_j) q̇_j, then the centroidal quantities.
+void centroidal(RobotData& d, const Eigen::Ref<const Vector18d>& v) {
+  Vector6d H = apply(d.composite_base, d.twist_B[kBaseBody]);
+  for (std::size_t j = 0; j < kNumJoints; ++j) H += apply(d.composite_B[j], d.S_B[j]) * v[6 + j];
+  d.momentum_B = H;
+  centroidalFromMomentum(d, H);
 }
 
 }  // namespace
@@ -467,7 +492,7 @@ void computeAllTerms(const RobotModel& model, RobotData& data, const Eigen::Ref<
   accelerations(data, v, nullptr, data.acc_B);
   footJdotV(data);
   rneaBackward(data, data.acc_B, gravityOffset(model, data), data.h);
-  centroidal(data, v);
+  centroidalFromMomentum(data, data.momentum_B);
 }
 
 }  // namespace perceptive

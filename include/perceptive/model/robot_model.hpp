@@ -150,6 +150,10 @@ struct SpatialInertia {
 
 /// Mutable workspace and results of the algorithms. Every member is fixed-size, so RobotData lives on the
 /// stack or inside its owner and no algorithm allocates. Each field is valid after the call named above it.
+/// Every call that takes q (crba, rnea, ...) recomputes the base-frame kinematics it needs (p_WB, R_WB,
+/// R_BL, p_BL, axis_B, p_BF) but only forwardKinematics and computeAllTerms update the world poses
+/// (R_WL, p_WL, p_WF); calls without q (computeFootJacobians, computeFrameJacobian, ...) read the fields
+/// left by the last call that took q.
 struct RobotData {
   explicit RobotData(const RobotModel& model);
 
@@ -192,6 +196,7 @@ struct RobotData {
   SpatialInertia composite_base{};                                ///< whole robot
   std::array<Vector6d, kNumJoints> S_B{};                         ///< joint motion subspaces [a; p × a]
   std::array<Vector6d, kNumJoints> F_B{};                         ///< composite inertia × S (CRBA)
+  Vector6d momentum_B = Vector6d::Zero();                         ///< Σ I_b V_b [L_O; p], base coords
   Eigen::Matrix3d R_BW = Eigen::Matrix3d::Identity();             ///< R_WB^T
 };
 

@@ -1,0 +1,1 @@
+perceptive_add_bench(model model_bench.cpp)
