@@ -75,8 +75,11 @@ Eigen::Matrix3d legJacobian(const LegGeometry& geometry, const Eigen::Vector3d& 
 ///
 /// Unreachable targets (status kUnreachable): q is the configuration whose foot point is the point of
 /// the workspace (joint limits ignored) closest to the target: the leg stretched (or fully folded)
-/// toward it, or, for targets within |d| of the HAA axis, the leg pointing at the target's x with the
-/// foot level with the HAA axis. Ties between mirror-image closest points are broken toward q_current.
+/// toward it, or, for targets within |d| of the HAA axis, the foot level with the HAA axis at the
+/// target's x when the leg can put it there. With the HAA angle eliminated analytically this is a
+/// 1-D search per workspace-boundary circle (64 samples, golden section, Newton polish), about ten
+/// times the cost of the reachable case. Ties between mirror-image closest points (distances within
+/// 1e-12 m, e.g. foot below or above the hip when a_z = 0) are broken toward q_current's HAA.
 ///
 /// Joint limits (status kJointLimit): each joint outside [q_min, q_max] is clamped to the violated
 /// bound; p_B_foot_reached then differs from the target.
