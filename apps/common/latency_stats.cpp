@@ -41,7 +41,7 @@ double LatencyHistogram::percentile(double p) const {
   std::uint64_t cumulative = 0;
   for (std::size_t k = 0; k < bins_.size(); ++k) {
     cumulative += bins_[k];
-    if (cumulative >= rank) return std::min(static_cast<double>(k) * resolution_, max_);
+    if (cumulative >= rank) return std::min(static_cast<double>(k) / inv_resolution_, max_);  // 3/10 = 0.3 exactly
   }
   return max_;
 }

@@ -203,6 +203,7 @@ int main(int argc, char** argv) {
 
   while (!g_stop.load()) {
     if (lcm.handleTimeout(50) < 0) {
+      if (g_stop.load() || errno == EINTR) continue;  // a signal interrupted the wait
       std::cerr << "perceptive_controller: LCM handle failed, stopping\n";
       break;
     }

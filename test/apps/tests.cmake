@@ -12,3 +12,8 @@ perceptive_add_test(apps/sim_monitor_test.cpp LIBS sim_anymal_core)
 perceptive_add_test(apps/sim_watchdog_test.cpp MUJOCO LIBS sim_anymal_core)
 perceptive_add_test(apps/sim_lockstep_test.cpp MUJOCO LCM LIBS sim_anymal_core)
 perceptive_add_test(apps/sim_realtime_test.cpp MUJOCO LCM LIBS sim_anymal_core)
+# run_trial: sim + controller as LCM processes inside run_trial's private network namespace (integration).
+if(TARGET perceptive_app_common)
+  perceptive_add_test(apps/run_trial_integration_test.cpp LABEL integration LIBS perceptive_app_common)
+  add_dependencies(test_apps_run_trial_integration_test run_trial)
+endif()
