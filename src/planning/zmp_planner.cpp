@@ -653,10 +653,11 @@ ZmpPlanner::ZmpPlanner(const ZmpPlannerParams& p) : impl_(std::make_unique<Impl>
   // Approximate minimum degree ordering: the KKT systems are tiny, so MUMPS' cheapest analysis is
   // the fastest (measured ~20 % faster re-plans than the automatic choice).
   o->SetIntegerValue("mumps_pivot_order", 0);
-  // Initialise from an empty option stream: Initialize() would read ./ipopt.opt (no file I/O here).
-  std::istringstream no_options;
-  if (m.app->Initialize(no_options) != Ipopt::Solve_Succeeded) {
-    throw ConfigError("ZmpPlanner: Ipopt failed to initialise (IpoptApplication::Initialize)");
+  // Initialise from the given option text, never from a file: Initialize() would read ./ipopt.opt.
+  std::istringstream extra(p.ipopt_options);
+  if (m.app->Initialize(extra) != Ipopt::Solve_Succeeded) {
+    throw ConfigError("ZmpPlannerParams.ipopt_options: expected valid Ipopt options (\"name value\" "
+                      "per line), Ipopt rejected: '" + p.ipopt_options + "'");
   }
 }
 

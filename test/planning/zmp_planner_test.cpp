@@ -6,7 +6,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <string>
 #include <thread>
 
 #include <Eigen/Dense>
@@ -622,6 +626,38 @@ TEST(ZmpPlanner, TerrainModeKeepsTheInclinedZmpInsideOnStairs) {
   EXPECT_LE(cap, -pt.margin_m + 0.5e-3);
   EXPECT_LE(poly, -pt.margin_m + 0.5e-3);
   EXPECT_GT(max_shift, 1e-3);  // the inclined criterion really differs from the flat one here
+}
+
+// The exact Jacobian and Hessian of the nonlinear (terrain) mode against Ipopt's finite-difference
+// derivative checker at the starting point, on the stairs-like request of the previous test.
+TEST(ZmpPlanner, TerrainModeDerivativesMatchFiniteDifferences) {
+  TrotScenario s;
+  s.two_leg_s = 0.3;
+  s.four_leg_s = 0.1;
+  ZmpPlanRequest r = makeTrot(s);
+  r.terrain_a = 0.3;
+  for (SupportPhase& ph : r.phases) {
+    for (std::size_t leg = 0; leg < 4; ++leg) {
+      Eigen::Vector3d& f = ph.p_W_foot[leg];
+      f.z() = 0.45 * f.x() - 0.1 + (leg < 2 ? 0.03 : -0.03);
+    }
+  }
+  r.a_W_com_xy = Eigen::Vector2d(0.2, -0.1);  // a generic point: nonzero second derivatives
+  const std::string log = std::string(PERCEPTIVE_BINARY_DIR) + "/zmp_derivative_check.txt";
+  std::remove(log.c_str());
+  ZmpPlannerParams p;
+  p.terrain_following = true;
+  p.max_iterations = 1;  // the check runs before the first iteration
+  p.ipopt_options = "derivative_test second-order\nderivative_test_tol 1e-5\n"
+                    "derivative_test_perturbation 1e-6\nfile_print_level 5\noutput_file " + log + "\n";
+  {
+    ZmpPlanner planner(p);
+    EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kIterationLimit);
+  }
+  std::ifstream in(log);
+  ASSERT_TRUE(in.good()) << log;
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("No errors detected by derivative checker"), std::string::npos) << text;
 }
 
 TEST(ZmpPlanner, SamplingAndExchangeDoNotAllocate) {

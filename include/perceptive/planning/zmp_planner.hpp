@@ -27,6 +27,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -55,6 +56,10 @@ struct ZmpPlannerParams {
   double constraint_tolerance = 1e-6;  ///< Ipopt constr_viol_tol [m], > 0
   bool warm_start = true;              ///< warm start from the previous accepted solution
   double warm_mu_init = 1e-6;          ///< Ipopt mu_init for warm starts, > 0
+  /// Extra Ipopt options in Ipopt's options-file syntax ("name value" per line), applied once at
+  /// construction after the settings above (e.g. "derivative_test second-order" for debugging).
+  /// Options set per solve (warm_start_init_point, mu_init, warm_start_*_push) cannot be overridden.
+  std::string ipopt_options;
 };
 
 /// Input of one solve: the upcoming support phases and the current COM state.
