@@ -319,7 +319,7 @@ int main(int argc, char** argv) {
     const bool exited = waitpid(controller_pid, &status, WNOHANG) == controller_pid;
     if (!exited) status = stopChild(controller_pid, 2.0);
     std::cerr << "run_trial: the controller did not come up (" << describeStatus(status) << ")\n";
-    if (!keep_temp) std::system(("rm -rf '" + tmp + "'").c_str());
+    rmdir(tmp.c_str());  // still empty
     return 4;
   }
 
