@@ -231,6 +231,17 @@ int main(int argc, char** argv) {
 
   if (repo.empty()) repo = defaultRepoRoot();
   if (repo.empty()) return usageError("cannot find the repository root; pass --repo DIR");
+  // A relative scene file is taken from the current directory if it is there, else from the repository.
+  if (!scene.empty() && scene[0] != '/') {
+    if (pathExists(scene)) {
+      char cwd[4096];
+      if (getcwd(cwd, sizeof cwd) != nullptr) scene = std::string(cwd) + "/" + scene;
+    } else if (pathExists(repo + "/" + scene)) {
+      scene = repo + "/" + scene;
+    } else {
+      return usageError("--scene '" + scene + "': no such file in the current directory or in " + repo);
+    }
+  }
   if (scenarios_file.empty()) scenarios_file = repo + "/config/scenarios.yaml";
 
   // The scenario's command and duration (for the controller and the wall-time guard).

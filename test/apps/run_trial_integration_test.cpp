@@ -111,6 +111,38 @@ TEST(RunTrialIntegrationTest, FlatStandLockstepReportsAStandingRobot) {
   EXPECT_EQ(rep2.at("impedance").asString(), "off");
 }
 
+// A trial that ends in a fall still ran: exit 0, the simulator's reason in the report.
+TEST(RunTrialIntegrationTest, FallIsReportedWithExitZero) {
+  if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
+  // 3 kN sideways on the base for 0.3 s from t = 1 s (sim option passed through).
+  const Result r = runTrial("--scenario flat --duration 3 --sim-arg --push --sim-arg 1.0,0.3,0,3000,0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json rep = Json::parse(r.out);
+  EXPECT_FALSE(rep.at("success").asBool());
+  EXPECT_EQ(rep.at("outcome").asString(), "fall");
+  const std::string reason = rep.at("failure_reason").asString();
+  EXPECT_TRUE(reason == "orientation" || reason == "base_height" || reason.rfind("body_contact:", 0) == 0) << reason;
+  EXPECT_EQ(reason, rep.at("sim").at("failure_reason").asString());
+  EXPECT_GT(rep.at("duration_s").asNumber(), 1.0);  // not before the push
+  EXPECT_LT(rep.at("duration_s").asNumber(), 3.0);
+  // The controller answered every state up to the fall.
+  EXPECT_EQ(rep.at("controller_stats").at("ticks").asNumber(), rep.at("sim").at("ticks").asNumber());
+}
+
+// Real-time mode: both processes run against the wall clock; only the plumbing is asserted (timing
+// figures belong to benchmarks and reports, not to unit tests).
+TEST(RunTrialIntegrationTest, RealtimeTrialRunsAndRecordsItsMode) {
+  if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
+  const Result r = runTrial("--scenario flat --duration 1 --realtime --sim-arg --camera --sim-arg off");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json rep = Json::parse(r.out);
+  EXPECT_EQ(rep.at("mode").asString(), "realtime");
+  EXPECT_EQ(rep.at("controller_stats").at("time_mode").asString(), "realtime");
+  EXPECT_NE(rep.at("outcome").asString(), "controller_timeout");
+  EXPECT_GT(rep.at("controller_stats").at("ticks").asNumber(), 0.0);
+  EXPECT_NE(r.err.find("perceptive_controller: real-time loop at 400 Hz: "), std::string::npos) << r.err;
+}
+
 TEST(RunTrialIntegrationTest, TrotIsRefusedAndTheTrialDoesNotRun) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
   const Result r = runTrial("--scenario flat --controller-kind trot --duration 1");
