@@ -259,6 +259,11 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
       }
       core.step(secondsSince(wall0));
       addNs(deadline, period_ns);
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      if (now.tv_sec > deadline.tv_sec || (now.tv_sec == deadline.tv_sec && now.tv_nsec > deadline.tv_nsec)) {
+        ++summary.realtime_overruns;  // this period's work ended after its deadline
+      }
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
       }
     }
@@ -305,6 +310,7 @@ std::string summaryJson(const RunSummary& s) {
     << "  \"wall_time_s\": " << num(s.wall_time_s) << ",\n"
     << "  \"camera_frames\": " << s.camera_frames << ",\n"
     << "  \"camera_frames_skipped\": " << s.camera_frames_skipped << ",\n"
+    << "  \"realtime_overruns\": " << s.realtime_overruns << ",\n"
     << "  \"ticks\": " << s.ticks << ",\n"
     << "  \"mujoco_warnings\": " << s.mujoco_warnings << ",\n"
     << "  \"mujoco_warning_text\": " << jsonString(s.mujoco_warning_text) << "\n"

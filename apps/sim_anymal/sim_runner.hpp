@@ -52,6 +52,7 @@ struct RunSummary {
   double wall_time_s = 0.0;
   int camera_frames = 0;
   int camera_frames_skipped = 0;
+  int realtime_overruns = 0;        ///< real time: periods whose work ended after their deadline
   std::int64_t ticks = 0;
   int mujoco_warnings = 0;
   std::string mujoco_warning_text;  ///< e.g. "mjWARN_CONTACTFULL x3"; "" if none
@@ -71,7 +72,8 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
 
 /// The summary JSON of the protocol: {"success", "outcome", "failure_reason", "sim_time_s", "distance_m",
 /// "duration_s", "mean_velocity_mps", "start", "goal", "final_base", "watchdog_trips", "wall_time_s",
-/// "camera_frames"} plus "camera_frames_skipped", "ticks", "mujoco_warnings", "mujoco_warning_text".
+/// "camera_frames"} plus "camera_frames_skipped", "realtime_overruns", "ticks", "mujoco_warnings",
+/// "mujoco_warning_text".
 std::string summaryJson(const RunSummary& summary);
 
 }  // namespace perceptive::sim
