@@ -76,7 +76,7 @@ std::string findSibling(const std::string& name) {
   return "";
 }
 
-pid_t spawn(const std::vector<std::string>& argv, int keep_fd) {
+pid_t spawn(const std::vector<std::string>& argv) {
   std::vector<char*> cargv;
   for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
   cargv.push_back(nullptr);
@@ -86,7 +86,6 @@ pid_t spawn(const std::vector<std::string>& argv, int keep_fd) {
     dup2(STDERR_FILENO, STDOUT_FILENO);
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
-    (void)keep_fd;
     execv(cargv[0], cargv.data());
     std::fprintf(stderr, "run_trial: exec %s: %s\n", cargv[0], std::strerror(errno));
     _exit(127);
@@ -319,7 +318,7 @@ int main(int argc, char** argv) {
                                     "--stats", stats_path, "--lcm-url", kTrialLcmUrl, "--repo", repo,
                                     "--ready-fd", std::to_string(ready[1])};
   cargs.insert(cargs.end(), controller_extra.begin(), controller_extra.end());
-  const pid_t controller_pid = spawn(cargs, ready[1]);
+  const pid_t controller_pid = spawn(cargs);
   close(ready[1]);
   char byte = 0;
   pollfd pfd{ready[0], POLLIN, 0};
@@ -355,7 +354,7 @@ int main(int argc, char** argv) {
     sargs.insert(sargs.end(), {"--duration", d});
   }
   sargs.insert(sargs.end(), sim_extra.begin(), sim_extra.end());
-  const pid_t sim_pid = spawn(sargs, -1);
+  const pid_t sim_pid = spawn(sargs);
 
   // Wall-time guard: generous in lockstep (slower than real time on a loaded machine), tight in real time.
   const double guard_s = wall_timeout ? *wall_timeout : (realtime ? sim_duration + 30.0 : 30.0 * sim_duration + 60.0);
