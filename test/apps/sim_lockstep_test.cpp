@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -161,6 +163,60 @@ TEST(SimLockstep, NoControllerEndsWithControllerTimeout) {
   EXPECT_EQ(r.summary.ticks, 0);
   EXPECT_GE(r.summary.wall_time_s, 0.05);
   EXPECT_NE(summaryJson(r.summary).find("\"outcome\": \"controller_timeout\""), std::string::npos);
+}
+
+// The robot's joints are only damped (MODE_DAMPING answers): it sinks onto a bump under the front of its
+// base (not under the base origin, so the base-height rule does not fire first) and the run ends with a
+// fall naming the robot geom that touched the terrain.
+struct Damper {
+  lcm::LCM* lcm = nullptr;
+  void onState(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::robot_state_t* s) {
+    perceptive_lcm::joint_command_t c{};
+    c.state_seq = s->seq;
+    c.mode = perceptive_lcm::joint_command_t::MODE_DAMPING;
+    for (int j = 0; j < 12; ++j) c.kd[j] = 5.0;
+    lcm->publish(ch::JOINT_COMMAND, &c);
+  }
+};
+
+TEST(SimLockstep, BodyContactWithTerrainEndsTheRunAsFall) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("sim_lockstep_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "bump.xml") << R"(<mujoco><worldbody>
+  <geom name="bump" type="box" size="0.08 0.08 0.2" pos="0.47 0 0.2"/>
+</worldbody></mujoco>)";
+  SceneConfig scene;
+  scene.kind = SceneConfig::Kind::kMjcf;
+  scene.mjcf = (dir / "bump.xml").string();
+  StartPose start;
+  start.p_WB = Eigen::Vector3d(0.0, 0.0, kStandingZ);
+  SimCoreConfig core_cfg;
+  core_cfg.watchdog_enabled = false;
+  SimCore core(loadScene(scene, kRepo), start, core_cfg);
+  fs::remove_all(dir);
+  ASSERT_TRUE(core.scene().floor_added);
+  RunConfig run;
+  run.camera_enabled = false;
+  run.start = start;
+  run.monitor.start_xy = start.p_WB.head<2>();
+  run.monitor.goal_xy = Eigen::Vector2d(5.0, 0.0);
+  run.monitor.duration_s = 3.0;
+  lcm::LCM lcm("memq://");
+  Damper damper{&lcm};
+  auto* sub = lcm.subscribe(ch::ROBOT_STATE, &Damper::onState, &damper);
+  const RunSummary s = runSimulation(core, lcm, run);
+  lcm.unsubscribe(sub);
+  EXPECT_EQ(s.outcome, Outcome::kFall);
+  EXPECT_EQ(s.failure_reason.rfind("body_contact:base_face_front", 0), 0u) << s.failure_reason;
+  EXPECT_LT(s.sim_time_s, 3.0);
+  EXPECT_GT(core.heightAboveTerrain(), 0.25);  // the base-height rule did not end it
+  const int g = core.bodyContactGeom();
+  ASSERT_GE(g, 0);
+  EXPECT_EQ(s.failure_reason, std::string("body_contact:") + mj_id2name(&core.model(), mjOBJ_GEOM, g));
+  EXPECT_EQ(s.camera_frames, 0);
+  std::printf("[ info ] damped robot: %s (%s) at t = %.4f s\n", outcomeName(s.outcome), s.failure_reason.c_str(),
+              s.sim_time_s);
 }
 
 }  // namespace

@@ -222,4 +222,19 @@ TEST(SimWatchdog, TimestepMustDivideTheControlPeriod) {
   EXPECT_EQ(makeCore(cfg).substeps(), 10);
 }
 
+// A MuJoCo warning (here a NaN velocity: MuJoCo resets the state and raises mjWARN_BADQVEL) is counted
+// and named, so the run summary can say so.
+TEST(SimWatchdog, MujocoWarningsAreCountedAndNamed) {
+  SimCore core = makeCore(oneSubstep());
+  EXPECT_EQ(core.warningCount(), 0);
+  EXPECT_EQ(core.warningText(), "");
+  const auto previous = mju_user_warning;
+  mju_user_warning = [](const char*) {};  // keep the test output clean (default: MUJOCO_LOG.TXT)
+  core.data().qvel[0] = std::nan("");
+  core.step(0.0);
+  mju_user_warning = previous;
+  EXPECT_EQ(core.warningCount(), 1);
+  EXPECT_EQ(core.warningText(), "mjWARN_BADQVEL x1");
+}
+
 }  // namespace
