@@ -261,9 +261,17 @@ LegIkResult solveLegIk(const LegGeometry& g, const Eigen::Vector3d& p_B_foot,
       const std::array<double, 2> radii{p.r_max, p.r_min};
       const std::array<double, 2> knees{p.phi, p.phi + kPi};  // stretched, fully folded
       const double step = kTwoPi / kCircleSamples;
+      // Lower bound for any fully folded foot: its 3-D distance from the HFE is
+      // ℓ_in = sqrt(r_min² + (b_y + c_y)²), and the HFE circles the HAA axis at radius sqrt(a_y² + a_z²).
+      const double lateral_hfe_foot = p.d - g.p_HAA_HFE.y();
+      const double folded_lower_bound =
+          std::hypot(u, rho - std::hypot(g.p_HAA_HFE.y(), p.az)) -
+          std::sqrt(p.r_min * p.r_min + lateral_hfe_foot * lateral_hfe_foot);
+      double best_stretched = kInfinity;
       for (std::size_t ci = 0; ci < radii.size(); ++ci) {
         const double radius = radii[ci];
         if (radius < kTinyLength) continue;
+        if (ci == 1 && folded_lower_bound > best_stretched) continue;  // folded leg cannot be closer
         const CircleProblem f{u, rho, p.d, p.az, radius};
         std::array<double, 2> best_value{kInfinity, kInfinity};
         std::array<double, 2> best_theta{0.0, 0.0};
@@ -291,6 +299,7 @@ LegIkResult solveLegIk(const LegGeometry& g, const Eigen::Vector3d& p_B_foot,
           cand.q_kfe = knees[ci];
           cand.distance = std::sqrt(f(theta));
           cand.valid = true;
+          if (ci == 0) best_stretched = std::min(best_stretched, cand.distance);
         }
       }
       double best_haa_gap = 0.0;

@@ -524,12 +524,14 @@ TEST(LegKinematics, DampedLeastSquaresStaysBoundedAtStretchedLeg) {
 TEST(LegKinematics, WorldFrameRatesMatchFiniteDifferencesOfFootMotion) {
   std::mt19937_64 rng(8);
   double worst = 0.0;
+  int tested = 0;
   for (const NamedLeg& leg : allLegs()) {
     const LegGeometry& g = leg.geometry;
-    const double phi = stretchedKnee(g);
     for (int k = 0; k < 200; ++k) {
       const Eigen::Vector3d q0 = randomQ(g, rng);
-      if (std::abs(std::sin(q0.z() - phi)) < 0.3) continue;
+      // Well-conditioned J only, so the finite-difference error is not amplified by J⁻¹.
+      if (Eigen::JacobiSVD<Eigen::Matrix3d>(legJacobian(g, q0)).singularValues()(2) < 0.05) continue;
+      ++tested;
       const Eigen::Vector3d qd = uniformVector(-3.0, 3.0, rng);
       std::normal_distribution<double> normal;
       const Eigen::Matrix3d R0 =
@@ -552,7 +554,8 @@ TEST(LegKinematics, WorldFrameRatesMatchFiniteDifferencesOfFootMotion) {
       EXPECT_LT((v_rel - legJacobian(g, q0) * qd).norm(), 1e-7);
     }
   }
-  EXPECT_LT(worst, 1e-6);
+  EXPECT_LT(worst, 1e-7);
+  EXPECT_GT(tested, 500);
   RecordProperty("worst_relative_rate_error", scientific(worst));
 }
 
