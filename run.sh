@@ -22,7 +22,10 @@ configure_release() {
 case "$mode" in
   main)
     configure_release
-    exec build/release/apps/perceptive_main "$@"
+    # Until the blind/perceptive trot lands (issue #7), the main job is the most complete part that exists:
+    # the simulated ANYmal standing up and standing on the default (flat) scenario, in lockstep.
+    if [ $# -eq 0 ]; then set -- --scenario flat --controller-kind stand --duration 10; fi
+    exec build/release/apps/run_trial/run_trial "$@"
     ;;
   test)
     configure_release

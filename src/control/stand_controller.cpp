@@ -106,7 +106,7 @@ bool StandController::isValid(const RobotState& state) {
   return state.q_j.allFinite() && state.qd_j.allFinite();
 }
 
-void StandController::reset(const RobotState& state) {
+void StandController::reset(const RobotState& state) noexcept {
   sigma_ = 0.0;
   if (std::isfinite(state.t_s) && state.q_j.allFinite()) {
     q_start_ = state.q_j;

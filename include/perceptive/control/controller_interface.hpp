@@ -62,7 +62,7 @@ class Controller {
  public:
   virtual ~Controller() = default;
   /// Called once before the first update (and after a restart) with the current state.
-  virtual void reset(const RobotState& state) = 0;
+  virtual void reset(const RobotState& state) noexcept = 0;
   /// Computes the joint command for `state` (measured at state.t_s) under `command`.
   virtual ControlStatus update(const RobotState& state, const OperatorCommand& command,
                                JointCommand& out) noexcept = 0;

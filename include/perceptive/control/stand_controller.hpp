@@ -47,7 +47,7 @@ class StandController final : public Controller {
 
   /// Starts the ramp at state.t_s from state.q_j. If state.q_j or state.t_s is not finite, the ramp is
   /// (re)started by the first update() whose state is valid.
-  void reset(const RobotState& state) override;
+  void reset(const RobotState& state) noexcept override;
 
   /// Writes the ramp/hold command (kTorque, returns kOk). On a non-finite or implausible state (any
   /// non-finite field, a quaternion norm outside [0.5, 2]) writes the damping command
