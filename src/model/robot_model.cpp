@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "perceptive/model/robot_model.hpp"
+#include "perceptive/model/sincos.hpp"
 
 namespace perceptive {
 namespace {
@@ -102,6 +103,8 @@ Vector3d pointAcceleration(const Vector6d& V, const Vector6d& A, const Vector3d&
 // Body poses in the base frame, joint axes, foot points, base orientation.
 void kinematicsBase(const RobotModel& model, RobotData& d, const Eigen::Ref<const Vector19d>& q) {
   d.p_WB = q.head<3>();
+  d.R_BL[kBaseBody].setIdentity();
+  d.p_BL[kBaseBody].setZero();
   const double n = q.segment<4>(3).norm();
   const Eigen::Quaterniond quat_WB(q[3] / n, q[4] / n, q[5] / n, q[6] / n);
   d.R_WB = quat_WB.toRotationMatrix();
@@ -110,9 +113,8 @@ void kinematicsBase(const RobotModel& model, RobotData& d, const Eigen::Ref<cons
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const std::size_t j = kJointsPerLeg * l + k;
       const std::size_t b = 1 + j;
-      const double qj = q[7 + j];
-      const double c = std::cos(qj);
-      const double s = std::sin(qj);
+      double s, c;
+      sinCos(q[7 + j], s, c);
       if (k == 0) {
         d.p_BL[b] = model.jointOffset(b);
         d.R_BL[b] = Matrix3d::Identity();
@@ -157,6 +159,8 @@ void kinematicsVelocity(RobotData& d, const Eigen::Ref<const Vector18d>& v) {
 }
 
 // Spatial inertia of every body about O in base coordinates, and the composite inertia of every subtree.
+// (A scalar version on the 6 distinct entries was tried: without FMA it takes more instructions than
+// Eigen's SSE2 products.)
 void updateInertias(const RobotModel& model, RobotData& d) {
   for (std::size_t b = 0; b < kNumBodies; ++b) {
     const BodyInertia& body = model.bodyInertia(b);
@@ -197,30 +201,39 @@ void crbaFromInertias(const RobotModel& model, RobotData& d) {
   const SpatialInertia& C = d.composite_base;
   const Matrix3d& R = d.R_WB;
   M.setZero();
-  M.block<3, 3>(0, 0).diagonal().setConstant(C.m);
-  const Matrix3d hx = skew(C.h);
-  M.block<3, 3>(0, 3).noalias() = -R * hx;        // R M'_vω, M'_vω = −[h]×
-  M.block<3, 3>(3, 0) = M.block<3, 3>(0, 3).transpose();
-  M.block<3, 3>(3, 3) = C.I;
+  for (int i = 0; i < 3; ++i) {
+    M(i, i) = C.m;
+    // row i of R M'_vω = −R [h]× is h × (row i of R)
+    const Vector3d hr = C.h.cross(R.row(i).transpose());
+    for (int k = 0; k < 3; ++k) {
+      M(i, 3 + k) = hr[k];
+      M(3 + k, i) = hr[k];
+      M(3 + i, 3 + k) = C.I(i, k);
+    }
+  }
   for (std::size_t j = 0; j < kNumJoints; ++j) {
-    d.F_B[j] = apply(d.composite_B[j], d.S_B[j]);
-    const std::size_t col = 6 + j;
-    M.block<3, 1>(0, col).noalias() = R * d.F_B[j].tail<3>();
-    M.block<3, 1>(3, col) = d.F_B[j].head<3>();
-    M.block<1, 6>(col, 0) = M.block<6, 1>(0, col).transpose();
+    const Vector6d F = apply(d.composite_B[j], d.S_B[j]);
+    d.F_B[j] = F;
+    const int col = 6 + static_cast<int>(j);
+    for (int i = 0; i < 3; ++i) {
+      const double lin = R(i, 0) * F[3] + R(i, 1) * F[4] + R(i, 2) * F[5];  // R · linear part
+      M(i, col) = lin;
+      M(col, i) = lin;
+      M(3 + i, col) = F[i];
+      M(col, 3 + i) = F[i];
+    }
     const std::size_t j0 = j - j % kJointsPerLeg;
     for (std::size_t i = j0; i <= j; ++i) {
-      const double Mij = d.S_B[i].dot(d.F_B[j]);
+      const double Mij = d.S_B[i].dot(F);
       M(6 + i, col) = Mij;
       M(col, 6 + i) = Mij;
     }
     M(col, col) += model.options().armature;
   }
-  const Vector3d com_B = C.h / C.m;
-  d.com_W.noalias() = d.p_WB + R * com_B;
+  const double inv_m = 1.0 / C.m;
+  d.com_W.noalias() = d.p_WB + R * (C.h * inv_m);
   d.J_com.block<3, 3>(0, 0).setIdentity();
-  d.J_com.block<3, 3>(0, 3) = M.block<3, 3>(0, 3) / C.m;
-  d.J_com.block<3, 12>(0, 6) = M.block<3, 12>(0, 6) / C.m;
+  d.J_com.block<3, 15>(0, 3) = M.block<3, 15>(0, 3) * inv_m;
 }
 
 // Backward pass of the RNEA (Featherstone 2008, §5.3): body forces f = I (A + A_offset) + V ×* I V from

@@ -15,6 +15,7 @@
 #include "alloc_counter.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/model/robot_model.hpp"
+#include "perceptive/model/sincos.hpp"
 #include "robot_model_test_urdf.hpp"
 
 namespace perceptive {
@@ -535,6 +536,40 @@ TEST_F(RobotModelTest, NonUnitQuaternionActsAsNormalised) {
   EXPECT_LT((d1.M - d2.M).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_LT((d1.h - d2.h).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_LT((d1.p_WF[2] - d2.p_WF[2]).norm(), 1e-15);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// sinCos against the C library: within 1 ulp of 1 (2.3e-16) everywhere up to |x| = 1e5, including the
+// multiples of π/2 where the reduction cancels, and the library fallback beyond.
+
+TEST(SinCos, MatchesLibmToOneUlp) {
+  std::mt19937 rng(99);
+  double worst = 0.0;
+  auto check = [&](double x) {
+    double s, c;
+    sinCos(x, s, c);
+    const double e = std::max(std::abs(s - std::sin(x)), std::abs(c - std::cos(x)));
+    worst = std::max(worst, e);
+    ASSERT_LE(e, 2.3e-16) << "x = " << x;
+  };
+  for (double range : {1.0, 4.0, 10.0, 100.0, 1e5}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int i = 0; i < 200000; ++i) check(u(rng));
+  }
+  for (int k = -1000; k <= 1000; ++k) {
+    const double x = k * M_PI_2;
+    check(x);
+    check(std::nextafter(x, 1e9));
+    check(std::nextafter(x, -1e9));
+  }
+  for (double x : {0.0, -0.0, 1e-300, 5e-324, M_PI_4, -M_PI_4, 1e5, -1e5}) check(x);
+  double s, c;
+  sinCos(3e7, s, c);  // library fallback
+  EXPECT_EQ(s, std::sin(3e7));
+  EXPECT_EQ(c, std::cos(3e7));
+  sinCos(std::numeric_limits<double>::quiet_NaN(), s, c);
+  EXPECT_TRUE(std::isnan(s) && std::isnan(c));
+  std::cout << "[ sinCos ] worst |error| vs libm " << worst << "\n";
 }
 
 // ---------------------------------------------------------------------------------------------------------
