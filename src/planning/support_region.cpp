@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Dense>
 
@@ -27,10 +28,10 @@ bool segmentRegion(const Eigen::Vector3d& A, const Eigen::Vector3d& B, double ma
   const Eigen::Vector3d n_plane = n_terrain - n_terrain.dot(seg) * seg;
   if (!(std::abs(n_plane.z()) > 1e-6 * n_plane.norm())) return false;
   region.kind = SupportRegion::Kind::kSegment;
-  region.num_rows = 4;
-  region.n = {nrm, Eigen::Vector2d(-nrm), u, Eigen::Vector2d(-u)};
-  region.b = {nrm.dot(a) + line_tolerance_m, -nrm.dot(a) + line_tolerance_m,
-              u.dot(bxy) - margin_m, -u.dot(a) - margin_m};
+  region.num_rows = 2;
+  region.n = {nrm, u, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  region.lo = {nrm.dot(a) - line_tolerance_m, u.dot(a) + margin_m, 0.0, 0.0};
+  region.b = {nrm.dot(a) + line_tolerance_m, u.dot(bxy) - margin_m, 0.0, 0.0};
   region.plane_a = -n_plane.x() / n_plane.z();
   region.plane_b = -n_plane.y() / n_plane.z();
   region.plane_c = A.z() - region.plane_a * A.x() - region.plane_b * A.y();
@@ -90,6 +91,7 @@ bool computeSupportRegion(const SupportPhase& phase, double margin_m, double lin
     const Eigen::Vector2d n_out = Eigen::Vector2d(e.y(), -e.x()).normalized();  // CCW -> outward
     region.n[i] = n_out;
     region.b[i] = n_out.dot(hull[i]) - margin_m;
+    region.lo[i] = -std::numeric_limits<double>::infinity();
   }
   // Least-squares support plane z = a x + b y + c through the stance feet.
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();

@@ -79,9 +79,18 @@ struct RowKey {
   RowType type = RowType::kInitial;
   std::uint8_t sub = 0;                         // axis/derivative for equalities
   double t_abs = 0.0;                           // absolute time of the row
-  Eigen::Vector2d n = Eigen::Vector2d::Zero();  // ZMP rows: half-plane
-  double b = 0.0;
+  Eigen::Vector2d n = Eigen::Vector2d::Zero();  // ZMP rows: normal, offset and bounds
+  double c = 0.0, lo = 0.0, hi = 0.0;
 };
+
+// One ZMP constraint row of a phase, imposed at every sample of the phase.
+//  flat mode:    lo <= n . p_zmp <= hi                       (c unused)
+//  terrain mode: lo <= (P D - N Q - c D) / g <= hi, with (lo, hi) = (-inf, 0) or (0, inf)
+struct ZmpRow {
+  Eigen::Vector2d n = Eigen::Vector2d::Zero();
+  double c = 0.0, lo = -kInf, hi = kInf;
+};
+constexpr std::size_t kMaxZmpRows = 8;
 
 // The NLP in Ipopt's TNLP form. Sized once (capacity for ZmpPlannerParams::max_phases phases); each
 // solve fills it through setup().
@@ -89,9 +98,10 @@ class ZmpNlp : public Ipopt::TNLP {
  public:
   ZmpNlp(const ZmpPlannerParams& params, std::atomic<bool>& stop) : params_(params), stop_(stop) {
     const std::size_t P = params.max_phases, N = params.samples_per_phase;
-    const std::size_t max_rows = 6 + 6 * (P - 1) + P * N * 5;
+    const std::size_t max_rows = 6 + 6 * (P - 1) + P * N * (kMaxZmpRows + 1);
     T_.reserve(P);
     regions_.reserve(P);
+    zmp_rows_.reserve(P);
     H6_.reserve(P);
     lin_.reserve(P);
     keys_.reserve(max_rows);
@@ -107,13 +117,26 @@ class ZmpNlp : public Ipopt::TNLP {
     P_ = request.phases.size();
     T_.clear();
     regions_.assign(regions.begin(), regions.end());
+    zmp_rows_.clear();
+    for (const SupportRegion& reg : regions_) {
+      ZmpRows rows;
+      for (std::size_t i = 0; i < reg.num_rows; ++i) {
+        const bool has_lo = std::isfinite(reg.lo[i]);
+        if (!params_.terrain_following) {
+          // A two-sided row is one Ipopt constraint with both bounds (one slack, not two).
+          rows.row[rows.count++] = {reg.n[i], 0.0, has_lo ? reg.lo[i] : -kInf, reg.b[i]};
+        } else {
+          // (P D - N Q - c D) / g changes with c, so each side is its own row.
+          rows.row[rows.count++] = {reg.n[i], reg.b[i], -kInf, 0.0};
+          if (has_lo) rows.row[rows.count++] = {reg.n[i], reg.lo[i], 0.0, kInf};
+        }
+      }
+      zmp_rows_.push_back(rows);
+    }
     H6_.clear();
     lin_.clear();
     keys_.clear();
     const std::size_t N = params_.samples_per_phase;
-    const double h = request.com_height_m, g = request.gravity_mps2;
-    (void)h;
-    (void)g;
     constant_ = 0.0;
     double t0 = request.t_start_s;
     for (std::size_t k = 0; k < P_; ++k) {
@@ -146,12 +169,13 @@ class ZmpNlp : public Ipopt::TNLP {
     }
     t0 = request.t_start_s;
     for (std::size_t k = 0; k < P_; ++k) {
-      const SupportRegion& reg = regions_[k];
+      const ZmpRows& rows = zmp_rows_[k];
       const double dt = T_[k] / static_cast<double>(N - 1);
-      for (std::size_t s = 0; reg.num_rows > 0 && s < N; ++s) {
+      for (std::size_t s = 0; rows.count > 0 && s < N; ++s) {
         const double t = t0 + dt * static_cast<double>(s);
-        for (std::size_t i = 0; i < reg.num_rows; ++i) {
-          keys_.push_back({RowType::kZmp, static_cast<std::uint8_t>(i), t, reg.n[i], reg.b[i]});
+        for (std::size_t i = 0; i < rows.count; ++i) {
+          const ZmpRow& z = rows.row[i];
+          keys_.push_back({RowType::kZmp, static_cast<std::uint8_t>(i), t, z.n, z.c, z.lo, z.hi});
         }
         if (params_.terrain_following) keys_.push_back({RowType::kLoad, 0, t});
       }
@@ -202,8 +226,8 @@ class ZmpNlp : public Ipopt::TNLP {
           g_l[i] = g_u[i] = 0.0;
           break;
         case RowType::kZmp:
-          g_l[i] = -kInf;
-          g_u[i] = params_.terrain_following ? 0.0 : key.b;
+          g_l[i] = key.lo;
+          g_u[i] = key.hi;
           break;
         case RowType::kLoad:
           g_l[i] = params_.min_load_ratio;
@@ -293,13 +317,13 @@ class ZmpNlp : public Ipopt::TNLP {
       Eigen::Matrix<double, 12, 12> H = Eigen::Matrix<double, 12, 12>::Zero();
       H.topLeftCorner<6, 6>() = obj_factor * H6_[k];
       H.bottomRightCorner<6, 6>() = obj_factor * H6_[k];
-      const SupportRegion& reg = regions_[k];
+      const ZmpRows& rows = zmp_rows_[k];
       const double dt = T_[k] / static_cast<double>(N - 1);
-      for (std::size_t s = 0; reg.num_rows > 0 && s < N; ++s) {
+      for (std::size_t s = 0; rows.count > 0 && s < N; ++s) {
         const Basis b = basisAt(dt * static_cast<double>(s));
-        for (std::size_t i = 0; i < reg.num_rows; ++i, ++row) {
+        for (std::size_t i = 0; i < rows.count; ++i, ++row) {
           if (!params_.terrain_following) continue;
-          const TerrainRow t = terrainRow(k, i, b);
+          const TerrainRow t = terrainRow(k, rows.row[i].n, b);
           const double l = lambda[row] / req_->gravity_mps2;
           H += l * (t.p * t.d.transpose() + t.d * t.p.transpose() - t.nn * t.q.transpose() -
                     t.q * t.nn.transpose());
@@ -336,13 +360,13 @@ class ZmpNlp : public Ipopt::TNLP {
     Vec12 p, q, d, nn;
     double n0;
   };
-  TerrainRow terrainRow(std::size_t k, std::size_t i, const Basis& b) const {
+  TerrainRow terrainRow(std::size_t k, const Eigen::Vector2d& n, const Basis& b) const {
     const SupportRegion& reg = regions_[k];
     const ZmpPlanRequest& r = *req_;
     const double da = r.terrain_a - reg.plane_a, db = r.terrain_b - reg.plane_b;
     TerrainRow t;
-    t.p << reg.n[i].x() * b.d0, reg.n[i].y() * b.d0;
-    t.q << reg.n[i].x() * b.d2, reg.n[i].y() * b.d2;
+    t.p << n.x() * b.d0, n.y() * b.d0;
+    t.q << n.x() * b.d2, n.y() * b.d2;
     t.d << da * b.d2, db * b.d2;
     t.nn << da * b.d0, db * b.d0;
     t.n0 = r.terrain_c - reg.plane_c + r.com_height_m;
@@ -393,25 +417,27 @@ class ZmpNlp : public Ipopt::TNLP {
     const double inv_g = 1.0 / req_->gravity_mps2;
     for (std::size_t k = 0; k < P_; ++k) {
       const SupportRegion& reg = regions_[k];
+      const ZmpRows& rows = zmp_rows_[k];
       const double dt = T_[k] / static_cast<double>(N - 1);
       const std::size_t col = k * kVarsPerPhase;
       Vec12 c = Vec12::Zero();
       if (x != nullptr) c = Eigen::Map<const Vec12>(x + col);
-      for (std::size_t s = 0; reg.num_rows > 0 && s < N; ++s) {
+      for (std::size_t s = 0; rows.count > 0 && s < N; ++s) {
         const Basis b = basisAt(dt * static_cast<double>(s));
-        for (std::size_t i = 0; i < reg.num_rows; ++i, ++row) {
+        for (std::size_t i = 0; i < rows.count; ++i, ++row) {
+          const ZmpRow& z = rows.row[i];
           Vec12 grad;
           if (!params_.terrain_following) {
-            // Flat ZMP, p_zmp = p - h/g p'' (point-mass model of [8]): linear row n . p_zmp <= b.
+            // Flat ZMP, p_zmp = p - h/g p'' (point-mass model of [8]): linear row lo <= n . p_zmp <= hi.
             const Vec6 w = b.d0 - h_over_g * b.d2;
-            grad << reg.n[i].x() * w, reg.n[i].y() * w;
+            grad << z.n.x() * w, z.n.y() * w;
             if (g != nullptr) g[row] = grad.dot(c);
           } else {
-            // Inclined support plane: (P D - N Q - b D) / g <= 0 (see the header).
-            const TerrainRow t = terrainRow(k, i, b);
+            // Inclined support plane: (P D - N Q - c D) / g against 0 (see the header).
+            const TerrainRow t = terrainRow(k, z.n, b);
             const double P = t.p.dot(c), Q = t.q.dot(c);
             const double D = req_->gravity_mps2 + t.d.dot(c), Nn = t.n0 + t.nn.dot(c);
-            const double bi = reg.b[i];
+            const double bi = z.c;
             if (g != nullptr) g[row] = (P * D - Nn * Q - bi * D) * inv_g;
             grad = (t.p * D + t.d * P - t.nn * Q - t.q * Nn - bi * t.d) * inv_g;
           }
@@ -436,6 +462,11 @@ class ZmpNlp : public Ipopt::TNLP {
   std::size_t P_ = 0, n_ = 0, m_ = 0;
   std::vector<double> T_;
   std::vector<SupportRegion> regions_;
+  struct ZmpRows {
+    std::array<ZmpRow, kMaxZmpRows> row{};
+    std::size_t count = 0;
+  };
+  std::vector<ZmpRows> zmp_rows_;
   std::vector<Mat6, Eigen::aligned_allocator<Mat6>> H6_;
   std::vector<Vec12, Eigen::aligned_allocator<Vec12>> lin_;
   double constant_ = 0.0;
@@ -544,7 +575,8 @@ ZmpPlanStatus ZmpPlanner::Impl::validate(const ZmpPlanRequest& r) {
   if (!params.terrain_following) {
     const Eigen::Vector2d zmp = p - h / g * a;
     for (std::size_t i = 0; i < reg.num_rows; ++i) {
-      if (reg.n[i].dot(zmp) > reg.b[i] + tol) return ZmpPlanStatus::kInfeasible;
+      const double v = reg.n[i].dot(zmp);
+      if (v > reg.b[i] + tol || v < reg.lo[i] - tol) return ZmpPlanStatus::kInfeasible;
     }
   } else if (reg.num_rows > 0) {
     const double da = r.terrain_a - reg.plane_a, db = r.terrain_b - reg.plane_b;
@@ -554,6 +586,9 @@ ZmpPlanStatus ZmpPlanner::Impl::validate(const ZmpPlanRequest& r) {
     for (std::size_t i = 0; i < reg.num_rows; ++i) {
       const double P = reg.n[i].dot(p), Q = reg.n[i].dot(a);
       if ((P * D - N * Q - reg.b[i] * D) / g > tol) return ZmpPlanStatus::kInfeasible;
+      if (std::isfinite(reg.lo[i]) && (P * D - N * Q - reg.lo[i] * D) / g < -tol) {
+        return ZmpPlanStatus::kInfeasible;
+      }
     }
   }
   return ZmpPlanStatus::kSolved;
@@ -604,7 +639,9 @@ bool ZmpPlanner::Impl::warmMultipliers() {
       const std::size_t j = (hint + n) % warm_keys.size();
       const RowKey& o = warm_keys[j];
       if (o.type != k.type || o.sub != k.sub || std::abs(o.t_abs - k.t_abs) > t_match) continue;
-      if (k.type == RowType::kZmp && (o.n.dot(k.n) < 1.0 - 1e-9 || std::abs(o.b - k.b) > 1e-6)) {
+      if (k.type == RowType::kZmp &&
+          (o.n.dot(k.n) < 1.0 - 1e-9 || std::abs(o.c - k.c) > 1e-6 || std::abs(o.lo - k.lo) > 1e-6 ||
+           std::abs(o.hi - k.hi) > 1e-6)) {
         continue;
       }
       lambda[i] = warm_lambda[j];

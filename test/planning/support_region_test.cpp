@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -20,7 +21,8 @@ SupportPhase phaseWith(std::array<bool, 4> contact, std::array<Eigen::Vector3d, 
 
 bool inside(const SupportRegion& r, const Eigen::Vector2d& p) {
   for (std::size_t i = 0; i < r.num_rows; ++i) {
-    if (r.n[i].dot(p) > r.b[i] + 1e-12) return false;
+    const double v = r.n[i].dot(p);
+    if (v > r.b[i] + 1e-12 || v < r.lo[i] - 1e-12) return false;
   }
   return true;
 }
@@ -35,7 +37,10 @@ TEST(SupportRegion, FourFeetGiveTheShrunkHull) {
   ASSERT_TRUE(computeSupportRegion(ph, 0.05, 0.01, 0.0, 0.0, r));
   EXPECT_EQ(r.kind, SupportRegion::Kind::kPolygon);
   ASSERT_EQ(r.num_rows, 4u);
-  for (std::size_t i = 0; i < 4; ++i) EXPECT_NEAR(r.n[i].norm(), 1.0, 1e-15);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(r.n[i].norm(), 1.0, 1e-15);
+    EXPECT_EQ(r.lo[i], -std::numeric_limits<double>::infinity());
+  }
   EXPECT_TRUE(inside(r, Eigen::Vector2d(1.0, 0.0)));
   EXPECT_TRUE(inside(r, Eigen::Vector2d(1.35 - 1e-9, 0.15 - 1e-9)));
   EXPECT_FALSE(inside(r, Eigen::Vector2d(1.35 + 1e-6, 0.0)));
@@ -71,7 +76,7 @@ TEST(SupportRegion, TwoFeetGiveABandWithEndCaps) {
   SupportRegion r;
   ASSERT_TRUE(computeSupportRegion(ph, 0.03, 0.01, 0.0, 0.0, r));
   EXPECT_EQ(r.kind, SupportRegion::Kind::kSegment);
-  ASSERT_EQ(r.num_rows, 4u);
+  ASSERT_EQ(r.num_rows, 2u);  // two-sided rows: across the band, along the segment
   const Eigen::Vector2d u = (lf - rh).head<2>().normalized();
   const Eigen::Vector2d nrm(-u.y(), u.x());
   const double L = (lf - rh).head<2>().norm();

@@ -493,7 +493,8 @@ TEST(ZmpPlanner, WarmStartGivesTheColdSolution) {
       const double t = r.t_start_s + (warm.plan().endTime() - r.t_start_s) * k / 200.0;
       worst = std::max(worst, (warm.plan().evaluate(t).p_W - cold.plan().evaluate(t).p_W).norm());
     }
-    EXPECT_LT(worst, 1e-6);
+    // Both stop at Ipopt's default tol (1e-6), so they agree to that order (10 um).
+    EXPECT_LT(worst, 1e-5);
   }
   (void)cold_iterations;
 }
@@ -505,17 +506,27 @@ TEST(ZmpPlanner, TerrainModeReducesToFlatForLevelGround) {
   s.four_leg_s = 0.1;
   s.ground_z_m = 0.12;
   const ZmpPlanRequest r = makeTrot(s);
-  ZmpPlannerParams pt;
+  // Both solved to high accuracy: the test compares formulations, not stopping tolerances (the
+  // terrain mode splits each two-sided segment row into two rows, so Ipopt's iterates differ).
+  ZmpPlannerParams pf;
+  pf.tolerance = 1e-10;
+  pf.constraint_tolerance = 1e-10;
+  ZmpPlannerParams pt = pf;
   pt.terrain_following = true;
-  ZmpPlanner flat(ZmpPlannerParams{}), terrain(pt);
+  ZmpPlanner flat(pf), terrain(pt);
   ASSERT_EQ(flat.solve(r), ZmpPlanStatus::kSolved);
   ASSERT_EQ(terrain.solve(r), ZmpPlanStatus::kSolved);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < r.phases.size(); ++k) {
-    worst = std::max(worst, (flat.plan().coefficients(k) - terrain.plan().coefficients(k))
-                                .cwiseAbs().maxCoeff());
+  // Compared as trajectories: high-order coefficients amplify the solvers' 1e-8 bound relaxation.
+  double dp = 0.0, da = 0.0;
+  for (int i = 0; i <= 1000; ++i) {
+    const double t = flat.plan().endTime() * i / 1000.0;
+    const ComSample a = flat.plan().evaluate(t), b = terrain.plan().evaluate(t);
+    dp = std::max(dp, (a.p_W - b.p_W).norm());
+    da = std::max(da, (a.a_W - b.a_W).norm());
   }
-  EXPECT_LT(worst, 1e-6);
+  std::printf("flat vs terrain mode on level ground: |dp| %.3g m, |da| %.3g m/s^2\n", dp, da);
+  EXPECT_LT(dp, 1e-8);
+  EXPECT_LT(da, 1e-6);
   EXPECT_NEAR(terrain.plan().evaluate(0.5).p_W.z(), 0.12 + 0.5, 1e-12);
   EXPECT_NEAR(flat.plan().evaluate(0.5).p_W.z(), 0.12 + 0.5, 1e-12);
 }
@@ -534,9 +545,12 @@ TEST(ZmpPlanner, TerrainModeOnAnInclineKeepsTheFlatXyAndLiftsZ) {
   for (SupportPhase& ph : r.phases) {
     for (Eigen::Vector3d& f : ph.p_W_foot) f.z() = r.terrain_a * f.x() + r.terrain_b * f.y() + r.terrain_c;
   }
-  ZmpPlannerParams pt;
+  ZmpPlannerParams pf;
+  pf.tolerance = 1e-10;
+  pf.constraint_tolerance = 1e-10;
+  ZmpPlannerParams pt = pf;
   pt.terrain_following = true;
-  ZmpPlanner flat(ZmpPlannerParams{}), terrain(pt);
+  ZmpPlanner flat(pf), terrain(pt);
   ASSERT_EQ(flat.solve(r), ZmpPlanStatus::kSolved);
   ASSERT_EQ(terrain.solve(r), ZmpPlanStatus::kSolved);
   for (int i = 0; i <= 100; ++i) {

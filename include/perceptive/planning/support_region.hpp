@@ -28,9 +28,12 @@ struct SupportRegion {
     kPolygon,  ///< 3-4 stance feet: convex hull of the stance feet shrunk by the margin
   };
   Kind kind = Kind::kNone;
-  std::size_t num_rows = 0;                              ///< number of valid half-planes (0..4)
-  std::array<Eigen::Vector2d, 4> n{};                    ///< unit outward normals (world xy)
-  std::array<double, 4> b{};                             ///< offsets: the region is n_i . p <= b_i
+  std::size_t num_rows = 0;                              ///< number of valid rows (0..4)
+  std::array<Eigen::Vector2d, 4> n{};                    ///< unit normals (world xy)
+  std::array<double, 4> b{};                             ///< upper offsets
+  /// Lower offsets: the region is lo_i <= n_i . p <= b_i. -infinity for the half-planes of a
+  /// polygon; finite for a segment, whose two rows are two-sided (across the band, along it).
+  std::array<double, 4> lo{};
   /// Support plane z = a x + b y + c of the stance feet (least-squares plane for 3-4 feet; for a
   /// segment, the plane through it whose slope across the segment is that of the terrain plane).
   double plane_a = 0.0, plane_b = 0.0, plane_c = 0.0;
@@ -39,7 +42,8 @@ struct SupportRegion {
 /// Computes the support region of one phase.
 ///  - 3-4 stance feet not collinear in xy: convex hull, each edge moved inwards by margin_m.
 ///  - 2 stance feet (or 3-4 collinear ones, using the two extreme feet): the band of half-width
-///    line_tolerance_m about the segment, with end caps margin_m inside its end points.
+///    line_tolerance_m about the segment, with end caps margin_m inside its end points, as two
+///    two-sided rows (normal across the segment, then along it from the first to the second foot).
 ///  - 0-1 stance foot: Kind::kNone (no ZMP constraint).
 /// terrain_a, terrain_b: slopes of the terrain plane, used only to tilt a segment's support plane.
 /// Returns false (region untouched) if two stance feet defining a segment coincide (closer than
