@@ -21,8 +21,12 @@ inline GaitPattern walkGait() {
   return makeGait("static_walk", 1.2, {0.0, 0.5, 0.75, 0.25}, {0.25, 0.25, 0.25, 0.25});
 }
 // Trot (the paper's gait): diagonal pairs LF+RH and RF+LH half a cycle apart.
-inline GaitPattern trotGait() { return makeGait("trot", 0.8, {0.0, 0.5, 0.5, 0.0}, {0.5, 0.5, 0.5, 0.5}); }
+inline GaitPattern trotGait() {
+  return makeGait("trot", 0.8, {0.0, 0.5, 0.5, 0.0}, {0.5, 0.5, 0.5, 0.5});
+}
 // Pace: lateral pairs LF+LH and RF+RH half a cycle apart.
-inline GaitPattern paceGait() { return makeGait("pace", 0.6, {0.0, 0.5, 0.0, 0.5}, {0.5, 0.5, 0.5, 0.5}); }
+inline GaitPattern paceGait() {
+  return makeGait("pace", 0.6, {0.0, 0.5, 0.0, 0.5}, {0.5, 0.5, 0.5, 0.5});
+}
 
 }  // namespace perceptive::test

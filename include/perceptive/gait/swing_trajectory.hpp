@@ -34,7 +34,10 @@ class QuinticSegment {
  public:
   using Vec = Eigen::Matrix<double, Dim, 1>;
 
-  QuinticSegment() { set(0.0, 1.0, Vec::Zero(), Vec::Zero(), Vec::Zero(), Vec::Zero(), Vec::Zero(), Vec::Zero()); }
+  QuinticSegment() {
+    const Vec z = Vec::Zero();
+    set(0.0, 1.0, z, z, z, z, z, z);
+  }
 
   /// Precondition duration > 0.
   void set(double t0, double duration, const Vec& p0, const Vec& v0, const Vec& a0, const Vec& p1,
@@ -58,9 +61,16 @@ class QuinticSegment {
     const bool clamped = t < t0_ || t > t0_ + d_;
     double s = (t - t0_) / d_;
     s = s < 0.0 ? 0.0 : (s > 1.0 ? 1.0 : s);
-    p = c_.col(0) + s * (c_.col(1) + s * (c_.col(2) + s * (c_.col(3) + s * (c_.col(4) + s * c_.col(5)))));
-    v = (c_.col(1) + s * (2.0 * c_.col(2) + s * (3.0 * c_.col(3) + s * (4.0 * c_.col(4) + s * 5.0 * c_.col(5))))) / d_;
-    a = (2.0 * c_.col(2) + s * (6.0 * c_.col(3) + s * (12.0 * c_.col(4) + s * 20.0 * c_.col(5)))) / (d_ * d_);
+    // Horner evaluation of p(s) = sum_k c_k s^k and its first two derivatives.
+    p = c_.col(0) +
+        s * (c_.col(1) + s * (c_.col(2) + s * (c_.col(3) + s * (c_.col(4) + s * c_.col(5)))));
+    v = (c_.col(1) +
+         s * (2.0 * c_.col(2) +
+              s * (3.0 * c_.col(3) + s * (4.0 * c_.col(4) + s * 5.0 * c_.col(5))))) /
+        d_;
+    a = (2.0 * c_.col(2) +
+         s * (6.0 * c_.col(3) + s * (12.0 * c_.col(4) + s * 20.0 * c_.col(5)))) /
+        (d_ * d_);
     if (clamped) a.setZero();
   }
 
