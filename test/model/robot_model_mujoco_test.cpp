@@ -450,6 +450,7 @@ TEST_P(RobotModelMujocoTest, DynamicsKinematicsAndJacobiansMatch) {
                     << "\nv " << v.transpose();
     }
   }
+  for (int w = 0; w < mjNWARNING; ++w) EXPECT_EQ(d->warning[w].number, 0) << "MuJoCo warning " << w;
   std::cout << "[ " << GetParam() << " ] worst relative error over " << kSamples << " samples:\n";
   for (const auto& [name, e] : worst.err) std::cout << "    " << name << ": " << e << "\n";
 }

@@ -4,9 +4,12 @@
 // The MuJoCo cross-check lives in robot_model_mujoco_test.cpp.
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -451,6 +454,7 @@ TEST_F(RobotModelTest, MassMatrixIsSymmetricPositiveDefiniteWithArmature) {
   }
 }
 
+// Also: computeAllTerms, which shares the kinematics, equals the individual calls on every output.
 TEST_F(RobotModelTest, RneaEqualsMassMatrixTimesAccelerationPlusBias) {
   RobotModelOptions opt;
   opt.armature = 0.01;
@@ -477,6 +481,22 @@ TEST_F(RobotModelTest, RneaEqualsMassMatrixTimesAccelerationPlusBias) {
     computeAllTerms(m, d_all, q, v);
     EXPECT_LT((d_all.M - M).cwiseAbs().maxCoeff(), 1e-15 * M.cwiseAbs().maxCoeff() * 10);
     EXPECT_LT((d_all.h - h).cwiseAbs().maxCoeff(), 1e-13 * h.cwiseAbs().maxCoeff());
+    RobotData d_sep(m);
+    const Vector6d hG = computeCentroidalMomentum(m, d_sep, q, v);
+    EXPECT_LT((d_all.h_G - hG).cwiseAbs().maxCoeff(), 1e-13 * hG.cwiseAbs().maxCoeff());
+    EXPECT_LT((d_all.vcom_W - d_sep.vcom_W).norm(), 1e-14 * (1.0 + d_sep.vcom_W.norm()));
+    const Matrix3x18d Jc = jacobianCenterOfMass(m, d_sep, q);
+    EXPECT_LT((d_all.J_com - Jc).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((d_all.com_W - d_sep.com_W).norm(), 1e-15);
+    forwardKinematics(m, d_sep, q, v);
+    computeFootJacobians(m, d_sep);
+    computeFootJacobiansTimeVariation(m, d_sep);
+    for (std::size_t l = 0; l < kNumLegs; ++l) {
+      EXPECT_LT((d_all.J_WF[l] - d_sep.J_WF[l]).cwiseAbs().maxCoeff(), 1e-15);
+      EXPECT_LT((d_all.dJv_WF[l] - d_sep.dJv_WF[l]).cwiseAbs().maxCoeff(), 1e-13);
+      EXPECT_LT((d_all.p_WF[l] - d_sep.p_WF[l]).norm(), 1e-15);
+      EXPECT_LT((d_all.v_WF[l] - d_sep.v_WF[l]).norm(), 1e-14);
+    }
   }
 }
 
@@ -581,46 +601,48 @@ TEST_F(RobotModelTest, HotCallsDoNotAllocate) {
   const Vector19d q = s.q();
   const Vector18d v = s.v();
   const Vector18d a = s.v();
-  const Eigen::VectorXd q_dyn = q;  // dynamic-size inputs bind to the Ref parameters without copies
+  const Eigen::VectorXd q_dyn = q;  // dynamic-size inputs bind to the fixed-size Ref parameters too
   const Eigen::VectorXd v_dyn = v;
   Matrix6x18d J;
-  auto all = [&] {
-    forwardKinematics(model, d, q);
-    forwardKinematics(model, d, q_dyn, v_dyn);
-    computeFootJacobians(model, d);
-    computeFrameJacobian(model, d, bodyIndex(Leg::LH, 1), Vector3d(0.1, 0, 0), J);
-    computeFootJacobiansTimeVariation(model, d);
-    (void)frameJacobianTimeVariation(model, d, bodyIndex(Leg::RF, 2), Vector3d(0, 0.1, 0));
-    crba(model, d, q);
-    rnea(model, d, q, v, a);
-    nonLinearEffects(model, d, q_dyn, v_dyn);
-    computeGeneralizedGravity(model, d, q);
-    centerOfMass(model, d, q);
-    centerOfMass(model, d, q, v);
-    jacobianCenterOfMass(model, d, q);
-    computeCentroidalMomentum(model, d, q, v);
-    computeAllTerms(model, d, q, v);
+  const std::vector<std::pair<std::string, std::function<void()>>> calls = {
+      {"forwardKinematics(q)", [&] { forwardKinematics(model, d, q); }},
+      {"forwardKinematics(q, v) with VectorXd", [&] { forwardKinematics(model, d, q_dyn, v_dyn); }},
+      {"computeFootJacobians", [&] { computeFootJacobians(model, d); }},
+      {"computeFrameJacobian",
+       [&] { computeFrameJacobian(model, d, bodyIndex(Leg::LH, 1), Vector3d(0.1, 0, 0), J); }},
+      {"computeFootJacobiansTimeVariation", [&] { computeFootJacobiansTimeVariation(model, d); }},
+      {"frameJacobianTimeVariation",
+       [&] { J.col(0) = frameJacobianTimeVariation(model, d, bodyIndex(Leg::RF, 2), Vector3d(0, 0.1, 0)); }},
+      {"crba", [&] { crba(model, d, q); }},
+      {"rnea", [&] { rnea(model, d, q, v, a); }},
+      {"nonLinearEffects with VectorXd", [&] { nonLinearEffects(model, d, q_dyn, v_dyn); }},
+      {"computeGeneralizedGravity", [&] { computeGeneralizedGravity(model, d, q); }},
+      {"centerOfMass(q)", [&] { centerOfMass(model, d, q); }},
+      {"centerOfMass(q, v)", [&] { centerOfMass(model, d, q, v); }},
+      {"jacobianCenterOfMass", [&] { jacobianCenterOfMass(model, d, q); }},
+      {"computeCentroidalMomentum", [&] { computeCentroidalMomentum(model, d, q, v); }},
+      {"computeAllTerms", [&] { computeAllTerms(model, d, q, v); }},
+      {"RobotData construction", [&] { RobotData on_stack(model); J(0, 0) = on_stack.M(0, 0); }},
   };
-  all();  // warm-up
-  std::size_t allocations = 0;
+  for (const auto& [name, call] : calls) {
+    call();  // warm-up
+    std::size_t allocations = 0;
+    {
+      test::AllocationCounter counter;
+      call();
+      allocations = counter.count();
+    }
+    EXPECT_EQ(allocations, 0u) << name;
+  }
+  // negative control: the counter sees an allocation (Eigen's dynamic-size matrix, malloc-backed)
+  std::size_t control = 0;
   {
     test::AllocationCounter counter;
-    all();
-    allocations = counter.count();
+    Eigen::MatrixXd dynamic_M = d.M;
+    control = counter.count();
+    J(0, 0) = dynamic_M(0, 0);
   }
-  EXPECT_EQ(allocations, 0u);
-  // and each call alone
-  {
-    test::AllocationCounter c;
-    computeAllTerms(model, d, q, v);
-    EXPECT_EQ(c.count(), 0u);
-  }
-  {
-    test::AllocationCounter c;
-    RobotData on_stack(model);
-    crba(model, on_stack, q);
-    EXPECT_EQ(c.count(), 0u);
-  }
+  EXPECT_GE(control, 1u);
 }
 
 }  // namespace
