@@ -242,6 +242,27 @@ TEST(ContactSchedule, TrotToWalkGoesThroughStanding) {
   EXPECT_EQ(min_contacts, 3);
 }
 
+TEST(ContactSchedule, CycleAndNominalSwingAccessors) {
+  ContactSchedule s(params());
+  EXPECT_DOUBLE_EQ(s.cycleDuration(), 0.0);
+  ASSERT_EQ(s.start(walkGait()), ScheduleStatus::kOk);
+  EXPECT_DOUBLE_EQ(s.cycleDuration(), 1.2);
+  EXPECT_NEAR(s.nominalSwingDuration(Leg::RH), 0.3, 1e-15);
+  s.advance(0.1);
+  ASSERT_EQ(s.adaptSwing(Leg::LF, 0.1, 0.0), ScheduleStatus::kOk);
+  EXPECT_NEAR(s.swingDuration(Leg::LF), 0.38, 1e-12);
+  EXPECT_NEAR(s.nominalSwingDuration(Leg::LF), 0.3, 1e-15);  // excludes eq. (14)
+  // The swing after the current one: its lift-off plus the nominal duration.
+  EXPECT_NEAR(s.nextLiftoffTime(Leg::LF) + s.nominalSwingDuration(Leg::LF), 1.2 + 0.08 + 0.3, 1e-12);
+  s.stop();
+  std::vector<Event> events;
+  runUntil(s, 1.0, events);
+  ASSERT_EQ(events.size(), 1u);  // LF lands at 0.38, nothing lifts off
+  EXPECT_NEAR(events[0].t, 0.38, 1e-12);
+  EXPECT_TRUE(s.isStanding());
+  EXPECT_DOUBLE_EQ(s.cycleDuration(), 0.0);
+}
+
 TEST(ContactSchedule, EquationFourteenExtendsTheSwingExactly) {
   ContactSchedule s(params());
   ASSERT_EQ(s.start(trotGait()), ScheduleStatus::kOk);

@@ -3,6 +3,7 @@
 // re-planned to the schedule's (growing) touch-down time. Checks Fig. 4's timing, continuity of the
 // foot, clearance of the step edge and the landing instant.
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -45,6 +46,31 @@ TEST(SwingOverHeight, EquationThirteen) {
   // Flat ground: nothing to swing over.
   s = swingOverHeight(FlatTerrain(0.0), Vector3d(0, 0, 0), Vector3d(0.3, 0, 0));
   EXPECT_DOUBLE_EQ(s.h_stance + s.h_star, 0.0);
+}
+
+// A terrain with no data at all (a map hole covering the whole swing): h_obstacle is -infinity.
+class NoDataTerrain final : public Terrain {
+ public:
+  bool isValid(const Vector2d&) const override { return false; }
+  double height(const Vector2d&) const override { return std::nan(""); }
+  double maxHeightAlongSegment(const Vector2d&, const Vector2d&) const override {
+    return -std::numeric_limits<double>::infinity();
+  }
+  Vector3d normal(const Vector2d&) const override { return Vector3d::Constant(std::nan("")); }
+};
+
+TEST(SwingOverHeight, MapHoleFallsBackToTheEndpoints) {
+  const NoDataTerrain hole;
+  const SwingOverHeight s = swingOverHeight(hole, Vector3d(0, 0, 0.05), Vector3d(0.3, 0, 0.12));
+  EXPECT_DOUBLE_EQ(s.h_obstacle, 0.12);
+  EXPECT_DOUBLE_EQ(s.h_stance, 0.12 - 0.05);
+  EXPECT_DOUBLE_EQ(s.h_star, 0.0);
+  SwingTrajectory swing;
+  ASSERT_EQ(swing.start(0.0, 0.4, Vector3d(0, 0, 0.05), Vector3d(0.3, 0, 0.12), hole),
+            SwingStatus::kOk);
+  EXPECT_NEAR(swing.apexHeight(), 0.12 + 0.10, 1e-15);  // nominal apex above the higher endpoint
+  ASSERT_EQ(swing.replan(0.1, 0.4, Vector3d(0.3, 0, 0.2), hole), SwingStatus::kOk);
+  EXPECT_NEAR(swing.apexHeight(), 0.2 + 0.10, 1e-15);
 }
 
 TEST(TerrainAdaptation, TrotStepUpDelaysTouchdownAndDependentLiftoffs) {

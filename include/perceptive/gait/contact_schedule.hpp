@@ -131,6 +131,14 @@ class ContactSchedule {
   double swingExtension(Leg leg) const { return legs_[index(leg)].extension; }
   /// Number of grounded legs.
   int numContacts() const;
+  /// Stride period [s] of the running (or stopping) gait; 0 when standing. Later cycles repeat the
+  /// current events every cycleDuration() plus any future eq. (14) pauses.
+  double cycleDuration() const { return mode_ == Mode::kStanding ? 0.0 : gait_.cycle_s; }
+  /// Unextended swing duration swing_fraction * cycle_s [s] of `leg` in the running (or stopping)
+  /// gait; 0 when standing. A future swing starting at lift-off L ends at L + this (before eq. (14)).
+  double nominalSwingDuration(Leg leg) const {
+    return mode_ == Mode::kStanding ? 0.0 : gait_.swing_s[index(leg)];
+  }
   const ContactScheduleParams& params() const { return params_; }
 
  private:
