@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Swing-foot trajectory (paper Sec. III, "conjoined splines through the desired foothold and the
+/// Swing-foot trajectory (paper Sec. II, "conjoined splines through the desired foothold and the
 /// previous stance foot location"), re-planned every tick while the foothold moves (Sec. IV-C.3).
 ///
 /// Horizontal motion: one quintic in (x, y) from the lift-off state to the foothold at rest
@@ -13,7 +13,7 @@
 /// Apex height: z_apex = max(h_obstacle + clearance_m, max(z_lo, z_td) + apex_height_m), with
 /// h_obstacle the highest terrain point on the segment lift-off foot -> foothold (eq. (13)).
 ///
-/// replan(t_now, target, t_td, h_obstacle) starts every segment that is not yet finished from the
+/// replan(t_now, t_td, target, h_obstacle) starts every segment that is not yet finished from the
 /// trajectory's own state (position, velocity, acceleration) at t_now, so position, velocity and
 /// acceleration stay continuous however the foothold or touch-down time (eq. (14)) change.
 /// Below min_replan_time_s before touch-down the target is frozen (a quintic over a vanishing
@@ -118,7 +118,10 @@ class SwingTrajectory {
                     const Eigen::Vector3d& p_W_target, const Terrain& terrain);
 
   /// Moves the foothold to p_W_target (dim 3, [m]) and the touch-down to t_td_s (e.g. grown by
-  /// eq. (14)) at time t_now_s in [t_lo, t_td), continuing from the current state (see file comment).
+  /// eq. (14)) at time t_now_s, continuing from the current state (see file comment). For
+  /// t_now_s <= t_lo the swing is re-planned from lift-off at rest. Returns kTargetFrozen, changing
+  /// nothing, if t_td_s - t_now_s < min_replan_time_s. After a replan only times >= t_now_s are
+  /// meaningful: the executed past is not kept (evaluate() before t_now_s is clamped per segment).
   SwingStatus replan(double t_now_s, double t_td_s, const Eigen::Vector3d& p_W_target,
                      double h_obstacle_m);
   SwingStatus replan(double t_now_s, double t_td_s, const Eigen::Vector3d& p_W_target,
