@@ -101,14 +101,12 @@ void solveWarm(benchmark::State& state, double two_leg_s, double four_leg_s, boo
   long n = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    r = advanced(r, planner.plan(), 0.01);
-    if (r.phases.front().duration_s < 0.02) {  // restart the cycle before a phase vanishes
+    if (r.phases.front().duration_s < 0.03) {  // restart the cycle (untimed) before a phase vanishes
       r = r0;
       planner.resetWarmStart();
-      state.ResumeTiming();
-      planner.solve(r);
-      continue;
+      if (planner.solve(r) != ZmpPlanStatus::kSolved) state.SkipWithError("restart failed");
     }
+    r = advanced(r, planner.plan(), 0.01);
     state.ResumeTiming();
     if (planner.solve(r) != ZmpPlanStatus::kSolved) state.SkipWithError("solve failed");
     iterations += planner.info().iterations;

@@ -67,7 +67,8 @@ struct ZmpPlanRequest {
   /// Creates an empty request whose phase list can hold max_phases phases without allocating.
   explicit ZmpPlanRequest(std::size_t max_phases = ComPlan::kMaxPhases) { phases.reserve(max_phases); }
 
-  std::vector<SupportPhase> phases;  ///< contiguous phases starting at t_start_s, 1..max_phases
+  /// Contiguous phases starting at t_start_s, 1..max_phases of them, each lasting >= 1 ms.
+  std::vector<SupportPhase> phases;
   double t_start_s = 0.0;            ///< absolute time of the current state [s]
   Eigen::Vector2d p_W_com_xy = Eigen::Vector2d::Zero();  ///< current COM position [m]
   Eigen::Vector2d v_W_com_xy = Eigen::Vector2d::Zero();  ///< current COM velocity [m/s]
@@ -101,7 +102,7 @@ struct ZmpSolveInfo {
   ZmpPlanStatus status = ZmpPlanStatus::kInvalidInput;
   int ipopt_status = 0;        ///< raw Ipopt ApplicationReturnStatus (0 if Ipopt did not run)
   int iterations = 0;          ///< Ipopt iterations
-  double objective = 0.0;      ///< objective value at the solution (without constant terms)
+  double objective = 0.0;      ///< cost at the solution (including the regulariser's constant)
   bool warm_started = false;   ///< the solve started from the previous solution
   std::size_t num_variables = 0, num_constraints = 0;
 };
@@ -113,15 +114,20 @@ struct ZmpSolveInfo {
 class ZmpPlanner {
  public:
   /// \throws ConfigError if a parameter is out of range (message names the parameter, the expected
-  ///         range and the value found) or Ipopt cannot be initialised.
+  ///         range and the value found) or Ipopt rejects `ipopt_options` / cannot be initialised.
   explicit ZmpPlanner(const ZmpPlannerParams& params);
   ~ZmpPlanner();
   ZmpPlanner(const ZmpPlanner&) = delete;
   ZmpPlanner& operator=(const ZmpPlanner&) = delete;
 
-  /// Plans the COM over request.phases. Blocking (typically a few ms); run it beside the control
-  /// loop. On kSolved the new plan replaces plan(); on any other status plan() keeps the previous
-  /// accepted plan and the warm start is kept as well. Never throws.
+  /// Plans the COM over request.phases. Blocking (a few ms, see bench/planning_zmp_bench.cpp); run
+  /// it beside the control loop. On kSolved the new plan replaces plan(); on any other status plan()
+  /// keeps the previous accepted plan and the warm start is kept as well. Never throws.
+  /// Warm start (params.warm_start): the primal start is the previous plan re-fitted on the new
+  /// phases (quintic Hermite through its states at the new phase ends: the shift in time), the
+  /// multipliers are those of the previous rows with the same constraint at the same absolute time
+  /// (others 0), with Ipopt's warm_start_init_point and mu_init = warm_mu_init.
+  /// Allocates inside Ipopt: not for the real-time thread.
   ZmpPlanStatus solve(const ZmpPlanRequest& request) noexcept;
 
   /// solve(), then publish the plan to `exchange` if and only if the status is kSolved.
