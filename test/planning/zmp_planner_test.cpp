@@ -268,6 +268,37 @@ TEST(ZmpPlanner, TrotZmpInsideSupportOnDenseGrid) {
   }
 }
 
+// A sweep over speeds and gait timings (two cycles each): every plan solves and keeps its ZMP in
+// the support regions on the dense grid.
+TEST(ZmpPlanner, TrotSweepKeepsTheZmpInside) {
+  ZmpPlannerParams params;
+  ZmpPlanner planner(params);
+  int cases = 0;
+  for (double speed : {0.0, 0.15, 0.3, 0.5}) {
+    for (double four_leg_s : {0.0, 0.06, 0.12}) {
+      for (double two_leg_s : {0.25, 0.35}) {
+        TrotScenario s;
+        s.speed_mps = speed;
+        s.two_leg_s = two_leg_s;
+        s.four_leg_s = four_leg_s;
+        s.cycles = 2;
+        const ZmpPlanRequest r = makeTrot(s);
+        const ZmpPlanStatus st = planner.solve(r);
+        SCOPED_TRACE(testing::Message() << "speed " << speed << " two_leg " << two_leg_s
+                                        << " four_leg " << four_leg_s);
+        ASSERT_EQ(st, ZmpPlanStatus::kSolved) << toString(st);
+        const DenseCheck d = checkDense(planner.plan(), r, 500);
+        EXPECT_LE(d.max_band_distance, params.line_tolerance_m + 0.5e-3);
+        EXPECT_LE(d.max_cap_excess, -params.margin_m + 0.5e-3);
+        EXPECT_LE(d.max_polygon_excess, four_leg_s > 0.0 ? -params.margin_m + 0.5e-3 : -1.0);
+        EXPECT_LT(maxJunctionJump(planner.plan()), 1e-8);
+        ++cases;
+      }
+    }
+  }
+  EXPECT_EQ(cases, 24);
+}
+
 TEST(ZmpPlanner, SplinesAreC2AndStartAtTheCurrentState) {
   ZmpPlanner planner(ZmpPlannerParams{});
   TrotScenario s;
