@@ -115,6 +115,8 @@ void kinematicsBase(const RobotModel& model, RobotData& d, const Eigen::Ref<cons
       const std::size_t b = 1 + j;
       double s, c;
       sinCos(q[7 + j], s, c);
+      d.sin_q[j] = s;
+      d.cos_q[j] = c;
       if (k == 0) {
         d.p_BL[b] = model.jointOffset(b);
         d.R_BL[b] = Matrix3d::Identity();
@@ -158,29 +160,73 @@ void kinematicsVelocity(RobotData& d, const Eigen::Ref<const Vector18d>& v) {
   }
 }
 
+// Symmetric 3×3 tensor (6 distinct entries) and its rotation about x or y: I ← R I Rᵀ.
+struct Sym3 {
+  double xx, yy, zz, xy, xz, yz;
+};
+
+Sym3 toSym3(const Matrix3d& I) { return {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)}; }
+
+Sym3 rotateX(const Sym3& I, double c, double s) {  // R = Rx: rows (1,0,0), (0,c,−s), (0,s,c)
+  const double cc = c * c, ss = s * s, cs = c * s;
+  return {I.xx,
+          cc * I.yy - 2.0 * cs * I.yz + ss * I.zz,
+          ss * I.yy + 2.0 * cs * I.yz + cc * I.zz,
+          c * I.xy - s * I.xz,
+          s * I.xy + c * I.xz,
+          cs * (I.yy - I.zz) + (cc - ss) * I.yz};
+}
+
+Sym3 rotateY(const Sym3& I, double c, double s) {  // R = Ry: rows (c,0,s), (0,1,0), (−s,0,c)
+  const double cc = c * c, ss = s * s, cs = c * s;
+  return {cc * I.xx + 2.0 * cs * I.xz + ss * I.zz,
+          I.yy,
+          ss * I.xx - 2.0 * cs * I.xz + cc * I.zz,
+          c * I.xy + s * I.yz,
+          cs * (I.zz - I.xx) + (cc - ss) * I.xz,
+          -s * I.xy + c * I.yz};
+}
+
+// Spatial inertia about O of a body with rotational inertia I_c (about its COM, base axes) and COM c.
+void setSpatialInertia(double m, const Vector3d& c, const Sym3& I_c, SpatialInertia& I) {
+  I.m = m;
+  I.h = m * c;
+  // Parallel axis: I_O = I_c + m (|c|² 1 − c cᵀ).
+  const double hc = I.h.dot(c);
+  const double xy = I_c.xy - I.h[0] * c[1];
+  const double xz = I_c.xz - I.h[0] * c[2];
+  const double yz = I_c.yz - I.h[1] * c[2];
+  I.I << I_c.xx + hc - I.h[0] * c[0], xy, xz,
+         xy, I_c.yy + hc - I.h[1] * c[1], yz,
+         xz, yz, I_c.zz + hc - I.h[2] * c[2];
+}
+
 // Spatial inertia of every body about O in base coordinates, and the composite inertia of every subtree.
-// (A scalar version on the 6 distinct entries was tried: without FMA it takes more instructions than
-// Eigen's SSE2 products.)
+// Body rotations are R_BH = Rx(q0), R_BT = Rx(q0) Ry(q1), R_BS = Rx(q0) Ry(q1 + q2) (the axes x, y, y are
+// validated at load), so R I Rᵀ is one or two single-axis rotations of the symmetric tensor: about a
+// third of the instructions of the general 3×3 product (callgrind).
 void updateInertias(const RobotModel& model, RobotData& d) {
-  for (std::size_t b = 0; b < kNumBodies; ++b) {
-    const BodyInertia& body = model.bodyInertia(b);
-    SpatialInertia& I = d.inertia_B[b];
-    Vector3d c;
-    Matrix3d I_c;
-    if (b == kBaseBody) {
-      c = body.com;
-      I_c = body.inertia;
-    } else {
+  {
+    const BodyInertia& base = model.bodyInertia(kBaseBody);
+    setSpatialInertia(base.mass, base.com, toSym3(base.inertia), d.inertia_B[kBaseBody]);
+  }
+  for (std::size_t l = 0; l < kNumLegs; ++l) {
+    const std::size_t j0 = kJointsPerLeg * l;
+    const double c0 = d.cos_q[j0], s0 = d.sin_q[j0];
+    const double c1 = d.cos_q[j0 + 1], s1 = d.sin_q[j0 + 1];
+    const double c2 = d.cos_q[j0 + 2], s2 = d.sin_q[j0 + 2];
+    const double c12 = c1 * c2 - s1 * s2, s12 = s1 * c2 + c1 * s2;
+    for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
+      const std::size_t b = 1 + j0 + k;
+      const BodyInertia& body = model.bodyInertia(b);
+      Sym3 I = toSym3(body.inertia);
+      if (k == 1) I = rotateY(I, c1, s1);
+      if (k == 2) I = rotateY(I, c12, s12);
+      I = rotateX(I, c0, s0);
+      Vector3d c;
       c.noalias() = d.p_BL[b] + d.R_BL[b] * body.com;
-      const Matrix3d RI = d.R_BL[b] * body.inertia;
-      I_c.noalias() = RI * d.R_BL[b].transpose();
+      setSpatialInertia(body.mass, c, I, d.inertia_B[b]);
     }
-    I.m = body.mass;
-    I.h = body.mass * c;
-    // Parallel axis: I_O = I_c + m (|c|² 1 − c cᵀ).
-    I.I = I_c;
-    I.I.noalias() -= I.h * c.transpose();
-    I.I.diagonal().array() += I.h.dot(c);
   }
   d.composite_base = d.inertia_B[kBaseBody];
   for (std::size_t l = 0; l < kNumLegs; ++l) {

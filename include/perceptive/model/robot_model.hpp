@@ -198,6 +198,8 @@ struct RobotData {
   std::array<Vector6d, kNumJoints> F_B{};                         ///< composite inertia × S (CRBA)
   Vector6d momentum_B = Vector6d::Zero();                         ///< Σ I_b V_b [L_O; p], base coords
   Eigen::Matrix3d R_BW = Eigen::Matrix3d::Identity();             ///< R_WB^T
+  std::array<double, kNumJoints> sin_q{};                         ///< sin of the joint angles
+  std::array<double, kNumJoints> cos_q{};                         ///< cos of the joint angles
 };
 
 /// Forward kinematics: pose of every body and every foot point (fields under "forwardKinematics(q)").
