@@ -505,6 +505,7 @@ TEST_F(RobotModelTest, RneaEqualsMassMatrixTimesAccelerationPlusBias) {
 TEST_F(RobotModelTest, FreeMotionConservesEnergy) {
   RobotData d(model);
   Sampler s;
+  double worst = 0.0;
   auto energy = [&](const Vector19d& q, const Vector18d& v) {
     const Matrix18d M = crba(model, d, q);
     return 0.5 * v.dot(M * v) - model.totalMass() * model.options().gravity.dot(d.com_W);
@@ -517,13 +518,16 @@ TEST_F(RobotModelTest, FreeMotionConservesEnergy) {
     const double h = 1e-5;
     const double dE = (energy(integrate(q, h * v), v + h * vdot) - energy(integrate(q, -h * v), v - h * vdot)) / (2 * h);
     const double power_scale = std::abs(vdot.dot(M * v));  // size of the individual terms
-    EXPECT_LT(std::abs(dE), 1e-6 * (1.0 + power_scale)) << "trial " << trial;
+    worst = std::max(worst, std::abs(dE) / (1.0 + power_scale));
+    EXPECT_LT(std::abs(dE), 1e-7 * (1.0 + power_scale)) << "trial " << trial;
   }
+  std::cout << "[ energy rate in free motion ] worst |dE/dt| / (1 + |power|) " << worst << "\n";
 }
 
 // Free fall: ḣ_G = [m g; 0] (no external force but gravity, which exerts no moment about the COM).
 TEST_F(RobotModelTest, FreeFallCentroidalMomentumRate) {
   RobotData d(model);
+  double worst = 0.0;
   Sampler s;
   for (int trial = 0; trial < 30; ++trial) {
     const Vector19d q = s.q();
@@ -536,12 +540,15 @@ TEST_F(RobotModelTest, FreeFallCentroidalMomentumRate) {
     const Vector6d rate = (hp - hm) / (2 * h);
     Vector6d expected;
     expected << model.totalMass() * model.options().gravity, Vector3d::Zero();
-    EXPECT_LT((rate - expected).cwiseAbs().maxCoeff(), 1e-5) << rate.transpose();
+    worst = std::max(worst, (rate - expected).cwiseAbs().maxCoeff());
+    EXPECT_LT((rate - expected).cwiseAbs().maxCoeff(), 3e-7) << rate.transpose();
     // linear part is m·J_com·v
     const Vector6d hg = computeCentroidalMomentum(model, d, q, v);
     const Matrix3x18d J = jacobianCenterOfMass(model, d, q);
     EXPECT_LT((hg.head<3>() - model.totalMass() * J * v).norm(), 1e-12 * (1.0 + hg.head<3>().norm()));
   }
+  std::cout << "[ free-fall momentum rate ] worst |ḣ_G − (m g, 0)| " << worst << " (m|g| = "
+            << model.totalMass() * model.options().gravity.norm() << ")\n";
 }
 
 TEST_F(RobotModelTest, NonUnitQuaternionActsAsNormalised) {
