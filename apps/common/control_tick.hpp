@@ -16,6 +16,7 @@
 #include "json.hpp"
 #include "latency_stats.hpp"
 #include "perceptive/control/controller_interface.hpp"
+#include "perceptive/control/stage_timer.hpp"
 
 struct _lcm_t;  // lcm_t of the LCM C API
 
@@ -26,29 +27,10 @@ std::int64_t steadyNowNs() noexcept;
 /// Clock used for stage timing; tests may substitute a fake one.
 using NowFn = std::int64_t (*)() noexcept;
 
-/// Hook through which a controller reports its own sub-stage timings (e.g. contact schedule, footholds,
-/// ZMP hand-off, swing, WBC, impedance) without reading a clock itself: the runner owns the clock.
-/// Stages are registered at setup time; begin()/end() are real-time safe.
-class StageTimer {
- public:
-  virtual ~StageTimer() = default;
-  /// Registers a stage called `name` and returns its id (setup time only; may allocate).
-  /// \throws std::length_error when the timer's fixed capacity is exhausted.
-  virtual int addStage(const std::string& name) = 0;
-  /// Marks the start of stage `id` in the current tick. Unknown ids are ignored. Never allocates.
-  virtual void begin(int id) noexcept = 0;
-  /// Marks the end of stage `id` and records its duration since the matching begin(). Never allocates.
-  virtual void end(int id) noexcept = 0;
-};
-
-/// Optional second interface of a Controller that reports sub-stages; the runner finds it with
-/// dynamic_cast and calls attachStageTimer() once at setup.
-class StageTimedController {
- public:
-  virtual ~StageTimedController() = default;
-  /// Registers the controller's stages with `timer` and keeps the reference for update().
-  virtual void attachStageTimer(StageTimer& timer) = 0;
-};
+/// The sub-stage timing hook lives in the library (perceptive/control/stage_timer.hpp) so that library
+/// controllers can implement StageTimedController; these aliases keep the app-side names.
+using StageTimer = perceptive::StageTimer;
+using StageTimedController = perceptive::StageTimedController;
 
 /// Receives the command message of each tick.
 class CommandSink {

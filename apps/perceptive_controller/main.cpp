@@ -2,18 +2,20 @@
 // perceptive::Controller, over LCM. See apps/common/controller_node.hpp for the two time modes and
 // `perceptive_controller --help` for the options.
 //
-// Exit status: 0 after a clean stop (SIGINT/SIGTERM), 2 on a usage error (including --controller trot,
-// which arrives with the WBC issue), 3 if the configuration, the model or LCM cannot be loaded/started.
+// Exit status: 0 after a clean stop (SIGINT/SIGTERM), 2 on a usage error, 3 if the configuration, the
+// model or LCM cannot be loaded/started.
 #include <sys/mman.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
@@ -23,7 +25,10 @@
 #include "json.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/config/controller_config.hpp"
+#include "perceptive/config/foothold_config.hpp"
+#include "perceptive/config/gait_config.hpp"
 #include "perceptive/config/robot_config.hpp"
+#include "perceptive/control/locomotion_controller.hpp"
 #include "perceptive/control/stand_controller.hpp"
 #include "perceptive/model/robot_model.hpp"
 
@@ -38,9 +43,12 @@ void onSignal(int) { g_stop.store(true); }
 constexpr const char* kUsage = R"(usage: perceptive_controller [options]
   --lockstep | --realtime     time mode (default --lockstep): lockstep answers each state as it
                               arrives; realtime ticks a dedicated thread at the control rate
-  --mode blind|perceptive     pipeline mode (default perceptive; recorded, no effect on 'stand')
-  --controller stand|trot     controller (default stand; trot arrives with the WBC issue)
-  --impedance on|off          joint impedance on top of the WBC (default on; recorded, no effect on 'stand')
+  --mode blind|perceptive     pipeline mode (default perceptive). trot: blind uses flat-ground friction
+                              cones and foothold heights from the stance-foot plane; perceptive equals
+                              blind until the elevation map exists (issue #10)
+  --controller stand|trot     controller (default trot): trot = LocomotionController (schedule,
+                              footholds eq. 12, ZMP plan, swing, WBC, impedance eq. 15)
+  --impedance on|off          joint impedance on top of the WBC (default: config; no effect on 'stand')
   --velocity VX[,VY,WZ]       operator command [m/s, m/s, rad/s] (default 0)
   --stand-ramp S              stand controller: duration of the ramp to the standing pose (default 1.5)
   --config-dir DIR            configuration directory (default <repo>/config)
@@ -63,8 +71,9 @@ int usageError(const std::string& msg) {
 int main(int argc, char** argv) {
   bool lockstep = true;
   std::string mode = "perceptive";
-  std::string controller_kind = "stand";
+  std::string controller_kind = "trot";
   bool impedance = true;
+  bool impedance_given = false;
   OperatorCommand command;
   double stand_ramp_s = 1.5;
   std::string config_dir, repo, stats_path;
@@ -98,6 +107,7 @@ int main(int argc, char** argv) {
     } else if (a == "--impedance") {
       if (!value(v) || (v != "on" && v != "off")) return usageError("--impedance expects on or off");
       impedance = v == "on";
+      impedance_given = true;
     } else if (a == "--velocity") {
       if (!value(v)) return usageError("--velocity expects VX[,VY,WZ]");
       const auto xs = parseNumberList(v, 1, 3);
@@ -132,12 +142,6 @@ int main(int argc, char** argv) {
     }
   }
 
-  if (controller_kind == "trot") {
-    std::cerr << "perceptive_controller: --controller trot is not available yet: the trotting controller "
-                 "(WBC-based) arrives with the WBC issue. Use --controller stand.\n";
-    return 2;
-  }
-
   if (repo.empty()) repo = defaultRepoRoot();
   if (config_dir.empty()) {
     if (repo.empty()) {
@@ -149,18 +153,34 @@ int main(int argc, char** argv) {
   }
 
   std::unique_ptr<Controller> controller;
+  LocomotionController* locomotion = nullptr;
   double period_s = 0.0025;
   try {
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
-    const ControllerConfig ccfg = loadControllerConfig(config_dir + "/controller.yaml");
+    ControllerConfig ccfg = loadControllerConfig(config_dir + "/controller.yaml");
     period_s = 1.0 / ccfg.control_rate_hz;
     const std::string urdf = (!robot.urdf.empty() && robot.urdf[0] == '/') ? robot.urdf : repo + "/" + robot.urdf;
     RobotModelOptions mopt;
     mopt.armature = robot.armature_kgm2[0];
     const RobotModel model = RobotModel::fromUrdfFile(urdf, mopt);
-    StandControllerParams sp;
-    sp.ramp_duration_s = stand_ramp_s;
-    controller = std::make_unique<StandController>(model, robot, sp);
+    if (controller_kind == "stand") {
+      StandControllerParams sp;
+      sp.ramp_duration_s = stand_ramp_s;
+      controller = std::make_unique<StandController>(model, robot, sp);
+    } else {
+      if (impedance_given) ccfg.impedance.enabled = impedance;
+      impedance = ccfg.impedance.enabled;
+      const std::vector<GaitPattern> gaits = loadGaits(config_dir + "/gaits.yaml");
+      const FootholdConfig fcfg = loadFootholdConfig(config_dir + "/foothold.yaml");
+      LocomotionControllerParams lp;
+      lp.planning = lockstep ? PlanningMode::kSynchronous : PlanningMode::kExternal;
+      // Perceptive mode equals blind until the elevation map (#8) and its terrain normals exist: no
+      // terrain is passed, so the friction cones stay along world z either way.
+      lp.terrain_normals = mode == "perceptive";
+      auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, nullptr, lp);
+      locomotion = loco.get();
+      controller = std::move(loco);
+    }
   } catch (const std::exception& e) {
     std::cerr << "perceptive_controller: " << e.what() << "\n";
     return 3;
@@ -193,6 +213,19 @@ int main(int argc, char** argv) {
     scheduling = node.startRealtime(ro);
     std::cerr << "perceptive_controller: real-time loop at " << 1.0 / period_s << " Hz: " << scheduling << "\n";
   }
+  // Real time: the ZMP planner runs beside the loop; the tick only hands requests over and samples the
+  // latest accepted plan (lock-free). Lockstep solves synchronously inside the tick (deterministic).
+  std::atomic<bool> planner_stop{false};
+  std::thread planner;
+  if (locomotion != nullptr && !lockstep) {
+    planner = std::thread([&] {
+      while (!planner_stop.load()) {
+        if (locomotion->planOnce() == LocomotionController::PlanOnceResult::kNoRequest) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+      }
+    });
+  }
   if (ready_fd >= 0) {
     const char byte = 'R';
     if (write(ready_fd, &byte, 1) != 1) {
@@ -209,6 +242,11 @@ int main(int argc, char** argv) {
     }
   }
   node.stop();
+  if (planner.joinable()) {
+    planner_stop.store(true);
+    locomotion->requestPlannerStop();
+    planner.join();
+  }
 
   const LoopStats& stats = node.stats();
   std::cerr << "perceptive_controller: stopped after " << stats.ticks() << " ticks ("
@@ -227,6 +265,33 @@ int main(int argc, char** argv) {
     j["publish_errors"] = node.publishErrors();
     j["controller_resets"] = node.tick().resets();
     j["scheduling"] = scheduling;
+    if (locomotion != nullptr) {
+      const LocomotionCounters& c = locomotion->counters();
+      Json l = Json::object();
+      l["ticks"] = c.ticks;
+      l["stand_up_ticks"] = c.stand_up_ticks;
+      l["walking_ticks"] = c.walking_ticks;
+      l["plan_requests"] = c.plan_requests;
+      l["plans_solved"] = c.plans_solved;
+      l["plans_failed"] = c.plans_failed;
+      l["plan_ticks"] = c.plan_ticks;
+      l["fallback_ticks"] = c.fallback_ticks;
+      l["plan_stale"] = c.plan_stale;
+      l["plan_deviating"] = c.plan_deviating;
+      l["wbc_lower_level_failures"] = c.wbc_lower_level_failures;
+      l["wbc_failures"] = c.wbc_failures;
+      l["early_touchdowns"] = c.early_touchdowns;
+      l["invalid_states"] = c.invalid_states;
+      l["ik_unreachable"] = c.ik_unreachable;
+      const double n = c.walking_ticks > 0 ? static_cast<double>(c.walking_ticks) : 1.0;
+      const Eigen::Vector3d meas = c.sum_measured_twist / n, cmd = c.sum_commanded_twist / n,
+                            err = c.sum_abs_twist_error / n;
+      l["mean_measured_twist"] = Json::numbers({meas.x(), meas.y(), meas.z()});
+      l["mean_commanded_twist"] = Json::numbers({cmd.x(), cmd.y(), cmd.z()});
+      l["mean_abs_twist_error"] = Json::numbers({err.x(), err.y(), err.z()});
+      l["mean_twist_error"] = Json::numbers({meas.x() - cmd.x(), meas.y() - cmd.y(), meas.z() - cmd.z()});
+      j["locomotion"] = l;
+    }
     j["sched_fifo"] = node.realtimeFifo();
     j["cpu_pinned"] = node.realtimePinned();
     try {

@@ -1,0 +1,550 @@
+#include "perceptive/control/locomotion_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "perceptive/common/errors.hpp"
+#include "perceptive/gait/swing_over_height.hpp"
+
+namespace perceptive {
+
+namespace {
+
+enum Stage { kStageSchedule = 0, kStageFootholds, kStagePlan, kStageSwing, kStageWbc, kStageImpedance };
+constexpr const char* kStageNames[] = {"schedule", "footholds", "plan", "swing", "wbc", "impedance"};
+
+[[noreturn]] void throwParam(const char* name, const char* expected, double found) {
+  std::ostringstream os;
+  os << "LocomotionControllerParams." << name << ": expected " << expected << ", got " << found;
+  throw ConfigError(os.str());
+}
+
+void validateParams(const LocomotionControllerParams& p) {
+  auto positive = [](const char* name, double x) {
+    if (!(std::isfinite(x) && x > 0.0)) throwParam(name, "a finite number > 0", x);
+  };
+  positive("stand_up_duration_s", p.stand_up_duration_s);
+  if (!(std::isfinite(p.settle_duration_s) && p.settle_duration_s >= 0.0)) {
+    throwParam("settle_duration_s", "a finite number >= 0", p.settle_duration_s);
+  }
+  if (p.plan_every_n_ticks < 1) throwParam("plan_every_n_ticks", "an integer >= 1", p.plan_every_n_ticks);
+  positive("max_plan_age_s", p.max_plan_age_s);
+  positive("max_plan_deviation_m", p.max_plan_deviation_m);
+  positive("plan_merge_s", p.plan_merge_s);
+  positive("max_linear_acceleration_mps2", p.max_linear_acceleration_mps2);
+  positive("max_yaw_acceleration_radps2", p.max_yaw_acceleration_radps2);
+  positive("fallback_time_constant_s", p.fallback_time_constant_s);
+  positive("max_yaw_lead_rad", p.max_yaw_lead_rad);
+  if (!(std::isfinite(p.stop_threshold) && p.stop_threshold >= 0.0)) {
+    throwParam("stop_threshold", "a finite number >= 0", p.stop_threshold);
+  }
+  if (!(p.early_touchdown_min_phase >= 0.0 && p.early_touchdown_min_phase <= 1.0)) {
+    throwParam("early_touchdown_min_phase", "a number in [0, 1]", p.early_touchdown_min_phase);
+  }
+  if (!(std::isfinite(p.foot_point_height_m))) throwParam("foot_point_height_m", "a finite number", p.foot_point_height_m);
+  if (!(std::isfinite(p.kd_damping) && p.kd_damping >= 0.0)) throwParam("kd_damping", "a finite number >= 0", p.kd_damping);
+}
+
+const GaitPattern& findGait(const std::vector<GaitPattern>& gaits, const std::string& name) {
+  for (const GaitPattern& g : gaits) {
+    if (g.name == name) return g;
+  }
+  std::ostringstream os;
+  os << "LocomotionController: gait '" << name << "' not found in the gait list (have:";
+  for (const GaitPattern& g : gaits) os << " " << g.name;
+  os << ")";
+  throw ConfigError(os.str());
+}
+
+SwingTrajectoryParams swingParams(const SwingConfig& c) {
+  SwingTrajectoryParams p;
+  p.apex_height_m = c.apex_height_m;
+  p.clearance_m = c.obstacle_clearance_m;
+  p.touchdown_speed = c.touchdown_velocity_mps;
+  return p;
+}
+
+ContactScheduleParams scheduleParams(const FootholdConfig& f) {
+  ContactScheduleParams p;
+  p.obstacle_gain_s_per_m = f.k_o;  // eq. (14)
+  return p;
+}
+
+ZmpPlannerParams plannerParams(const ZmpConfig& z, PlanningMode mode) {
+  ZmpPlannerParams p;
+  p.max_phases = ComPlan::kMaxPhases;
+  p.samples_per_phase = static_cast<std::size_t>(std::max<std::int64_t>(2, z.samples_per_phase));
+  p.margin_m = z.support_margin_m;
+  p.line_tolerance_m = z.line_tolerance_m;
+  p.w_acc = z.acceleration_weight;
+  p.w_path = z.path_weight;
+  p.max_iterations = static_cast<int>(z.max_iterations);
+  // Lockstep (synchronous) runs must be deterministic: no CPU-time limit that could cut a solve short
+  // depending on load; the backstop stays. Real time: the configured budget.
+  p.max_cpu_time_s = mode == PlanningMode::kSynchronous ? 1.0 : z.max_wall_time_s;
+  return p;
+}
+
+double wrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+double approach(double x, double target, double max_step) {
+  const double d = target - x;
+  return x + std::clamp(d, -max_step, max_step);
+}
+
+}  // namespace
+
+LocomotionController::LocomotionController(const RobotModel& model, const RobotConfig& robot,
+                                           const ControllerConfig& config, const std::vector<GaitPattern>& gaits,
+                                           const FootholdConfig& foothold, const Terrain* terrain,
+                                           const LocomotionControllerParams& params)
+    : model_(model),
+      robot_(robot),
+      config_(config),
+      params_((validateParams(params), params)),
+      gait_(findGait(gaits, params.gait)),
+      foothold_params_(makeNominalFootholdParams(config.torso)),
+      terrain_(terrain),
+      dt_nominal_(1.0 / config.control_rate_hz),
+      data_(model_),
+      stand_(model_, robot, [&] {
+        StandControllerParams sp;
+        sp.ramp_duration_s = params.stand_up_duration_s;
+        sp.kd_damping = params.kd_damping;
+        return sp;
+      }()),
+      schedule_(scheduleParams(foothold)),
+      swing_{{SwingTrajectory(swingParams(config.swing)), SwingTrajectory(swingParams(config.swing)),
+              SwingTrajectory(swingParams(config.swing)), SwingTrajectory(swingParams(config.swing))}},
+      wbc_(model_, makeWbcParams(config, robot)),
+      impedance_(model_, makeJointImpedanceParams(config.impedance)),
+      planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp, params.planning))),
+      zmp_request_(ComPlan::kMaxPhases) {
+  validateGaitPattern(gait_, "gaits");
+  validateNominalFootholdParams(foothold_params_);
+  if (!(config.torso.nominal_height_m > 0.0)) throwParam("torso.nominal_height_m", "> 0", config.torso.nominal_height_m);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    p_W_foothold_[i].setZero();
+    p_W_hold_[i].setZero();
+    wbc_in_.p_WF_des[i].setZero();
+    wbc_in_.v_WF_des[i].setZero();
+    wbc_in_.a_WF_des[i].setZero();
+  }
+  contact_.fill(true);
+  early_.fill(false);
+}
+
+LocomotionController::~LocomotionController() = default;
+
+void LocomotionController::attachStageTimer(StageTimer& timer) {
+  timer_ = &timer;
+  for (std::size_t k = 0; k < stage_ids_.size(); ++k) stage_ids_[k] = timer.addStage(kStageNames[k]);
+}
+
+bool LocomotionController::isValid(const RobotState& s) noexcept {
+  if (!std::isfinite(s.t_s) || !s.p_WB.allFinite() || !s.q_WB.coeffs().allFinite() || !s.v_WB_W.allFinite() ||
+      !s.w_WB_B.allFinite() || !s.q_j.allFinite() || !s.qd_j.allFinite()) {
+    return false;
+  }
+  const double n = s.q_WB.norm();
+  return n >= 0.5 && n <= 2.0;
+}
+
+void LocomotionController::writeDamping(JointCommand& out) const noexcept {
+  out.mode = JointCommand::Mode::kDamping;
+  out.q_des.setZero();
+  out.qd_des.setZero();
+  out.tau_ff.setZero();
+  out.kp.setZero();
+  out.kd.setConstant(params_.kd_damping);
+}
+
+void LocomotionController::reset(const RobotState& state) noexcept {
+  stand_.reset(state);
+  phase_ = Phase::kStandUp;
+  reset_done_ = std::isfinite(state.t_s);
+  t_reset_ = t_prev_ = state.t_s;
+  schedule_ = ContactSchedule(schedule_.params(), std::isfinite(state.t_s) ? state.t_s : 0.0);
+  tau_hold_ = stand_.standingTorques();
+  cmd_.setZero();
+  contact_.fill(true);
+  early_.fill(false);
+}
+
+void LocomotionController::enterBalance(const RobotState& s) noexcept {
+  phase_ = Phase::kBalance;
+  t_balance_ = s.t_s;
+  tick_in_balance_ = 0;
+  const Eigen::Matrix3d& R = data_.R_WB;
+  yaw_ref_ = std::atan2(R(1, 0), R(0, 0));
+  planes_ = TerrainPlaneEstimator(data_.p_WF);
+  planes_.updateControlPlane(contact_, data_.p_WF);
+  planes_.updateTorsoPlane(contact_, data_.p_WF, data_.p_WF);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    p_W_hold_[i] = data_.p_WF[i];
+    p_W_foothold_[i] = data_.p_WF[i];
+  }
+  p_fallback_ = data_.com_W.head<2>();
+  com_ref_.p_W = data_.com_W;
+  com_ref_.v_W.setZero();
+  com_ref_.a_W.setZero();
+  com_from_plan_ = false;
+  schedule_ = ContactSchedule(schedule_.params(), s.t_s);
+  gait_requested_ = false;
+  cmd_.setZero();
+}
+
+void LocomotionController::buildAndSendRequest(double t) noexcept {
+  PlanRequestData& r = request_;
+  std::array<Eigen::Vector3d, kNumLegs> stance;
+  for (std::size_t i = 0; i < kNumLegs; ++i) stance[i] = planes_.stanceFoot(static_cast<Leg>(i));
+  const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+  const Eigen::Vector3d step = R_WC * Eigen::Vector3d(cmd_.x(), cmd_.y(), 0.0) * gait_.cycle_s;
+  buildSupportPhases(schedule_, gait_.cycle_s, stance, p_W_foothold_, step, config_.zmp.horizon_s,
+                     params_.plan_merge_s, r.phases);
+  r.t_start_s = t;
+  if (com_from_plan_) {
+    r.p_com = com_ref_.p_W.head<2>();
+    r.v_com = com_ref_.v_W.head<2>();
+    r.a_com = com_ref_.a_W.head<2>();
+  } else {
+    r.p_com = data_.com_W.head<2>();
+    r.v_com = data_.vcom_W.head<2>();
+    r.a_com.setZero();
+  }
+  r.v_C_des = cmd_.head<2>();
+  r.wz_des = cmd_.z();
+  r.yaw = yaw_meas_;
+  const TerrainPlane& plane = planes_.controlPlane();
+  r.com_height = std::max(0.1, data_.com_W.z() - plane.height(data_.com_W.x(), data_.com_W.y()));
+  r.plane_c = plane.c;
+  r.sequence = ++request_sequence_;
+  phases_ = r.phases;
+  ++counters_.plan_requests;
+  if (params_.planning == PlanningMode::kSynchronous) {
+    solveRequest(r);
+  } else {
+    request_exchange_.publish(r);
+  }
+}
+
+LocomotionController::PlanOnceResult LocomotionController::solveRequest(const PlanRequestData& r) noexcept {
+  ZmpPlanRequest& z = zmp_request_;
+  z.phases.clear();
+  for (std::size_t k = 0; k < r.phases.size; ++k) z.phases.push_back(r.phases.phases[k]);  // within capacity
+  z.t_start_s = r.t_start_s;
+  z.p_W_com_xy = r.p_com;
+  z.v_W_com_xy = r.v_com;
+  z.a_W_com_xy = r.a_com;
+  z.v_C_des_xy = r.v_C_des;
+  z.wz_des = r.wz_des;
+  z.yaw_WC = r.yaw;
+  z.com_height_m = r.com_height;
+  z.gravity_mps2 = -model_.options().gravity.z();
+  z.terrain_a = 0.0;
+  z.terrain_b = 0.0;
+  z.terrain_c = r.plane_c;
+  const ZmpPlanStatus status = planner_->solveAndPublish(z, plan_exchange_);
+  if (status == ZmpPlanStatus::kSolved) {
+    plans_solved_.fetch_add(1, std::memory_order_relaxed);
+    return PlanOnceResult::kSolved;
+  }
+  plans_failed_.fetch_add(1, std::memory_order_relaxed);
+  return PlanOnceResult::kFailed;
+}
+
+LocomotionController::PlanOnceResult LocomotionController::planOnce() noexcept {
+  const PlanRequestData* r = request_exchange_.latest();
+  if (r == nullptr || r->sequence == last_solved_request_) return PlanOnceResult::kNoRequest;
+  last_solved_request_ = r->sequence;
+  return solveRequest(*r);
+}
+
+void LocomotionController::requestPlannerStop() noexcept { planner_->requestStop(); }
+
+void LocomotionController::computeComReference(double t, double dt) noexcept {
+  const ComPlan* plan = plan_exchange_.latest();
+  bool use = false;
+  ComSample s;
+  if (plan != nullptr && !plan->empty()) {
+    const double age = t - plan->startTime();
+    if (age < -1e-9 || age > params_.max_plan_age_s || plan->endTime() < t + 0.05) {
+      ++counters_.plan_stale;
+    } else {
+      s = plan->evaluate(t);
+      if ((s.p_W.head<2>() - data_.com_W.head<2>()).norm() > params_.max_plan_deviation_m || !s.p_W.allFinite() ||
+          !s.v_W.allFinite() || !s.a_W.allFinite()) {
+        ++counters_.plan_deviating;
+      } else {
+        use = true;
+      }
+    }
+  }
+  if (use) {
+    com_ref_ = s;
+    p_fallback_ = s.p_W.head<2>();
+    ++counters_.plan_ticks;
+  } else {
+    // Fallback: moves with the commanded velocity, relaxes toward the centroid of the stance feet.
+    const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+    const Eigen::Vector2d v_des = (R_WC * Eigen::Vector3d(cmd_.x(), cmd_.y(), 0.0)).head<2>();
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < kNumLegs; ++i) centroid += 0.25 * planes_.stanceFoot(static_cast<Leg>(i)).head<2>();
+    const double tau = params_.fallback_time_constant_s;
+    p_fallback_ += v_des * dt + (dt / (tau + dt)) * (centroid - p_fallback_);
+    com_ref_.p_W << p_fallback_, data_.com_W.z();
+    com_ref_.v_W << v_des, 0.0;
+    com_ref_.a_W.setZero();
+    ++counters_.fallback_ticks;
+  }
+  com_from_plan_ = use;
+}
+
+ControlStatus LocomotionController::update(const RobotState& state, const OperatorCommand& command,
+                                           JointCommand& out) noexcept {
+  ++counters_.ticks;
+  if (!isValid(state)) {
+    ++counters_.invalid_states;
+    writeDamping(out);
+    return ControlStatus::kInvalidState;
+  }
+  if (!reset_done_) reset(state);
+  const double t = state.t_s;
+  double dt = t - t_prev_;
+  if (!(dt >= 0.0) || dt > 0.1) dt = dt_nominal_;
+  t_prev_ = t;
+
+  if (phase_ == Phase::kStandUp) {
+    if (t - t_reset_ < params_.stand_up_duration_s) {
+      ++counters_.stand_up_ticks;
+      return stand_.update(state, command, out);
+    }
+  }
+
+  // Generalised coordinates and all model terms of this tick.
+  q_.head<3>() = state.p_WB;
+  const Eigen::Quaterniond qn = state.q_WB.normalized();
+  q_(3) = qn.w();
+  q_(4) = qn.x();
+  q_(5) = qn.y();
+  q_(6) = qn.z();
+  q_.tail<12>() = state.q_j;
+  v_.head<3>() = state.v_WB_W;
+  v_.segment<3>(3) = state.w_WB_B;
+  v_.tail<12>() = state.qd_j;
+  computeAllTerms(model_, data_, q_, v_);
+  yaw_meas_ = std::atan2(data_.R_WB(1, 0), data_.R_WB(0, 0));
+  if (phase_ == Phase::kStandUp) enterBalance(state);
+  ++tick_in_balance_;
+
+  // ---- 1. contact schedule ----
+  {
+    ScopedStage stage(timer_, stage_ids_[kStageSchedule]);
+    const bool allowed = t - t_balance_ >= params_.settle_duration_s;
+    const Eigen::Vector3d target(command.vx_mps, command.vy_mps, command.wz_radps);
+    const bool want = allowed && target.allFinite() && target.cwiseAbs().sum() > params_.stop_threshold;
+    if (want && !gait_requested_) {
+      if (schedule_.start(gait_) == ScheduleStatus::kOk) gait_requested_ = true;
+    } else if (!want && gait_requested_) {
+      schedule_.stop();
+      gait_requested_ = false;
+    }
+    // Command smoothing (acceleration limits); zero until the gait may start.
+    const Eigen::Vector3d goal = want ? target : Eigen::Vector3d::Zero();
+    cmd_.x() = approach(cmd_.x(), goal.x(), params_.max_linear_acceleration_mps2 * dt);
+    cmd_.y() = approach(cmd_.y(), goal.y(), params_.max_linear_acceleration_mps2 * dt);
+    cmd_.z() = approach(cmd_.z(), goal.z(), params_.max_yaw_acceleration_radps2 * dt);
+    schedule_.advance(dt);
+
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      const Leg leg = static_cast<Leg>(i);
+      if (schedule_.liftedOff(leg)) early_[i] = false;
+      const bool sched = schedule_.inContact(leg);
+      if (!sched && !early_[i] && params_.early_touchdown && state.contact[i] &&
+          schedule_.swingPhase(leg) >= params_.early_touchdown_min_phase) {
+        early_[i] = true;
+        ++counters_.early_touchdowns;
+        p_W_hold_[i] = data_.p_WF[i];
+      }
+      if (sched && schedule_.touchedDown(leg) && !early_[i]) p_W_hold_[i] = data_.p_WF[i];
+      if (sched) early_[i] = false;
+      contact_[i] = sched || early_[i];
+    }
+    if (!schedule_.isStanding()) {
+      ++counters_.walking_ticks;
+      const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+      const Eigen::Vector3d v_C = R_WC.transpose() * state.v_WB_W;
+      const double wz = (data_.R_WB * state.w_WB_B).z();
+      const Eigen::Vector3d meas(v_C.x(), v_C.y(), wz);
+      counters_.sum_measured_twist += meas;
+      counters_.sum_commanded_twist += target;
+      counters_.sum_abs_twist_error += (meas - target).cwiseAbs();
+    }
+  }
+
+  // ---- 2. control frame and footholds ----
+  {
+    ScopedStage stage(timer_, stage_ids_[kStageFootholds]);
+    planes_.updateControlPlane(contact_, data_.p_WF);
+    const TerrainPlane& plane = planes_.controlPlane();
+    const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+    const double stance_s = gait_.cycle_s;  // upper bound; refined per leg below
+    (void)stance_s;
+    Matrix6x18d J;
+    FootholdQuery query;
+    for (std::size_t i = 0; i < kNumLegs; ++i) query.p_W_stance_all[i] = planes_.stanceFoot(static_cast<Leg>(i));
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      const Leg leg = static_cast<Leg>(i);
+      if (early_[i]) continue;  // landed: keep its foothold
+      const std::size_t thigh = bodyIndex(leg, 1);
+      computeFrameJacobian(model_, data_, thigh, Eigen::Vector3d::Zero(), J);
+      NominalFootholdInput in;
+      in.p_W_thigh = data_.p_WL[thigh];
+      in.v_W_thigh = J.topRows<3>() * v_;
+      in.p_W_base = state.p_WB;
+      in.R_WC = R_WC;
+      in.v_C_des = cmd_.head<2>();
+      in.wz_des_radps = cmd_.z();
+      in.n_plane_W = plane.normal();
+      const bool swinging = !schedule_.inContact(leg);
+      in.t_touchdown_s = schedule_.timeToTouchdown(leg);  // eq. (1)
+      if (swinging) {
+        in.t_liftoff_s = schedule_.timeToLiftoff(leg);  // eq. (1), swinging case
+      } else {
+        // Grounded: the foothold it will get once it swings (eq. (1), swinging case, with the gait's
+        // stance duration), so the ZMP plan sees where the leg will land.
+        const double stance = gait_.cycle_s * (1.0 - gait_.swing_fraction[i]);
+        in.t_liftoff_s = in.t_touchdown_s + stance;
+      }
+      NominalFoothold nom = computeNominalFoothold(foothold_params_, in, terrain_);
+      if (nom.height_from_terrain) {
+        nom.p_W.z() += params_.foot_point_height_m;
+      } else {
+        nom.p_W.z() = plane.height(nom.p_W.x(), nom.p_W.y());  // blind: the plane of the stance feet
+      }
+      nominal_[i] = nom;
+      Eigen::Vector3d p = nom.p_W;
+      if (provider_ != nullptr) {
+        query.leg = leg;
+        query.t_s = t;
+        query.swinging = swinging;
+        query.nominal = nom;
+        query.p_W_stance = query.p_W_stance_all[i];
+        Eigen::Vector3d chosen;
+        if (provider_->selectFoothold(query, chosen) && chosen.allFinite()) p = chosen;
+      }
+      if (p.allFinite()) p_W_foothold_[i] = p;
+    }
+  }
+
+  // ---- 3. ZMP plan hand-off ----
+  {
+    ScopedStage stage(timer_, stage_ids_[kStagePlan]);
+    if ((tick_in_balance_ - 1) % static_cast<std::uint64_t>(params_.plan_every_n_ticks) == 0) buildAndSendRequest(t);
+    computeComReference(t, dt);
+    counters_.plans_solved = plans_solved_.load(std::memory_order_relaxed);
+    counters_.plans_failed = plans_failed_.load(std::memory_order_relaxed);
+  }
+
+  // ---- 4. swing trajectories, eqs. (13)-(14) ----
+  {
+    ScopedStage stage(timer_, stage_ids_[kStageSwing]);
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      const Leg leg = static_cast<Leg>(i);
+      wbc_in_.p_WF_des[i] = p_W_hold_[i];
+      wbc_in_.v_WF_des[i].setZero();
+      wbc_in_.a_WF_des[i].setZero();
+      if (schedule_.inContact(leg) || early_[i]) continue;
+      const Eigen::Vector3d& target = p_W_foothold_[i];
+      const Eigen::Vector3d& p_stance = planes_.stanceFoot(leg);
+      double h_obstacle;
+      if (terrain_ != nullptr) {
+        const SwingOverHeight h = swingOverHeight(*terrain_, p_stance, target);  // eq. (13)
+        schedule_.adaptSwing(leg, h.h_stance, h.h_star);                       // eq. (14)
+        h_obstacle = h.h_obstacle;
+      } else {
+        h_obstacle = std::max(p_stance.z(), target.z());
+        schedule_.adaptSwing(leg, h_obstacle - p_stance.z(), h_obstacle - target.z());  // eq. (13)-(14)
+      }
+      const double t_td = schedule_.nextTouchdownTime(leg);
+      if (schedule_.liftedOff(leg)) {
+        swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, target, h_obstacle);
+      } else {
+        swing_[i].replan(t, t_td, target, h_obstacle);
+      }
+      swing_[i].evaluate(t, wbc_in_.p_WF_des[i], wbc_in_.v_WF_des[i], wbc_in_.a_WF_des[i]);
+    }
+  }
+
+  // ---- 5. torso reference and WBC ----
+  WbcStatus wbc_status;
+  {
+    ScopedStage stage(timer_, stage_ids_[kStageWbc]);
+    const TerrainPlane& plane = planes_.controlPlane();
+    com_offset_ = state.p_WB - data_.com_W;
+    Eigen::Vector3d p_des;
+    p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
+    p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
+    Eigen::Vector3d v_des;
+    v_des.head<2>() = com_ref_.v_W.head<2>();
+    v_des.z() = plane.a * v_des.x() + plane.b * v_des.y();
+    Eigen::Vector3d a_des(com_ref_.a_W.x(), com_ref_.a_W.y(), 0.0);
+    // Yaw target: the integrated command, kept within max_yaw_lead of the measured heading.
+    yaw_ref_ += cmd_.z() * dt;
+    yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
+                                      params_.max_yaw_lead_rad);
+    planes_.updateTorsoPlane(contact_, data_.p_WF, p_W_foothold_);  // Sec. V-C
+    const Eigen::Matrix3d R_des = planes_.torsoOrientationTarget(yaw_ref_);
+
+    wbc_in_.q = q_;
+    wbc_in_.v = v_;
+    wbc_in_.stance = contact_;
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+      if (params_.terrain_normals && terrain_ != nullptr) {
+        const Eigen::Vector2d xy = data_.p_WF[i].head<2>();
+        if (terrain_->isValid(xy)) {
+          const Eigen::Vector3d m = terrain_->normal(xy);
+          if (m.allFinite() && m.norm() > 0.5) n = m.normalized();
+        }
+      }
+      wbc_in_.n_W[i] = n;
+    }
+    wbc_in_.p_WB_des = p_des;
+    wbc_in_.v_WB_des = v_des;
+    wbc_in_.a_WB_des = a_des;
+    wbc_in_.q_WB_des = Eigen::Quaterniond(R_des);
+    wbc_in_.w_WB_des_W = Eigen::Vector3d(0.0, 0.0, cmd_.z());
+    wbc_in_.dw_WB_des_W.setZero();
+    wbc_status = wbc_.solve(data_, wbc_in_, wbc_out_);
+  }
+
+  // ---- 6. joint impedance, eq. (15) ----
+  ControlStatus status = ControlStatus::kOk;
+  {
+    ScopedStage stage(timer_, stage_ids_[kStageImpedance]);
+    if (wbc_status == WbcStatus::kOk || wbc_status == WbcStatus::kLevel2Failed ||
+        wbc_status == WbcStatus::kLevel3Failed) {
+      if (wbc_status != WbcStatus::kOk) ++counters_.wbc_lower_level_failures;
+      tau_hold_ = wbc_out_.tau;
+    } else {
+      ++counters_.wbc_failures;
+      status = ControlStatus::kSolverFailed;
+    }
+    imp_in_.p_WB_des = wbc_in_.p_WB_des;
+    imp_in_.q_WB_des = wbc_in_.q_WB_des;
+    imp_in_.v_WB_des = wbc_in_.v_WB_des;
+    imp_in_.w_WB_des_W = wbc_in_.w_WB_des_W;
+    imp_in_.p_WF_des = wbc_in_.p_WF_des;
+    imp_in_.v_WF_des = wbc_in_.v_WF_des;
+    imp_in_.q_j = state.q_j;
+    const auto ik = impedance_.writeCommand(imp_in_, tau_hold_, out);
+    for (const LegIkStatus s : ik) {
+      if (hasFlag(s, LegIkStatus::kUnreachable)) ++counters_.ik_unreachable;
+    }
+  }
+  return status;
+}
+
+}  // namespace perceptive
