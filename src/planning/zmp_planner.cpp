@@ -19,7 +19,10 @@ namespace {
 
 constexpr int kCoeffs = 6;         // quintic
 constexpr int kVarsPerPhase = 12;  // 6 coefficients x 2 axes
-constexpr int kHessPerPhase = kVarsPerPhase * (kVarsPerPhase + 1) / 2;
+// Hessian nonzeros per phase: the lower triangle of the 12 x 12 block in the terrain mode (the
+// bilinear rows couple x and y); in the flat mode only the two 6 x 6 per-axis triangles.
+constexpr int kHessPerPhaseCoupled = kVarsPerPhase * (kVarsPerPhase + 1) / 2;
+constexpr int kHessPerPhaseFlat = 2 * kCoeffs * (kCoeffs + 1) / 2;
 constexpr double kInf = 2e19;      // beyond Ipopt's nlp_{lower,upper}_bound_inf (1e19)
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
@@ -202,7 +205,8 @@ class ZmpNlp : public Ipopt::TNLP {
     std::size_t nnz = 6 * kCoeffs + (P_ - 1) * 6 * 2 * kCoeffs;
     nnz += (m_ - 6 - 6 * (P_ - 1)) * kVarsPerPhase;
     nnz_jac_g = static_cast<Ipopt::Index>(nnz);
-    nnz_h_lag = static_cast<Ipopt::Index>(P_ * kHessPerPhase);
+    nnz_h_lag = static_cast<Ipopt::Index>(
+        P_ * (params_.terrain_following ? kHessPerPhaseCoupled : kHessPerPhaseFlat));
     index_style = C_STYLE;
     return true;
   }
@@ -301,7 +305,7 @@ class ZmpNlp : public Ipopt::TNLP {
       for (std::size_t k = 0; k < P_; ++k) {
         const auto base = static_cast<Ipopt::Index>(k * kVarsPerPhase);
         for (Ipopt::Index r = 0; r < kVarsPerPhase; ++r) {
-          for (Ipopt::Index c = 0; c <= r; ++c, ++e) {
+          for (Ipopt::Index c = hessFirstColumn(r); c <= r; ++c, ++e) {
             iRow[e] = base + r;
             jCol[e] = base + c;
           }
@@ -331,7 +335,7 @@ class ZmpNlp : public Ipopt::TNLP {
         if (params_.terrain_following) ++row;  // load row: linear
       }
       for (int r = 0; r < kVarsPerPhase; ++r) {
-        for (int c = 0; c <= r; ++c) values[e++] = H(r, c);
+        for (int c = hessFirstColumn(r); c <= r; ++c) values[e++] = H(r, c);
       }
     }
     return true;
@@ -354,6 +358,9 @@ class ZmpNlp : public Ipopt::TNLP {
   }
 
  private:
+  // First column of the lower-triangle row r (local to a phase) in the Hessian structure.
+  int hessFirstColumn(int r) const { return params_.terrain_following || r < kCoeffs ? 0 : kCoeffs; }
+
   // Vectors (over the 12 coefficients of a phase, x block then y block) of the terrain-mode row
   // (P D - N Q - b D) / g: P = p.c, Q = q.c, D = g + d.c, N = n0 + nn.c.
   struct TerrainRow {

@@ -673,9 +673,10 @@ TEST(ZmpPlanner, TerrainModeKeepsTheInclinedZmpInsideOnStairs) {
   EXPECT_GT(max_shift, 1e-3);  // the inclined criterion really differs from the flat one here
 }
 
-// The exact Jacobian and Hessian of the nonlinear (terrain) mode against Ipopt's finite-difference
-// derivative checker at the starting point, on the stairs-like request of the previous test.
-TEST(ZmpPlanner, TerrainModeDerivativesMatchFiniteDifferences) {
+// The exact Jacobian and Hessian (values and sparsity) against Ipopt's finite-difference derivative
+// checker at the starting point, on the stairs-like request of the previous test, in the nonlinear
+// terrain mode and in the flat mode. (A sign error planted in the terrain Hessian is flagged here.)
+TEST(ZmpPlanner, DerivativesMatchFiniteDifferences) {
   TrotScenario s;
   s.two_leg_s = 0.3;
   s.four_leg_s = 0.1;
@@ -688,21 +689,25 @@ TEST(ZmpPlanner, TerrainModeDerivativesMatchFiniteDifferences) {
     }
   }
   r.a_W_com_xy = Eigen::Vector2d(0.2, -0.1);  // a generic point: nonzero second derivatives
-  const std::string log = std::string(PERCEPTIVE_BINARY_DIR) + "/zmp_derivative_check.txt";
-  std::remove(log.c_str());
-  ZmpPlannerParams p;
-  p.terrain_following = true;
-  p.max_iterations = 1;  // the check runs before the first iteration
-  p.ipopt_options = "derivative_test second-order\nderivative_test_tol 1e-5\n"
-                    "derivative_test_perturbation 1e-6\nfile_print_level 5\noutput_file " + log + "\n";
-  {
-    ZmpPlanner planner(p);
-    EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kIterationLimit);
+  for (bool terrain : {true, false}) {
+    SCOPED_TRACE(terrain ? "terrain mode" : "flat mode");
+    const std::string log = std::string(PERCEPTIVE_BINARY_DIR) + "/zmp_derivative_check.txt";
+    std::remove(log.c_str());
+    ZmpPlannerParams p;
+    p.terrain_following = terrain;
+    p.max_iterations = 1;  // the check runs before the first iteration
+    p.ipopt_options = "derivative_test second-order\nderivative_test_tol 1e-5\n"
+                      "derivative_test_perturbation 1e-6\nfile_print_level 5\noutput_file " +
+                      log + "\n";
+    {
+      ZmpPlanner planner(p);
+      EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kIterationLimit);
+    }
+    std::ifstream in(log);
+    ASSERT_TRUE(in.good()) << log;
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("No errors detected by derivative checker"), std::string::npos) << text;
   }
-  std::ifstream in(log);
-  ASSERT_TRUE(in.good()) << log;
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  EXPECT_NE(text.find("No errors detected by derivative checker"), std::string::npos) << text;
 }
 
 TEST(ZmpPlanner, SamplingAndExchangeDoNotAllocate) {
