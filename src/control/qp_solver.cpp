@@ -59,6 +59,9 @@ QpSolver::QpSolver(int max_vars, int max_eq, int max_ineq, const QpSettings& set
   L_.setZero(max_n_, max_n_);
   J_.setZero(max_n_, max_n_);
   R_.setZero(max_n_, max_n_);
+  W_.setZero(max_n_, max_n_);
+  Hr_.setZero(max_n_, max_n_);
+  perm_.setZero(max_n_);
   for (Eigen::VectorXd* v : {&d_, &z_, &r_, &np_, &hv_, &hw_, &w_, &y_, &x_, &u_, &x_out_}) {
     v->setZero(max_n_);
   }
@@ -104,37 +107,76 @@ QpStatus QpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen
   return solveImpl(H, g, A_eq, b_eq, C, l, u, warm_status.data());
 }
 
-// H = L L^T (right-looking, column oriented), then J = L^-T by back substitution ([GI] step 0).
+// H = L L^T (right-looking, column oriented), then J = L^-T ([GI] step 0). Raw column loops: for the
+// sizes of a WBC (n ~ 30) the per-call overhead of Eigen's dynamic segments dominated this function.
 bool QpSolver::factorHessian(const Eigen::Ref<const Eigen::MatrixXd>& H) {
   const int n = n_;
+  const Eigen::Index ldl = L_.outerStride();
+  double* L = L_.data();
   double max_diag = 0.0;
   for (int j = 0; j < n; ++j) {
     max_diag = std::max(max_diag, H(j, j));
-    L_.col(j).segment(j, n - j) = H.col(j).segment(j, n - j);
+    const double* hj = H.col(j).data();
+    double* lj = L + j * ldl;
+    for (int i = j; i < n; ++i) lj[i] = hj[i];
   }
-  const double pivot_min = settings_.pd_tol * max_diag;
   if (!(max_diag > 0.0)) return false;
+  const double pivot_min = settings_.pd_tol * max_diag;
   for (int j = 0; j < n; ++j) {
-    const double pivot = L_(j, j);
-    if (!(pivot > pivot_min)) return false;
-    const double ljj = std::sqrt(pivot);
-    L_(j, j) = ljj;
-    L_.col(j).segment(j + 1, n - j - 1) /= ljj;
+    double* lj = L + j * ldl;
+    if (!(lj[j] > pivot_min)) return false;
+    const double ljj = std::sqrt(lj[j]);
+    lj[j] = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < n; ++i) lj[i] *= inv;
     for (int k = j + 1; k < n; ++k) {
-      L_.col(k).segment(k, n - k) -= L_(k, j) * L_.col(j).segment(k, n - k);
-    }
-  }
-  // Column j of J solves L^T J_j = e_j; it is nonzero in rows 0..j only.
-  for (int j = 0; j < n; ++j) {
-    J_.col(j).setZero();
-    J_(j, j) = 1.0 / L_(j, j);
-    for (int i = j - 1; i >= 0; --i) {
-      const double s = L_.col(i).segment(i + 1, j - i).dot(J_.col(j).segment(i + 1, j - i));
-      J_(i, j) = -s / L_(i, i);
+      double* lk = L + k * ldl;
+      const double f = lj[k];
+      for (int i = k; i < n; ++i) lk[i] -= f * lj[i];
     }
   }
   return true;
 }
+
+void QpSolver::formJ() {
+  const int n = n_;
+  const Eigen::Index ldl = L_.outerStride();
+  const double* L = L_.data();
+  // X = L^-1 column by column (forward substitution in axpy form), stored in J, then J = X^T.
+  const Eigen::Index ldj = J_.outerStride();
+  double* J = J_.data();
+  for (int j = 0; j < n; ++j) {
+    double* xj = J + j * ldj;
+    for (int i = 0; i < n; ++i) xj[i] = 0.0;
+    xj[j] = 1.0;
+    for (int i = j; i < n; ++i) {
+      const double* li = L + i * ldl;
+      const double xi = xj[i] / li[i];
+      xj[i] = xi;
+      for (int k = i + 1; k < n; ++k) xj[k] -= xi * li[k];
+    }
+  }
+  J_.topLeftCorner(n, n).transposeInPlace();
+}
+
+namespace {
+// True if every entry is finite: x - x is 0 for finite x and NaN for +-inf and NaN. An integer AND
+// reduction, which the compiler vectorises (a floating-point sum would be a serial dependency chain).
+bool allFiniteCols(const Eigen::Ref<const Eigen::MatrixXd>& M) {
+  int ok = 1;
+  for (Eigen::Index j = 0; j < M.cols(); ++j) {
+    const double* c = M.col(j).data();
+    for (Eigen::Index i = 0; i < M.rows(); ++i) ok &= static_cast<int>(c[i] - c[i] == 0.0);
+  }
+  return ok != 0;
+}
+
+// Dot product of two contiguous arrays (Eigen's vectorised reduction).
+inline double dot(const double* a, const double* b, int len) {
+  if (len <= 0) return 0.0;
+  return Eigen::Map<const Eigen::VectorXd>(a, len).dot(Eigen::Map<const Eigen::VectorXd>(b, len));
+}
+}  // namespace
 
 void QpSolver::loadNormal(const Eigen::Ref<const Eigen::MatrixXd>& A_eq, const Eigen::Ref<const Eigen::MatrixXd>& C,
                           int id) {
@@ -162,8 +204,17 @@ void QpSolver::computeStep(bool with_directions) {
   const int n = n_, q = q_;
   d_.head(n).noalias() = J_.topLeftCorner(n, n).transpose() * np_.head(n);
   if (!with_directions) return;
+  // R r = d_1 by column-oriented back substitution (axpy form; Eigen's panel solver is slow at q ~ 30).
   r_.head(q) = d_.head(q);
-  R_.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(r_.head(q));
+  const Eigen::Index ldr = R_.outerStride();
+  const double* R = R_.data();
+  double* r = r_.data();
+  for (int j = q - 1; j >= 0; --j) {
+    const double* rj = R + j * ldr;
+    const double t = r[j] / rj[j];
+    r[j] = t;
+    for (int i = 0; i < j; ++i) r[i] -= t * rj[i];
+  }
   if (q < n) {
     z_.head(n).noalias() = J_.block(0, q, n, n - q) * d_.segment(q, n - q);
   } else {
@@ -178,8 +229,9 @@ bool QpSolver::isDependent() const {
   return !(d2 > settings_.dependence_tol * d_.head(n).norm());
 }
 
-// Appends constraint id (whose d_ = J^T n is current) to the working set.
-void QpSolver::addToWorkingSet(int id) {
+// Appends constraint id (whose d_ = J^T n is current) to the working set. If z_current, z_ = J_2 d_2
+// is current too and J_2 v = z - alpha J e_q saves a matrix-vector product.
+void QpSolver::addToWorkingSet(int id, bool z_current) {
   const int n = n_, q = q_, m = n - q;
   double alpha = d_[q];
   if (m > 1) {
@@ -190,7 +242,11 @@ void QpSolver::addToWorkingSet(int id) {
     const double vtv = hv_.head(m).squaredNorm();
     if (vtv > 0.0) {
       // J_2 <- J_2 (I - beta v v^T) maps J_2^T n to alpha e_1.
-      hw_.head(n).noalias() = J_.block(0, q, n, m) * hv_.head(m);
+      if (z_current) {
+        hw_.head(n) = z_.head(n) - alpha * J_.col(q).head(n);
+      } else {
+        hw_.head(n).noalias() = J_.block(0, q, n, m) * hv_.head(m);
+      }
       hw_.head(n) *= 2.0 / vtv;
       J_.block(0, q, n, m).noalias() -= hw_.head(n) * hv_.head(m).transpose();
     }
@@ -277,6 +333,196 @@ void QpSolver::finish(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::R
   }
 }
 
+// [GI] step 1: the most violated bound not in the working set, violation scaled by the row norm; -1 if
+// none is violated beyond the tolerance of QpSettings::feasibility_tol.
+int QpSolver::mostViolated(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& l,
+                           const Eigen::Ref<const Eigen::VectorXd>& u) {
+  if (m_in_ > 0) Cx_.head(m_in_).noalias() = C * x_.head(n_);
+  const double x_inf = x_.head(n_).lpNorm<Eigen::Infinity>();
+  int p = -1;
+  double best = 0.0;
+  for (int i = 0; i < m_in_; ++i) {
+    if (ineq_status_[i] != 0) continue;
+    const double scale = c_norm_[i] * x_inf;
+    const double inv_norm = 1.0 / std::max(c_norm_[i], std::numeric_limits<double>::min());
+    if (l[i] != -kInf) {
+      const double viol = l[i] - Cx_[i];
+      if (viol > settings_.feasibility_tol * std::max({1.0, std::abs(l[i]), scale}) && viol * inv_norm > best) {
+        best = viol * inv_norm;
+        p = m_eq_ + 2 * i;
+      }
+    }
+    if (u[i] != kInf) {
+      const double viol = Cx_[i] - u[i];
+      if (viol > settings_.feasibility_tol * std::max({1.0, std::abs(u[i]), scale}) && viol * inv_norm > best) {
+        best = viol * inv_norm;
+        p = m_eq_ + 2 * i + 1;
+      }
+    }
+  }
+  return p;
+}
+
+// Warm-start shortcut: solve the equality-constrained QP on the guessed working set W (all equality rows
+// and the guessed bounds) directly, by the null-space method with variable reduction, and accept it if it
+// is optimal (every bound satisfied, every multiplier of a bound >= 0); then no J = L^-T Q is needed.
+//   P N = [L1; L2] U (LU with partial pivoting of the n x q normal matrix, in J_), so with P x = [x_B; x_N]
+//   N^T x = b_W  <=>  x_B = L1^-T (U^-T b_W - L2^T x_N);  null-space basis Z = P^T [-L1^-T L2^T; I].
+//   Reduced problem: (Z^T H Z) x_N = -Z^T (H x_0 + g), with Z^T H Z = Y^T Y, Y = L^T Z.
+//   Multipliers from N u = H x + g: u = U^-1 L1^-1 (P (H x + g))_B.
+// Returns false (and leaves the working set empty) when W is rank deficient or the solution is not optimal.
+bool QpSolver::warmShortcut(const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& A_eq,
+                            const Eigen::Ref<const Eigen::VectorXd>& b_eq, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                            const Eigen::Ref<const Eigen::VectorXd>& l, const Eigen::Ref<const Eigen::VectorXd>& u,
+                            const int* warm_status) {
+  const int n = n_;
+  int q = 0;
+  for (int i = 0; i < m_eq_; ++i) active_[q++] = i;
+  for (int i = 0; i < m_in_; ++i) {
+    if (warm_status[i] == 0) continue;
+    const bool lower = warm_status[i] < 0;
+    if ((lower && l[i] == -kInf) || (!lower && u[i] == kInf)) continue;
+    if (q == n) return false;
+    active_[q++] = m_eq_ + 2 * i + (lower ? 0 : 1);
+  }
+  if (q == 0) return false;
+  const int k = n - q;
+  const Eigen::Index ld = J_.outerStride();
+  double* M = J_.data();
+  for (int j = 0; j < q; ++j) {
+    loadNormal(A_eq, C, active_[j]);
+    J_.col(j).head(n) = np_.head(n);
+    r_[j] = np_.head(n).norm();
+    w_[j] = rhs(active_[j], b_eq, l, u);
+  }
+  for (int i = 0; i < n; ++i) perm_[i] = i;
+  for (int c = 0; c < q; ++c) {
+    double* col = M + c * ld;
+    int piv = c;
+    double best = std::abs(col[c]);
+    for (int i = c + 1; i < n; ++i) {
+      if (std::abs(col[i]) > best) best = std::abs(col[i]), piv = i;
+    }
+    if (!(best > settings_.dependence_tol * r_[c])) return false;
+    if (piv != c) {
+      for (int cc = 0; cc < q; ++cc) std::swap(M[cc * ld + c], M[cc * ld + piv]);
+      std::swap(perm_[c], perm_[piv]);
+    }
+    const double inv = 1.0 / col[c];
+    for (int i = c + 1; i < n; ++i) col[i] *= inv;
+    for (int cc = c + 1; cc < q; ++cc) {
+      double* o = M + cc * ld;
+      const double f = o[c];
+      for (int i = c + 1; i < n; ++i) o[i] -= f * col[i];
+    }
+  }
+  // Particular solution in permuted coordinates: t = U^-T b_W, x_B = L1^-T t, x_N = 0.
+  for (int j = 0; j < q; ++j) {
+    const double* uj = M + j * ld;
+    w_[j] = (w_[j] - dot(uj, w_.data(), j)) / uj[j];
+  }
+  for (int i = q - 1; i >= 0; --i) {
+    const double* li = M + i * ld;
+    w_[i] -= dot(li + i + 1, w_.data() + i + 1, q - i - 1);
+  }
+  x_.head(n).setZero();
+  for (int i = 0; i < q; ++i) x_[perm_[i]] = w_[i];
+
+  const Eigen::Index ldl = L_.outerStride();
+  const double* L = L_.data();
+  // grad = H x + g = L (L^T x) + g, into hw_ (y_ holds L^T x).
+  auto gradient = [&]() {
+    for (int i = 0; i < n; ++i) {
+      const double* li = L + i * ldl;
+      y_[i] = dot(li + i, x_.data() + i, n - i);
+    }
+    hw_.head(n) = g;
+    for (int i = 0; i < n; ++i) {
+      const double* li = L + i * ldl;
+      const double yi = y_[i];
+      for (int r = i; r < n; ++r) hw_[r] += li[r] * yi;
+    }
+  };
+  gradient();
+  if (k > 0) {
+    // Null-space basis in original coordinates, Z (n x k) in R_: column c is P^T [-L1^-T l2_c; e_c].
+    R_.topLeftCorner(n, k).setZero();
+    for (int c = 0; c < k; ++c) {
+      for (int j = 0; j < q; ++j) hv_[j] = M[j * ld + q + c];  // row q + c of L2
+      for (int i = q - 1; i >= 0; --i) {
+        const double* li = M + i * ld;
+        hv_[i] -= dot(li + i + 1, hv_.data() + i + 1, q - i - 1);
+      }
+      for (int i = 0; i < q; ++i) R_(perm_[i], c) = -hv_[i];
+      R_(perm_[q + c], c) = 1.0;
+    }
+    // Y = L^T Z (n x k) in W_, reduced Hessian Y^T Y (k x k) in Hr_, factored in place.
+    for (int c = 0; c < k; ++c) {
+      const double* zc = R_.col(c).data();
+      for (int i = 0; i < n; ++i) {
+        const double* li = L + i * ldl;
+        W_(i, c) = dot(li + i, zc + i, n - i);
+      }
+    }
+    for (int c = 0; c < k; ++c) {
+      for (int r = c; r < k; ++r) Hr_(r, c) = W_.col(r).head(n).dot(W_.col(c).head(n));
+      d_[c] = -R_.col(c).head(n).dot(hw_.head(n));
+    }
+    for (int j = 0; j < k; ++j) {
+      double* hj = Hr_.col(j).data();
+      if (!(hj[j] > 0.0)) return false;
+      const double s = std::sqrt(hj[j]);
+      hj[j] = s;
+      for (int i = j + 1; i < k; ++i) hj[i] /= s;
+      for (int c = j + 1; c < k; ++c) {
+        double* hc = Hr_.col(c).data();
+        for (int i = c; i < k; ++i) hc[i] -= hj[c] * hj[i];
+      }
+    }
+    for (int j = 0; j < k; ++j) {  // forward, then backward substitution
+      const double* hj = Hr_.col(j).data();
+      d_[j] /= hj[j];
+      for (int i = j + 1; i < k; ++i) d_[i] -= hj[i] * d_[j];
+    }
+    for (int j = k - 1; j >= 0; --j) {
+      const double* hj = Hr_.col(j).data();
+      double t = d_[j];
+      for (int i = j + 1; i < k; ++i) t -= hj[i] * d_[i];
+      d_[j] = t / hj[j];
+    }
+    x_.head(n).noalias() += R_.topLeftCorner(n, k) * d_.head(k);
+    gradient();
+  }
+  // Multipliers: t = (P grad)_B, t <- L1^-1 t, u = U^-1 t.
+  for (int j = 0; j < q; ++j) u_[j] = hw_[perm_[j]];
+  for (int j = 0; j < q; ++j) {
+    const double* lj = M + j * ld;
+    for (int i = j + 1; i < q; ++i) u_[i] -= lj[i] * u_[j];
+  }
+  for (int j = q - 1; j >= 0; --j) {
+    const double* uj = M + j * ld;
+    u_[j] /= uj[j];
+    for (int i = 0; i < j; ++i) u_[i] -= uj[i] * u_[j];
+  }
+  double u_max = 0.0;
+  for (int j = m_eq_; j < q; ++j) u_max = std::max(u_max, std::abs(u_[j]));
+  for (int j = m_eq_; j < q; ++j) {
+    if (u_[j] < -settings_.feasibility_tol * std::max(1.0, u_max)) return false;
+  }
+  for (int j = m_eq_; j < q; ++j) {
+    u_[j] = std::max(u_[j], 0.0);
+    const int id = active_[j];
+    ineq_status_[(id - m_eq_) / 2] = (id - m_eq_) % 2 == 0 ? -1 : 1;
+  }
+  if (mostViolated(C, l, u) >= 0) {
+    ineq_status_.head(m_in_).setZero();
+    return false;
+  }
+  q_ = q;
+  q_eq_ = m_eq_;
+  return true;
+}
+
 QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
                              const Eigen::Ref<const Eigen::MatrixXd>& A_eq,
                              const Eigen::Ref<const Eigen::VectorXd>& b_eq,
@@ -302,20 +548,29 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
   z_in_.head(m_in_).setZero();
   x_out_.head(n_).setZero();
 
-  bool finite = g.allFinite() && b_eq.allFinite();
-  for (int j = 0; j < n_ && finite; ++j) finite = H.col(j).segment(j, n_ - j).allFinite();
-  if (m_eq_ > 0) finite = finite && A_eq.allFinite();
-  if (m_in_ > 0) finite = finite && C.allFinite();
+  bool finite = allFiniteCols(H) && allFiniteCols(g) && allFiniteCols(b_eq);
+  if (m_eq_ > 0) finite = finite && allFiniteCols(A_eq);
+  if (m_in_ > 0) finite = finite && allFiniteCols(C);
   for (int i = 0; i < m_in_ && finite; ++i) finite = !std::isnan(l[i]) && !std::isnan(u[i]);
   if (!finite) return status_ = QpStatus::kInvalidInput;
 
   for (int i = 0; i < m_in_; ++i) {
     if (l[i] > u[i] || l[i] == kInf || u[i] == -kInf) return status_ = QpStatus::kInfeasible;
-    c_norm_[i] = C.row(i).norm();
   }
-  for (int i = 0; i < m_eq_; ++i) a_norm_[i] = A_eq.row(i).norm();
+  // Row norms, accumulated column by column (the matrices are column major).
+  c_norm_.head(m_in_).setZero();
+  for (int j = 0; j < n_ && m_in_ > 0; ++j) c_norm_.head(m_in_) += C.col(j).cwiseAbs2();
+  c_norm_.head(m_in_) = c_norm_.head(m_in_).cwiseSqrt();
+  a_norm_.head(m_eq_).setZero();
+  for (int j = 0; j < n_ && m_eq_ > 0; ++j) a_norm_.head(m_eq_) += A_eq.col(j).cwiseAbs2();
+  a_norm_.head(m_eq_) = a_norm_.head(m_eq_).cwiseSqrt();
 
   if (!factorHessian(H)) return status_ = QpStatus::kNotPositiveDefinite;
+  if (warm_status != nullptr && warmShortcut(g, A_eq, b_eq, C, l, u, warm_status)) {
+    finish(H, g);
+    return status_ = QpStatus::kOptimal;
+  }
+  formJ();
 
   // Initial working set: equalities (skipping linearly dependent rows), then the warm-start guess.
   for (int i = 0; i < m_eq_; ++i) {
@@ -324,7 +579,7 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
     if (isDependent()) {
       dependent_eq_[num_dependent_eq_++] = i;
     } else {
-      addToWorkingSet(i);
+      addToWorkingSet(i, false);
     }
   }
   q_eq_ = q_;
@@ -336,11 +591,11 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
       const int id = m_eq_ + 2 * i + (lower ? 0 : 1);
       loadNormal(A_eq, C, id);
       computeStep(false);
-      if (!isDependent()) addToWorkingSet(id);
+      if (!isDependent()) addToWorkingSet(id, false);
     }
   }
   solveOnWorkingSet(g, b_eq, l, u);
-  double x_inf = x_.head(n_).lpNorm<Eigen::Infinity>();
+  const double x_inf = x_.head(n_).lpNorm<Eigen::Infinity>();
 
   // A skipped equality row is a combination of earlier rows, so its residual at any x satisfying those
   // rows is the same number: nonzero means the equalities are inconsistent.
@@ -375,30 +630,8 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
 
   // [GI] main loop.
   for (;;) {
-    // Step 1: the most violated bound, violation scaled by the row norm.
-    if (m_in_ > 0) Cx_.head(m_in_).noalias() = C * x_.head(n_);
-    x_inf = x_.head(n_).lpNorm<Eigen::Infinity>();
-    int p = -1;
-    double best = 0.0;
-    for (int i = 0; i < m_in_; ++i) {
-      if (ineq_status_[i] != 0) continue;
-      const double scale = c_norm_[i] * x_inf;
-      const double inv_norm = 1.0 / std::max(c_norm_[i], std::numeric_limits<double>::min());
-      if (l[i] != -kInf) {
-        const double viol = l[i] - Cx_[i];
-        if (viol > settings_.feasibility_tol * std::max({1.0, std::abs(l[i]), scale}) && viol * inv_norm > best) {
-          best = viol * inv_norm;
-          p = m_eq_ + 2 * i;
-        }
-      }
-      if (u[i] != kInf) {
-        const double viol = Cx_[i] - u[i];
-        if (viol > settings_.feasibility_tol * std::max({1.0, std::abs(u[i]), scale}) && viol * inv_norm > best) {
-          best = viol * inv_norm;
-          p = m_eq_ + 2 * i + 1;
-        }
-      }
-    }
+    // Step 1: the most violated bound.
+    const int p = mostViolated(C, l, u);
     if (p < 0) break;
 
     // Step 2: make p active, dropping blocking bounds on the way.
@@ -441,7 +674,7 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
       u_.head(q) -= t * r_.head(q);
       u_p += t;
       if (t2 <= t1) {  // full step: p becomes active
-        addToWorkingSet(p);
+        addToWorkingSet(p, true);
         u_[q] = u_p;
         break;
       }

@@ -676,44 +676,67 @@ TEST(QpSolver, NonPositiveDefiniteAndInvalidInputs) {
   EXPECT_STREQ(toString(QpStatus::kIterationLimit), "iteration limit");
 }
 
-TEST(QpSolver, WarmStartGivesTheSameSolutionInFewerIterations) {
-  std::mt19937 rng(31);
+struct WarmStats {
+  int ticks = 0, cold_iters = 0, warm_iters = 0, max_warm = 0, changes = 0, warm_at_most_2 = 0;
+};
+
+// A control loop: every tick H, g, A, b, C and the bounds move by a relative amount `scale`; the cold
+// solver starts from scratch, the warm one from the previous tick's active set. Both must agree.
+WarmStats runWarmLoop(double scale, std::uint32_t seed) {
+  std::mt19937 rng(seed);
   std::normal_distribution<double> N(0.0, 1.0);
   QpSolver cold(30, 18, 40), warm(30, 18, 40);
   Qp qp = randomFeasibleQp(30, 18, 40, 1e2, rng);
-  ASSERT_EQ(solve(warm, qp), QpStatus::kOptimal);
-  int cold_iters = 0, warm_iters = 0, ticks = 0, max_warm = 0;
+  EXPECT_EQ(solve(warm, qp), QpStatus::kOptimal);
+  WarmStats st;
   for (int tick = 0; tick < 200; ++tick) {
-    // A control-loop-sized change: H, g, A, b, C and the bounds all move a little every tick.
-    const Eigen::MatrixXd dH = 1e-3 * randomPd(30, 10.0, rng);
-    qp.H += dH;
-    for (int i = 0; i < qp.g.size(); ++i) qp.g[i] += 1e-3 * N(rng) * (1.0 + std::abs(qp.g[i]));
-    for (int i = 0; i < qp.A.size(); ++i) qp.A.data()[i] += 1e-4 * N(rng);
-    for (int i = 0; i < qp.C.size(); ++i) qp.C.data()[i] += 1e-4 * N(rng);
+    qp.H += scale * randomPd(30, 10.0, rng);
+    for (int i = 0; i < qp.g.size(); ++i) qp.g[i] += scale * N(rng) * (1.0 + std::abs(qp.g[i]));
+    for (int i = 0; i < qp.A.size(); ++i) qp.A.data()[i] += 0.1 * scale * N(rng);
+    for (int i = 0; i < qp.C.size(); ++i) qp.C.data()[i] += 0.1 * scale * N(rng);
     const Eigen::VectorXd x_prev = warm.x();
-    qp.b = qp.A * x_prev;  // keep the equalities consistent with a nearby feasible point
+    qp.b = qp.A * x_prev;  // keep the equalities consistent with a nearby point
     for (int i = 0; i < qp.min(); ++i) {
-      const double shift = 1e-4 * N(rng);
+      const double shift = 0.1 * scale * N(rng);
       if (std::isfinite(qp.l[i])) qp.l[i] += shift;
       if (std::isfinite(qp.u[i])) qp.u[i] += shift;
     }
     const Eigen::VectorXi prev = warm.ineqStatus();
-    ASSERT_EQ(solve(cold, qp), QpStatus::kOptimal) << tick;
-    ASSERT_EQ(solveWarm(warm, qp, prev), QpStatus::kOptimal) << tick;
+    EXPECT_EQ(solve(cold, qp), QpStatus::kOptimal) << tick;
+    EXPECT_EQ(solveWarm(warm, qp, prev), QpStatus::kOptimal) << tick;
     EXPECT_LE((warm.x() - cold.x()).lpNorm<Eigen::Infinity>(), 1e-9 * std::max(1.0, cold.x().lpNorm<Eigen::Infinity>()));
     EXPECT_NEAR(warm.objective(), cold.objective(), 1e-10 * std::max(1.0, std::abs(cold.objective())));
     EXPECT_EQ(warm.ineqStatus(), cold.ineqStatus()) << tick;
     expectKkt(qp, warm, 1e-8);
-    cold_iters += cold.iterations();
-    warm_iters += warm.iterations();
-    max_warm = std::max(max_warm, warm.iterations());
-    ++ticks;
+    const int changed = static_cast<int>((warm.ineqStatus() - prev).cwiseAbs().cast<bool>().count());
+    st.changes += changed > 0;
+    st.warm_at_most_2 += warm.iterations() <= 2;
+    st.cold_iters += cold.iterations();
+    st.warm_iters += warm.iterations();
+    st.max_warm = std::max(st.max_warm, warm.iterations());
+    ++st.ticks;
   }
-  // The active set rarely changes between ticks: warm starts take 0-2 iterations, cold ones many more.
-  EXPECT_LE(max_warm, 2);
-  EXPECT_LT(warm_iters * 10, cold_iters);
-  RecordProperty("cold_iterations_mean", std::to_string(double(cold_iters) / ticks));
-  RecordProperty("warm_iterations_mean", std::to_string(double(warm_iters) / ticks));
+  return st;
+}
+
+TEST(QpSolver, WarmStartGivesTheSameSolutionInFewerIterations) {
+  // Small changes (1e-3): the active set stays, warm starts take 0 iterations.
+  const WarmStats small = runWarmLoop(1e-3, 31);
+  EXPECT_EQ(small.max_warm, 0);
+  EXPECT_GT(small.cold_iters, 10 * small.ticks);
+  // Larger changes (2e-2 per tick): the active set changes on about half of the ticks (90 of 200 with
+  // this seed); 0-2 iterations on at least 80 % of all ticks (measured: 174 of 200, at most 6), and warm
+  // stays far cheaper than cold (measured: 1.0 vs 28 iterations per tick).
+  const WarmStats large = runWarmLoop(2e-2, 32);
+  EXPECT_GT(large.changes, 20);
+  EXPECT_GE(large.warm_at_most_2 * 5, large.ticks * 4);
+  EXPECT_LT(large.warm_iters * 10, large.cold_iters);
+  RecordProperty("cold_iterations_mean", std::to_string(double(small.cold_iters) / small.ticks));
+  RecordProperty("large_warm_iterations_mean", std::to_string(double(large.warm_iters) / large.ticks));
+  RecordProperty("large_cold_iterations_mean", std::to_string(double(large.cold_iters) / large.ticks));
+  RecordProperty("large_active_set_changes", std::to_string(large.changes));
+  RecordProperty("large_max_warm_iterations", std::to_string(large.max_warm));
+  RecordProperty("large_ticks_with_at_most_2_warm_iterations", std::to_string(large.warm_at_most_2));
 }
 
 TEST(QpSolver, WarmStartFromAWrongGuessStillFindsTheOptimum) {

@@ -10,7 +10,7 @@
 ///     subject to  A_eq x  = b_eq                (m_eq rows)
 ///                 l <= C x <= u                  (m_in rows; l_i = -inf or u_i = +inf for one-sided rows)
 ///
-/// H must be symmetric positive definite; only its lower triangle is read. A positive semi-definite
+/// H must be symmetric positive definite; only its lower triangle is used (all of it is checked for NaN/Inf). A positive semi-definite
 /// Hessian must be regularised by the caller (e.g. H + 1e-8 I); a non-PD H is detected in the Cholesky
 /// factorisation and reported as QpStatus::kNotPositiveDefinite.
 ///
@@ -69,7 +69,7 @@ class QpSolver {
   QpSolver(int max_vars, int max_eq, int max_ineq, const QpSettings& settings = QpSettings());
 
   /// Solves the QP from a cold start (the working set starts with the equality rows only).
-  /// \param H     (n x n) symmetric positive definite Hessian; only the lower triangle is read.
+  /// \param H     (n x n) symmetric positive definite Hessian; only the lower triangle is used.
   /// \param g     (n) linear cost.
   /// \param A_eq  (m_eq x n) equality rows; linearly dependent rows are skipped if consistent.
   /// \param b_eq  (m_eq) equality right-hand side.
@@ -87,11 +87,15 @@ class QpSolver {
   /// \param warm_status (m_in) per inequality row: -1 lower bound guessed active, +1 upper bound guessed
   ///        active, 0 inactive; typically ineqStatus() of the previous tick. Any other value gives
   ///        kInvalidInput; a guess on an infinite bound is ignored.
-  /// The guessed bounds are added to the working set after the equalities (skipping linearly dependent
-  /// ones), the solution on that working set is computed, guessed bounds with a negative multiplier are
-  /// dropped one at a time (most negative first; each drop counts as an iteration) until the pair is dual
-  /// feasible, and the ordinary dual iterations continue from there ([GI] only needs a dual-feasible
-  /// starting pair). If the guess is the optimal active set the solve takes 0 iterations.
+  /// First, the equality-constrained QP on the guessed working set (all equality rows plus the guessed
+  /// bounds) is solved directly by the null-space method (LU with partial pivoting of the working-set
+  /// normals, reduced Hessian Z^T H Z); if that point satisfies every bound and every guessed bound has a
+  /// multiplier >= 0, it is the optimum and is returned after 0 iterations (the common case in a control
+  /// loop, and the cheap one: no [GI] factorisation is built). Otherwise the [GI] path runs: the guessed
+  /// bounds are added to the working set after the equalities (skipping linearly dependent ones), the
+  /// solution on that working set is computed, guessed bounds with a negative multiplier are dropped one
+  /// at a time (most negative first; each drop counts as an iteration) until the pair is dual feasible,
+  /// and the ordinary dual iterations continue from there ([GI] only needs a dual-feasible starting pair).
   QpStatus solve(const Eigen::Ref<const Eigen::MatrixXd>& H, const Eigen::Ref<const Eigen::VectorXd>& g,
                  const Eigen::Ref<const Eigen::MatrixXd>& A_eq, const Eigen::Ref<const Eigen::VectorXd>& b_eq,
                  const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& l,
@@ -133,11 +137,18 @@ class QpSolver {
                      const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& l,
                      const Eigen::Ref<const Eigen::VectorXd>& u, const int* warm_status);
   bool factorHessian(const Eigen::Ref<const Eigen::MatrixXd>& H);
+  void formJ();
+  int mostViolated(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eigen::Ref<const Eigen::VectorXd>& l,
+                   const Eigen::Ref<const Eigen::VectorXd>& u);
+  bool warmShortcut(const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& A_eq,
+                    const Eigen::Ref<const Eigen::VectorXd>& b_eq, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                    const Eigen::Ref<const Eigen::VectorXd>& l, const Eigen::Ref<const Eigen::VectorXd>& u,
+                    const int* warm_status);
   void loadNormal(const Eigen::Ref<const Eigen::MatrixXd>& A_eq, const Eigen::Ref<const Eigen::MatrixXd>& C,
                   int id);
   void computeStep(bool with_directions);
   bool isDependent() const;
-  void addToWorkingSet(int id);
+  void addToWorkingSet(int id, bool z_current);
   void dropFromWorkingSet(int k);
   void solveOnWorkingSet(const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::VectorXd>& b_eq,
                          const Eigen::Ref<const Eigen::VectorXd>& l, const Eigen::Ref<const Eigen::VectorXd>& u);
@@ -162,6 +173,10 @@ class QpSolver {
   Eigen::VectorXd x_;  // (max_n) current iterate
   Eigen::VectorXd u_;  // (max_n) multipliers of the working set, [GI] sign (H x + g = N u, u >= 0 on bounds)
   Eigen::VectorXi active_;  // (max_n) constraint ids of the working set, equalities first
+  // Warm-start shortcut (null-space method on the guessed working set).
+  Eigen::MatrixXd W_;       // (max_n x max_n) Y = L^T Z
+  Eigen::MatrixXd Hr_;      // (max_n x max_n) reduced Hessian Z^T H Z and its Cholesky factor
+  Eigen::VectorXi perm_;    // (max_n) row permutation of the LU of the working-set normals
   int q_ = 0;     // size of the working set
   int q_eq_ = 0;  // equalities in the working set (they occupy positions 0..q_eq_-1)
   Eigen::VectorXi dependent_eq_;  // (max_eq) ids of skipped equality rows
