@@ -131,7 +131,7 @@ class TimedEcho final : public perceptive::Controller, public perceptive::app::S
     timer_ = &t;
     wbc_ = t.addStage("wbc");
   }
-  void reset(const perceptive::RobotState&) override { ++resets; }
+  void reset(const perceptive::RobotState&) noexcept override { ++resets; }
   ControlStatus update(const perceptive::RobotState& s, const perceptive::OperatorCommand& c,
                        JointCommand& out) noexcept override {
     timer_->begin(wbc_);
