@@ -1,2 +1,3 @@
 perceptive_add_test(control/qp_solver_test.cpp IPOPT)
 perceptive_add_test(control/stand_controller_test.cpp MUJOCO)
+perceptive_add_test(control/wbc_test.cpp MUJOCO IPOPT)
