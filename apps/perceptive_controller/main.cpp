@@ -274,13 +274,18 @@ int main(int argc, char** argv) {
       l["plan_requests"] = c.plan_requests;
       l["plans_solved"] = c.plans_solved;
       l["plans_failed"] = c.plans_failed;
+      l["plans_infeasible"] = c.plans_infeasible;
       l["plan_ticks"] = c.plan_ticks;
+      l["plan_zmp_projections"] = c.plan_zmp_projections;
       l["fallback_ticks"] = c.fallback_ticks;
       l["plan_stale"] = c.plan_stale;
       l["plan_deviating"] = c.plan_deviating;
       l["wbc_lower_level_failures"] = c.wbc_lower_level_failures;
       l["wbc_failures"] = c.wbc_failures;
       l["early_touchdowns"] = c.early_touchdowns;
+      l["touchdowns"] = c.touchdowns;
+      const Eigen::Vector3d td = c.sum_touchdown_error / (c.touchdowns > 0 ? static_cast<double>(c.touchdowns) : 1.0);
+      l["mean_touchdown_error_m"] = Json::numbers({td.x(), td.y(), td.z()});
       l["invalid_states"] = c.invalid_states;
       l["ik_unreachable"] = c.ik_unreachable;
       const double n = c.walking_ticks > 0 ? static_cast<double>(c.walking_ticks) : 1.0;
@@ -288,6 +293,8 @@ int main(int argc, char** argv) {
                             err = c.sum_abs_twist_error / n;
       l["mean_measured_twist"] = Json::numbers({meas.x(), meas.y(), meas.z()});
       l["mean_commanded_twist"] = Json::numbers({cmd.x(), cmd.y(), cmd.z()});
+      const Eigen::Vector3d ref = c.sum_reference_velocity / n;
+      l["mean_reference_velocity"] = Json::numbers({ref.x(), ref.y(), ref.z()});
       l["mean_abs_twist_error"] = Json::numbers({err.x(), err.y(), err.z()});
       l["mean_twist_error"] = Json::numbers({meas.x() - cmd.x(), meas.y() - cmd.y(), meas.z() - cmd.z()});
       j["locomotion"] = l;

@@ -213,12 +213,40 @@ void LocomotionController::buildAndSendRequest(double t) noexcept {
     r.v_com = data_.vcom_W.head<2>();
     r.a_com.setZero();
   }
+  // The planner requires the current ZMP (p − h/g p̈, flat model) inside the first support region. The
+  // initial acceleration is the least trustworthy part of the state (measured: noisy; from the previous
+  // plan: planned for the previous support geometry), so it is the one adjusted: the ZMP is projected
+  // onto the first region (alternating projections onto its rows, 2 mm inside) and p̈ follows from it.
+  const double g = -model_.options().gravity.z();
+  const double h = std::max(0.1, data_.com_W.z() - planes_.controlPlane().height(data_.com_W.x(), data_.com_W.y()));
+  if (r.phases.size > 0) {
+    SupportRegion region;
+    if (computeSupportRegion(r.phases.phases[0], config_.zmp.support_margin_m, config_.zmp.line_tolerance_m, 0.0,
+                             0.0, region) &&
+        region.kind != SupportRegion::Kind::kNone) {
+      Eigen::Vector2d zmp = r.p_com - h / g * r.a_com;
+      const Eigen::Vector2d zmp0 = zmp;
+      for (int pass = 0; pass < 20; ++pass) {
+        for (std::size_t k = 0; k < region.num_rows; ++k) {
+          const double inset = 0.002;
+          double lo = region.lo[k] + inset, hi = region.b[k] - inset;
+          if (lo > hi) lo = hi = 0.5 * (region.lo[k] + region.b[k]);
+          const double val = region.n[k].dot(zmp);
+          const double c = std::clamp(val, lo, hi);
+          zmp += (c - val) * region.n[k];
+        }
+      }
+      if ((zmp - zmp0).squaredNorm() > 0.0) {
+        r.a_com = g / h * (r.p_com - zmp);
+        ++counters_.plan_zmp_projections;
+      }
+    }
+  }
   r.v_C_des = cmd_.head<2>();
   r.wz_des = cmd_.z();
   r.yaw = yaw_meas_;
-  const TerrainPlane& plane = planes_.controlPlane();
-  r.com_height = std::max(0.1, data_.com_W.z() - plane.height(data_.com_W.x(), data_.com_W.y()));
-  r.plane_c = plane.c;
+  r.com_height = h;
+  r.plane_c = planes_.controlPlane().c;
   r.sequence = ++request_sequence_;
   phases_ = r.phases;
   ++counters_.plan_requests;
@@ -251,6 +279,7 @@ LocomotionController::PlanOnceResult LocomotionController::solveRequest(const Pl
     return PlanOnceResult::kSolved;
   }
   plans_failed_.fetch_add(1, std::memory_order_relaxed);
+  if (status == ZmpPlanStatus::kInfeasible) plans_infeasible_.fetch_add(1, std::memory_order_relaxed);
   return PlanOnceResult::kFailed;
 }
 
@@ -365,9 +394,15 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
           schedule_.swingPhase(leg) >= params_.early_touchdown_min_phase) {
         early_[i] = true;
         ++counters_.early_touchdowns;
+        ++counters_.touchdowns;
+        counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
         p_W_hold_[i] = data_.p_WF[i];
       }
-      if (sched && schedule_.touchedDown(leg) && !early_[i]) p_W_hold_[i] = data_.p_WF[i];
+      if (sched && schedule_.touchedDown(leg) && !early_[i]) {
+        p_W_hold_[i] = data_.p_WF[i];
+        ++counters_.touchdowns;
+        counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+      }
       if (sched) early_[i] = false;
       contact_[i] = sched || early_[i];
     }
@@ -441,10 +476,18 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
   // ---- 3. ZMP plan hand-off ----
   {
     ScopedStage stage(timer_, stage_ids_[kStagePlan]);
-    if ((tick_in_balance_ - 1) % static_cast<std::uint64_t>(params_.plan_every_n_ticks) == 0) buildAndSendRequest(t);
+    // The reference of this tick first: a request starts from it at the same instant t (starting from an
+    // older sample would set the COM back by v·dt at every re-plan).
     computeComReference(t, dt);
+    if ((tick_in_balance_ - 1) % static_cast<std::uint64_t>(params_.plan_every_n_ticks) == 0) buildAndSendRequest(t);
     counters_.plans_solved = plans_solved_.load(std::memory_order_relaxed);
     counters_.plans_failed = plans_failed_.load(std::memory_order_relaxed);
+    counters_.plans_infeasible = plans_infeasible_.load(std::memory_order_relaxed);
+    if (!schedule_.isStanding()) {
+      const Eigen::Vector3d v_C = planes_.controlFrame(yaw_meas_).transpose() * com_ref_.v_W;
+      const Eigen::Vector3d d_C = planes_.controlFrame(yaw_meas_).transpose() * (com_ref_.p_W - data_.com_W);
+      counters_.sum_reference_velocity += Eigen::Vector3d(v_C.x(), v_C.y(), d_C.x());
+    }
   }
 
   // ---- 4. swing trajectories, eqs. (13)-(14) ----

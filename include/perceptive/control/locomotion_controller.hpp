@@ -119,6 +119,8 @@ struct LocomotionCounters {
   std::uint64_t plan_requests = 0;     ///< requests built
   std::uint64_t plans_solved = 0;      ///< accepted solves (kSolved)
   std::uint64_t plans_failed = 0;      ///< solves with any other status
+  std::uint64_t plans_infeasible = 0;  ///< of those: kInfeasible (e.g. current ZMP outside the first region)
+  std::uint64_t plan_zmp_projections = 0;  ///< requests whose initial ZMP was projected into the first region
   std::uint64_t plan_ticks = 0;        ///< ticks that used a ZMP plan
   std::uint64_t fallback_ticks = 0;    ///< ticks on the fallback COM reference (no/stale/rejected plan)
   std::uint64_t plan_stale = 0;        ///< of those: a plan existed but was too old / too short
@@ -126,12 +128,17 @@ struct LocomotionCounters {
   std::uint64_t wbc_lower_level_failures = 0;  ///< kLevel2Failed / kLevel3Failed (output still applied)
   std::uint64_t wbc_failures = 0;      ///< kLevel1Infeasible / kInvalidInput (held torques applied)
   std::uint64_t early_touchdowns = 0;  ///< swings ended early by a measured contact
+  std::uint64_t touchdowns = 0;        ///< scheduled or early touch-downs
+  /// Sum over touch-downs of the measured foot minus its swing target at that instant (W, [m]): the
+  /// mean is the foothold tracking bias of the swing.
+  Eigen::Vector3d sum_touchdown_error = Eigen::Vector3d::Zero();
   std::uint64_t invalid_states = 0;    ///< non-finite or implausible states (damping)
   std::uint64_t ik_unreachable = 0;    ///< leg-ticks whose impedance IK target was out of reach
   /// Sums over walking ticks of the measured base velocity in C (x, y) and yaw rate, and of the command
   /// (velocity tracking figures = sums / walking_ticks).
   Eigen::Vector3d sum_measured_twist = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum_commanded_twist = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum_reference_velocity = Eigen::Vector3d::Zero();  ///< COM reference velocity in C (x, y, 0)
   Eigen::Vector3d sum_abs_twist_error = Eigen::Vector3d::Zero();
 };
 
@@ -240,6 +247,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   std::uint64_t request_sequence_ = 0;     // tick side
   std::atomic<std::uint64_t> plans_solved_{0};
   std::atomic<std::uint64_t> plans_failed_{0};
+  std::atomic<std::uint64_t> plans_infeasible_{0};
   FootholdProvider* provider_ = nullptr;
   StageTimer* timer_ = nullptr;
   std::array<int, 6> stage_ids_{{-1, -1, -1, -1, -1, -1}};
