@@ -692,6 +692,52 @@ TEST(WbcTest, SwappingInIpoptForEachLevelGivesTheSameResult) {
   }
 }
 
+// Built-in solver for every level except `failing_level`, which reports an iteration limit.
+class FailingBackend : public perceptive::WbcQpBackend {
+ public:
+  explicit FailingBackend(int failing_level) : failing_level_(failing_level) {}
+  perceptive::QpStatus solve(int level, const Eigen::Ref<const Eigen::MatrixXd>& H,
+                             const Eigen::Ref<const Eigen::VectorXd>& g, const Eigen::Ref<const Eigen::MatrixXd>& C,
+                             const Eigen::Ref<const Eigen::VectorXd>& l, const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Eigen::Ref<Eigen::VectorXd> z) override {
+    if (level == failing_level_) return perceptive::QpStatus::kIterationLimit;
+    const Eigen::MatrixXd A(0, H.cols());
+    const Eigen::VectorXd b(0);
+    const perceptive::QpStatus s = qp_.solve(H, g, A, b, C, l, u);
+    z = qp_.x();
+    return s;
+  }
+
+ private:
+  int failing_level_;
+  perceptive::QpSolver qp_{30, 0, 32};
+};
+
+TEST(WbcTest, FailedLowerLevelKeepsTheLastFeasibleLevel) {
+  const Fixture& f = fixture();
+  const WbcInput in = trotInput();
+  for (int failing = 1; failing <= 2; ++failing) {
+    WbcParams p = f.params();
+    WholeBodyController wbc(f.model, p);
+    FailingBackend backend(failing);
+    wbc.setQpBackend(&backend);
+    WbcOutput out;
+    const WbcStatus expected = failing == 1 ? WbcStatus::kLevel2Failed : WbcStatus::kLevel3Failed;
+    ASSERT_EQ(wbc.solve(in, out), expected);
+    EXPECT_FALSE(out.levels[failing].solved);
+    EXPECT_EQ(out.levels[failing].qp_status, perceptive::QpStatus::kIterationLimit);
+    // The output is the solution of the levels above the failed one, complete (τ, f) and consistent.
+    p.num_levels = failing;
+    WholeBodyController ref(f.model, p);
+    WbcOutput expect;
+    ASSERT_EQ(ref.solve(in, expect), WbcStatus::kOk);
+    EXPECT_LT((wbc.solution() - ref.solution()).cwiseAbs().maxCoeff(), 1e-9) << "failing level " << failing + 1;
+    EXPECT_LT((out.tau - expect.tau).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT(out.levels[0].violation, 1e-9);
+    expectEquationsOfMotion(in, out);
+  }
+}
+
 TEST(WbcTest, InfeasibleHardConstraintsAndInvalidInputAreReported) {
   const Fixture& f = fixture();
   WbcParams params = f.params();
