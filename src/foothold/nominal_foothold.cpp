@@ -40,8 +40,9 @@ Eigen::Vector3d predictThigh(const Eigen::Vector3d& p_W_point, const Eigen::Vect
   // ∫_0^t Rz(ω τ) dτ on the horizontal components: [[S, −K], [K, S]] with S = sin(φ)/ω, K = (1 − cos φ)/ω.
   double S = t_s, K = 0.0;
   if (std::abs(phi) >= 1e-9) {
+    const double sh = std::sin(0.5 * phi);
     S = s / wz_des_radps;
-    K = (1.0 - c) / wz_des_radps;
+    K = 2.0 * sh * sh / wz_des_radps;  // (1 − cos φ)/ω without the cancellation of 1 − cos φ
   } else {
     K = 0.5 * wz_des_radps * t_s * t_s;  // first-order term of (1 − cos φ)/ω
   }
