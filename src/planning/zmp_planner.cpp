@@ -103,6 +103,7 @@ class ZmpNlp : public Ipopt::TNLP {
     const std::size_t P = params.max_phases, N = params.samples_per_phase;
     const std::size_t max_rows = 6 + 6 * (P - 1) + P * N * (kMaxZmpRows + 1);
     T_.reserve(P);
+    N_.reserve(P);
     regions_.reserve(P);
     zmp_rows_.reserve(P);
     H6_.reserve(P);
@@ -119,6 +120,7 @@ class ZmpNlp : public Ipopt::TNLP {
     req_ = &request;
     P_ = request.phases.size();
     T_.clear();
+    N_.clear();
     regions_.assign(regions.begin(), regions.end());
     zmp_rows_.clear();
     for (const SupportRegion& reg : regions_) {
@@ -139,19 +141,24 @@ class ZmpNlp : public Ipopt::TNLP {
     H6_.clear();
     lin_.clear();
     keys_.clear();
-    const std::size_t N = params_.samples_per_phase;
     constant_ = 0.0;
     double t0 = request.t_start_s;
     for (std::size_t k = 0; k < P_; ++k) {
       const double T = request.phases[k].duration_s;
       T_.push_back(T);
+      // Samples at (about) sample_spacing_s, between 3 and samples_per_phase, both ends included.
+      const double wanted = std::ceil(T / params_.sample_spacing_s - 1e-9) + 1.0;
+      const std::size_t N = std::min(params_.samples_per_phase,
+                                     static_cast<std::size_t>(std::max(3.0, std::min(wanted, 1e3))));
+      N_.push_back(std::max<std::size_t>(N, 2));
       // Objective blocks: acceleration Gram matrix + trapezoidal path-regulariser samples.
       Mat6 H = 2.0 * params_.w_acc * accelerationGram(T);
       Vec12 lin = Vec12::Zero();
-      const double dt = T / static_cast<double>(N - 1);
-      for (std::size_t s = 0; s < N; ++s) {
+      const std::size_t Nk = N_.back();
+      const double dt = T / static_cast<double>(Nk - 1);
+      for (std::size_t s = 0; s < Nk; ++s) {
         const double tau = dt * static_cast<double>(s);
-        const double w = params_.w_path * dt * ((s == 0 || s + 1 == N) ? 0.5 : 1.0);
+        const double w = params_.w_path * dt * ((s == 0 || s + 1 == Nk) ? 0.5 : 1.0);
         const Vec6 phi = basisAt(tau).d0;
         const Eigen::Vector2d ref = ZmpPlanner::referencePosition(request, t0 + tau);
         H += 2.0 * w * phi * phi.transpose();
@@ -173,8 +180,9 @@ class ZmpNlp : public Ipopt::TNLP {
     t0 = request.t_start_s;
     for (std::size_t k = 0; k < P_; ++k) {
       const ZmpRows& rows = zmp_rows_[k];
+      const std::size_t N = N_[k];
       const double dt = T_[k] / static_cast<double>(N - 1);
-      for (std::size_t s = 0; rows.count > 0 && s < N; ++s) {
+      for (std::size_t s = firstSample(k); rows.count > 0 && s < N; ++s) {
         const double t = t0 + dt * static_cast<double>(s);
         for (std::size_t i = 0; i < rows.count; ++i) {
           const ZmpRow& z = rows.row[i];
@@ -315,15 +323,15 @@ class ZmpNlp : public Ipopt::TNLP {
     }
     // Per phase, the lower triangle of obj_factor * H_obj + sum_rows lambda_r * H_r.
     std::size_t row = 6 + 6 * (P_ - 1);
-    const std::size_t N = params_.samples_per_phase;
     Ipopt::Index e = 0;
     for (std::size_t k = 0; k < P_; ++k) {
       Eigen::Matrix<double, 12, 12> H = Eigen::Matrix<double, 12, 12>::Zero();
       H.topLeftCorner<6, 6>() = obj_factor * H6_[k];
       H.bottomRightCorner<6, 6>() = obj_factor * H6_[k];
       const ZmpRows& rows = zmp_rows_[k];
+      const std::size_t N = N_[k];
       const double dt = T_[k] / static_cast<double>(N - 1);
-      for (std::size_t s = 0; rows.count > 0 && s < N; ++s) {
+      for (std::size_t s = firstSample(k); rows.count > 0 && s < N; ++s) {
         const Basis b = basisAt(dt * static_cast<double>(s));
         for (std::size_t i = 0; i < rows.count; ++i, ++row) {
           if (!params_.terrain_following) continue;
@@ -358,6 +366,9 @@ class ZmpNlp : public Ipopt::TNLP {
   }
 
  private:
+  // The current state (phase 0, tau = 0) fixes the ZMP there: no row for it (validate() checks it).
+  static std::size_t firstSample(std::size_t k) { return k == 0 ? 1 : 0; }
+
   // First column of the lower-triangle row r (local to a phase) in the Hessian structure.
   int hessFirstColumn(int r) const { return params_.terrain_following || r < kCoeffs ? 0 : kCoeffs; }
 
@@ -419,17 +430,17 @@ class ZmpNlp : public Ipopt::TNLP {
       }
     }
     // ZMP (and, in terrain mode, load) rows at the samples of each phase.
-    const std::size_t N = params_.samples_per_phase;
     const double h_over_g = req_->com_height_m / req_->gravity_mps2;
     const double inv_g = 1.0 / req_->gravity_mps2;
     for (std::size_t k = 0; k < P_; ++k) {
       const SupportRegion& reg = regions_[k];
       const ZmpRows& rows = zmp_rows_[k];
+      const std::size_t N = N_[k];
       const double dt = T_[k] / static_cast<double>(N - 1);
       const std::size_t col = k * kVarsPerPhase;
       Vec12 c = Vec12::Zero();
       if (x != nullptr) c = Eigen::Map<const Vec12>(x + col);
-      for (std::size_t s = 0; rows.count > 0 && s < N; ++s) {
+      for (std::size_t s = firstSample(k); rows.count > 0 && s < N; ++s) {
         const Basis b = basisAt(dt * static_cast<double>(s));
         for (std::size_t i = 0; i < rows.count; ++i, ++row) {
           const ZmpRow& z = rows.row[i];
@@ -468,6 +479,7 @@ class ZmpNlp : public Ipopt::TNLP {
   const ZmpPlanRequest* req_ = nullptr;
   std::size_t P_ = 0, n_ = 0, m_ = 0;
   std::vector<double> T_;
+  std::vector<std::size_t> N_;  // samples per phase
   std::vector<SupportRegion> regions_;
   struct ZmpRows {
     std::array<ZmpRow, kMaxZmpRows> row{};
@@ -571,12 +583,13 @@ ZmpPlanStatus ZmpPlanner::Impl::validate(const ZmpPlanRequest& r) {
     }
     regions.push_back(reg);
   }
-  // The ZMP at the first sample (tau = 0) is fixed by the current state: if it lies outside the
-  // first support region no spline can help, so report it without running Ipopt (whose restoration
-  // phase cannot move fixed quantities and would only run into its iteration limit).
+  // The ZMP at tau = 0 is fixed by the current state, so it gets no constraint row. It must lie in
+  // the first support region grown by the margin (for a polygon: the hull of the feet itself),
+  // otherwise no plan exists and kInfeasible is reported without running Ipopt. The margin is
+  // the slack for a state taken from the previous plan between its samples.
   const SupportRegion& reg = regions.front();
   const double g = r.gravity_mps2, h = r.com_height_m;
-  const double tol = 10.0 * params.constraint_tolerance;
+  const double tol = 10.0 * params.constraint_tolerance + params.margin_m;
   const Eigen::Vector2d& p = r.p_W_com_xy;
   const Eigen::Vector2d& a = r.a_W_com_xy;
   if (!params.terrain_following) {
@@ -664,6 +677,8 @@ ZmpPlanner::ZmpPlanner(const ZmpPlannerParams& p) : impl_(std::make_unique<Impl>
           "an integer in [1, ComPlan::kMaxPhases = 16]", static_cast<double>(p.max_phases));
   require(p.samples_per_phase >= 2 && p.samples_per_phase <= 100, "samples_per_phase",
           "an integer in [2, 100]", static_cast<double>(p.samples_per_phase));
+  require(p.sample_spacing_s > 0.0 && std::isfinite(p.sample_spacing_s), "sample_spacing_s",
+          "a finite value > 0", p.sample_spacing_s);
   require(p.margin_m >= 0.0 && std::isfinite(p.margin_m), "margin_m", "a finite value >= 0",
           p.margin_m);
   require(p.line_tolerance_m > 0.0 && std::isfinite(p.line_tolerance_m), "line_tolerance_m",

@@ -530,6 +530,31 @@ TEST(ZmpPlanner, WarmStartGivesTheColdSolution) {
   (void)cold_iterations;
 }
 
+// Receding horizon as the controller runs it: every 10 ms a new request starts from the last plan's
+// state (which lies between that plan's samples) with the finished phases dropped. Every re-plan
+// must solve, through phase switches, over one full gait cycle.
+TEST(ZmpPlanner, RecedingHorizonReplansEvery10msStaySolved) {
+  for (double four_leg_s : {0.0, 0.1}) {
+    SCOPED_TRACE(four_leg_s);
+    TrotScenario s;
+    s.cycles = 3;
+    s.two_leg_s = four_leg_s > 0.0 ? 0.3 : 0.4;
+    s.four_leg_s = four_leg_s;
+    ZmpPlanner planner(ZmpPlannerParams{});
+    ZmpPlanRequest r = makeTrot(s);
+    ASSERT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);
+    int solved = 1;
+    for (int i = 1; i <= 80; ++i) {
+      r = advance(r, planner.plan(), 0.01);
+      const ZmpPlanStatus st = planner.solve(r);
+      ASSERT_EQ(st, ZmpPlanStatus::kSolved) << "re-plan " << i << ": " << toString(st);
+      ++solved;
+      EXPECT_LT(maxJunctionJump(planner.plan()), 1e-8);
+    }
+    EXPECT_EQ(solved, 81);
+  }
+}
+
 TEST(ZmpPlanner, TerrainModeReducesToFlatForLevelGround) {
   TrotScenario s;
   s.cycles = 2;

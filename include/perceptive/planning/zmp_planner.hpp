@@ -8,7 +8,9 @@
 ///   min  sum_k w_acc * int_0^{T_k} |p''|^2 dtau  +  w_path * sum_samples dt_s |p(t_s) - p_ref(t_s)|^2
 ///   s.t. p, p', p'' at t_start equal the current state                     (6 equalities)
 ///        p, p', p'' continuous at each phase junction                       (6 per junction)
-///        ZMP inside the phase's support region at N samples of each phase  (n . p_zmp <= b)
+///        ZMP inside the phase's support region at N_k samples of phase k   (lo <= n . p_zmp <= b)
+///        (except at the current instant, which the state fixes: there the ZMP must lie within
+///        the region grown by margin_m, checked before solving)
 /// p_ref is the path regulariser of [13]: the desired twist (v_C_des, wz_des) integrated from the
 /// current COM position and yaw. The flat-ground ZMP of the point-mass model is
 ///   p_zmp = p_xy - h / g * p''_xy                     (z'' = 0, constant height h)
@@ -40,7 +42,10 @@ namespace perceptive {
 /// Immutable parameters of the planner. Validated by the ZmpPlanner constructor.
 struct ZmpPlannerParams {
   std::size_t max_phases = 16;         ///< capacity: most phases per request, 1..ComPlan::kMaxPhases
-  std::size_t samples_per_phase = 10;  ///< ZMP/regulariser samples per phase incl. both ends, >= 2
+  /// ZMP/regulariser samples per phase, both ends included: ceil(T / sample_spacing_s) + 1, at
+  /// least 3 and at most samples_per_phase (>= 2), so short 4-leg phases get fewer rows.
+  std::size_t samples_per_phase = 10;
+  double sample_spacing_s = 0.035;     ///< target time between samples [s], > 0
   double margin_m = 0.02;              ///< polygon shrink and segment end-cap margin [m], >= 0
   double line_tolerance_m = 0.02;      ///< half-width of the band about a 2-foot segment [m], > 0
   double w_acc = 1.0;                  ///< weight of int |p''|^2 [1/(m^2 s^-3)], >= 0
@@ -86,8 +91,9 @@ struct ZmpPlanRequest {
 enum class ZmpPlanStatus {
   kSolved,          ///< optimal (or Ipopt's acceptable level); the plan was accepted
   kInfeasible,      ///< no plan satisfies the constraints: the current state's ZMP lies outside the
-                    ///< first support region (checked before Ipopt runs), or Ipopt found the
-                    ///< problem locally infeasible (Infeasible_Problem_Detected, Restoration_Failed)
+                    ///< first support region grown by margin_m (checked before Ipopt runs), or
+                    ///< Ipopt found the problem locally infeasible (Infeasible_Problem_Detected,
+                    ///< Restoration_Failed)
   kIterationLimit,  ///< max_iterations reached
   kTimeLimit,       ///< max_cpu_time_s reached or requestStop() was called
   kInvalidInput,    ///< request malformed: NaN/inf, no or too many phases, bad duration/height/g
