@@ -9,6 +9,14 @@
 // at 400 Hz and the ring wraps without a jump. RobotData is computed once per tick outside the timed
 // region for the *Solve benchmarks (the caller computes it once per tick and shares it); the
 // *WithDynamics variant times computeAllTerms + solve.
+//
+// Recorded 2026-12-12 (Release, 2-core shared machine under load average ~8 from parallel builds, so wall
+// time ≈ 3× CPU time), medians of 10 repetitions, wall / CPU:
+//   BM_WbcHoQp4Stance              112 µs / 36.8 µs     BM_WbcHoQp4StanceCold   100 µs / 39.2 µs
+//   BM_WbcHoQp2Stance               52 µs / 26.5 µs     BM_WbcHoQp2StanceCold    57 µs / 26.0 µs
+//   BM_WbcHoQp4StanceWithDynamics  104 µs / 41.6 µs
+// Target (issue): full HO-QP ≤ 150 µs median — met. For comparison, legged_control (OCS2 + HQP WBC on
+// ANYmal/A1) reports 0.33–0.53 ms average for its WBC.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>
