@@ -651,22 +651,23 @@ bool ZmpPlanner::Impl::warmMultipliers() {
   std::vector<double>& lambda = nlp->startLambda();
   lambda.assign(keys.size(), 0.0);
   if (!have_warm) return false;
-  const double t_match = 1e-3;
-  std::size_t hint = 0;
+  // The same constraint (type, axis/derivative or half-plane) at the nearest absolute time within
+  // about half a sample spacing: sample times of the shrinking first phase move between re-plans.
+  const double t_match = 0.6 * params.sample_spacing_s;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     const RowKey& k = keys[i];
-    for (std::size_t n = 0; n < warm_keys.size(); ++n) {
-      const std::size_t j = (hint + n) % warm_keys.size();
+    double best = t_match;
+    for (std::size_t j = 0; j < warm_keys.size(); ++j) {
       const RowKey& o = warm_keys[j];
-      if (o.type != k.type || o.sub != k.sub || std::abs(o.t_abs - k.t_abs) > t_match) continue;
+      const double dt = std::abs(o.t_abs - k.t_abs);
+      if (o.type != k.type || o.sub != k.sub || dt > best) continue;
       if (k.type == RowType::kZmp &&
           (o.n.dot(k.n) < 1.0 - 1e-9 || std::abs(o.c - k.c) > 1e-6 || std::abs(o.lo - k.lo) > 1e-6 ||
            std::abs(o.hi - k.hi) > 1e-6)) {
         continue;
       }
       lambda[i] = warm_lambda[j];
-      hint = j + 1;
-      break;
+      best = dt;
     }
   }
   return true;

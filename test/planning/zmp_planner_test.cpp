@@ -509,7 +509,7 @@ TEST(ZmpPlanner, WarmStartGivesTheColdSolution) {
   ZmpPlanner cold(coldParams());
   ASSERT_EQ(warm.solve(r0), ZmpPlanStatus::kSolved);
   EXPECT_FALSE(warm.info().warm_started);
-  const int cold_iterations = warm.info().iterations;
+  int warm_total = 0, cold_total = 0;
   ZmpPlanRequest r = r0;
   for (int i = 1; i <= 5; ++i) {
     r = advance(r, warm.plan(), 0.02);
@@ -519,6 +519,8 @@ TEST(ZmpPlanner, WarmStartGivesTheColdSolution) {
     EXPECT_FALSE(cold.info().warm_started);
     std::printf("re-plan %d: warm %d iterations, cold %d\n", i, warm.info().iterations,
                 cold.info().iterations);
+    warm_total += warm.info().iterations;
+    cold_total += cold.info().iterations;
     double worst = 0.0;
     for (int k = 0; k <= 200; ++k) {
       const double t = r.t_start_s + (warm.plan().endTime() - r.t_start_s) * k / 200.0;
@@ -527,7 +529,8 @@ TEST(ZmpPlanner, WarmStartGivesTheColdSolution) {
     // Both stop at Ipopt's default tol (1e-6), so they agree to that order (10 um).
     EXPECT_LT(worst, 1e-5);
   }
-  (void)cold_iterations;
+  // Iteration counts are deterministic: the shifted warm start must at least halve them.
+  EXPECT_LT(2 * warm_total, cold_total);
 }
 
 // Receding horizon as the controller runs it: every 10 ms a new request starts from the last plan's
