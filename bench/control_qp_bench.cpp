@@ -3,10 +3,13 @@
 //
 //   bench_control --benchmark_filter=BM_Wbc --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 //
-// A ring of kTicks instances is generated once: each is the base instance moved a little along a smooth
-// periodic path (H, g, A, b, C, l, u all change), so consecutive instances differ as consecutive control
-// ticks do and the ring wraps around without a jump. The warm benchmark warm-starts every tick from the
-// previous tick's active set; the cold one solves the same ticks from scratch.
+// A ring of `period` instances (the benchmark argument) is generated once: each is the base instance moved
+// along a smooth periodic path (H, g, A, b, C, l, u all change), so consecutive instances differ as
+// consecutive control ticks do and the ring wraps around without a jump. The path amplitude is fixed, so a
+// shorter period means larger changes per tick: with period 64 (0.16 s at 400 Hz) the active set changes
+// on about a quarter of the ticks, with period 256 on fewer (counter set_changes). The warm benchmark
+// warm-starts every tick from the previous tick's active set; the cold one solves the same ticks from
+// scratch; Ipopt solves them too.
 #include "perceptive/control/qp_solver.hpp"
 
 #include <Eigen/Dense>
@@ -24,7 +27,7 @@ namespace {
 using perceptive::QpSolver;
 using perceptive::QpStatus;
 
-constexpr int kN = 30, kMeq = 18, kMin = 40, kTicks = 64;
+constexpr int kN = 30, kMeq = 18, kMin = 40;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Qp {
@@ -43,7 +46,7 @@ Eigen::MatrixXd gaussian(int r, int c, std::mt19937& rng) {
 // pushes the optimum onto 10-12 of the inequality bounds (the most 30 - 18 equalities leave room for).
 struct WbcInstances {
   std::vector<Qp> ticks;
-  WbcInstances() {
+  explicit WbcInstances(int period) {
     std::mt19937 rng(400);
     std::uniform_real_distribution<double> U(0.0, 1.0);
     Qp base;
@@ -63,8 +66,8 @@ struct WbcInstances {
     const Eigen::MatrixXd dH = 0.02 * Q * Eigen::VectorXd::Random(kN).cwiseAbs().asDiagonal() * Q.transpose();
     const Eigen::VectorXd dg = 0.3 * gaussian(kN, 1, rng), dx = 0.002 * gaussian(kN, 1, rng);
     const Eigen::MatrixXd dA = 1e-3 * gaussian(kMeq, kN, rng), dC = 1e-3 * gaussian(kMin, kN, rng);
-    for (int k = 0; k < kTicks; ++k) {
-      const double s = std::sin(2.0 * M_PI * k / kTicks), c = std::cos(2.0 * M_PI * k / kTicks);
+    for (int k = 0; k < period; ++k) {
+      const double s = std::sin(2.0 * M_PI * k / period), c = std::cos(2.0 * M_PI * k / period);
       Qp t = base;
       t.H += (1.0 + s) * dH;
       t.g += s * dg;
@@ -79,15 +82,16 @@ struct WbcInstances {
   }
 };
 
-const WbcInstances& instances() {
-  static const WbcInstances inst;
-  return inst;
+const WbcInstances& instances(int period) {
+  static const WbcInstances fast(64), slow(256);
+  return period == 64 ? fast : slow;
 }
 
 QpStatus solveTick(QpSolver& s, const Qp& p) { return s.solve(p.H, p.g, p.A, p.b, p.C, p.l, p.u); }
 
 void BM_WbcQpSolverCold(benchmark::State& state) {
-  const auto& ticks = instances().ticks;
+  const auto& ticks = instances(static_cast<int>(state.range(0))).ticks;
+  const int num_ticks = static_cast<int>(ticks.size());
   QpSolver solver(kN, kMeq, kMin);
   int k = 0;
   long iters = 0, active = 0, solves = 0, failures = 0;
@@ -98,37 +102,40 @@ void BM_WbcQpSolverCold(benchmark::State& state) {
     iters += solver.iterations();
     active += solver.numActiveIneq();
     ++solves;
-    k = (k + 1) % kTicks;
+    k = (k + 1) % num_ticks;
   }
   state.counters["iterations"] = double(iters) / solves;
   state.counters["active"] = double(active) / solves;
   state.counters["failures"] = double(failures);
 }
-BENCHMARK(BM_WbcQpSolverCold)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WbcQpSolverCold)->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
 
 void BM_WbcQpSolverWarm(benchmark::State& state) {
-  const auto& ticks = instances().ticks;
+  const auto& ticks = instances(static_cast<int>(state.range(0))).ticks;
+  const int num_ticks = static_cast<int>(ticks.size());
   QpSolver solver(kN, kMeq, kMin);
-  solveTick(solver, ticks[kTicks - 1]);
+  solveTick(solver, ticks[num_ticks - 1]);
   Eigen::VectorXi prev = solver.ineqStatus();
   int k = 0;
-  long iters = 0, active = 0, solves = 0, failures = 0;
+  long iters = 0, active = 0, solves = 0, failures = 0, changes = 0;
   for (auto _ : state) {
     const Qp& p = ticks[k];
     const QpStatus st = solver.solve(p.H, p.g, p.A, p.b, p.C, p.l, p.u, prev);
+    changes += prev != solver.ineqStatus();
     prev = solver.ineqStatus();  // same size every tick: no allocation
     benchmark::DoNotOptimize(solver.x().data());
     failures += st != QpStatus::kOptimal;
     iters += solver.iterations();
     active += solver.numActiveIneq();
     ++solves;
-    k = (k + 1) % kTicks;
+    k = (k + 1) % num_ticks;
   }
   state.counters["iterations"] = double(iters) / solves;
   state.counters["active"] = double(active) / solves;
   state.counters["failures"] = double(failures);
+  state.counters["set_changes"] = double(changes) / solves;
 }
-BENCHMARK(BM_WbcQpSolverWarm)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WbcQpSolverWarm)->Arg(64)->Arg(256)->Unit(benchmark::kMicrosecond);
 
 // Ipopt reference on the same ticks (dense Jacobian/Hessian, options as in the unit test).
 class IpoptQp : public Ipopt::TNLP {
@@ -215,7 +222,8 @@ class IpoptQp : public Ipopt::TNLP {
 };
 
 void BM_WbcQpIpoptReference(benchmark::State& state) {
-  const auto& ticks = instances().ticks;
+  const auto& ticks = instances(static_cast<int>(state.range(0))).ticks;
+  const int num_ticks = static_cast<int>(ticks.size());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", 0);
@@ -242,12 +250,12 @@ void BM_WbcQpIpoptReference(benchmark::State& state) {
     solveTick(solver, ticks[k]);
     max_dx = std::max(max_dx, (solver.x() - nlp->x_).lpNorm<Eigen::Infinity>());
     state.ResumeTiming();
-    k = (k + 1) % kTicks;
+    k = (k + 1) % num_ticks;
   }
   state.counters["max_dx_vs_ours"] = max_dx;
   state.counters["failures"] = double(failures);
 }
-BENCHMARK(BM_WbcQpIpoptReference)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_WbcQpIpoptReference)->Arg(64)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

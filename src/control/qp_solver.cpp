@@ -160,15 +160,13 @@ void QpSolver::formJ() {
 }
 
 namespace {
-// True if every entry is finite: x - x is 0 for finite x and NaN for +-inf and NaN. An integer AND
-// reduction, which the compiler vectorises (a floating-point sum would be a serial dependency chain).
+// True if every entry is finite: x * 0 is 0 for finite x and NaN for +-inf and NaN, and a sum with a
+// NaN term is NaN. Eigen's packet reduction vectorises this; a scalar compare-and-branch loop, or
+// Eigen's allFinite(), was a visible share of a warm-started solve.
 bool allFiniteCols(const Eigen::Ref<const Eigen::MatrixXd>& M) {
-  int ok = 1;
-  for (Eigen::Index j = 0; j < M.cols(); ++j) {
-    const double* c = M.col(j).data();
-    for (Eigen::Index i = 0; i < M.rows(); ++i) ok &= static_cast<int>(c[i] - c[i] == 0.0);
-  }
-  return ok != 0;
+  double acc = 0.0;
+  for (Eigen::Index j = 0; j < M.cols(); ++j) acc += (M.col(j) * 0.0).sum();
+  return acc == 0.0;
 }
 
 // Dot product of two contiguous arrays (Eigen's vectorised reduction).
@@ -548,9 +546,10 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
   z_in_.head(m_in_).setZero();
   x_out_.head(n_).setZero();
 
-  bool finite = allFiniteCols(H) && allFiniteCols(g) && allFiniteCols(b_eq);
-  if (m_eq_ > 0) finite = finite && allFiniteCols(A_eq);
-  if (m_in_ > 0) finite = finite && allFiniteCols(C);
+  // NaN/Inf checks ride on passes that are made anyway: the row norms of A_eq and C (a NaN/Inf entry
+  // makes its row norm non-finite) and the Cholesky factorisation of H (a NaN/Inf entry of the lower
+  // triangle makes it fail; only then is H scanned, to tell kInvalidInput from kNotPositiveDefinite).
+  bool finite = allFiniteCols(g) && allFiniteCols(b_eq);
   for (int i = 0; i < m_in_ && finite; ++i) finite = !std::isnan(l[i]) && !std::isnan(u[i]);
   if (!finite) return status_ = QpStatus::kInvalidInput;
 
@@ -564,8 +563,15 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
   a_norm_.head(m_eq_).setZero();
   for (int j = 0; j < n_ && m_eq_ > 0; ++j) a_norm_.head(m_eq_) += A_eq.col(j).cwiseAbs2();
   a_norm_.head(m_eq_) = a_norm_.head(m_eq_).cwiseSqrt();
+  if (!allFiniteCols(c_norm_.head(m_in_)) || !allFiniteCols(a_norm_.head(m_eq_))) {
+    return status_ = QpStatus::kInvalidInput;
+  }
 
-  if (!factorHessian(H)) return status_ = QpStatus::kNotPositiveDefinite;
+  if (!factorHessian(H)) {
+    bool h_finite = true;
+    for (int j = 0; j < n_; ++j) h_finite = h_finite && allFiniteCols(H.col(j).segment(j, n_ - j));
+    return status_ = h_finite ? QpStatus::kNotPositiveDefinite : QpStatus::kInvalidInput;
+  }
   if (warm_status != nullptr && warmShortcut(g, A_eq, b_eq, C, l, u, warm_status)) {
     finish(H, g);
     return status_ = QpStatus::kOptimal;

@@ -665,6 +665,18 @@ TEST(QpSolver, NonPositiveDefiniteAndInvalidInputs) {
   Eigen::VectorXd gnan = g;
   gnan[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(solver.solve(H, gnan, none, empty, none, empty, empty), QpStatus::kInvalidInput);
+  Eigen::MatrixXd Hnan = H;
+  Hnan(4, 1) = std::numeric_limits<double>::infinity();  // lower triangle
+  EXPECT_EQ(solver.solve(Hnan, g, none, empty, none, empty, empty), QpStatus::kInvalidInput);
+  Eigen::MatrixXd Cnan = C.topRows(3);
+  Cnan(2, 5) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(solver.solve(H, g, none, empty, Cnan, l4.head(3), u4.head(3)), QpStatus::kInvalidInput);
+  Eigen::MatrixXd Anan = randomMatrix(2, n, rng);
+  Anan(1, 0) = -std::numeric_limits<double>::infinity();
+  EXPECT_EQ(solver.solve(H, g, Anan, Eigen::VectorXd::Zero(2), none, empty, empty), QpStatus::kInvalidInput);
+  Eigen::VectorXd lnan = l4.head(3);
+  lnan[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(solver.solve(H, g, none, empty, C.topRows(3), lnan, u4.head(3)), QpStatus::kInvalidInput);
   // Bad warm start vector.
   const Eigen::MatrixXd C3 = C.topRows(3);
   const Eigen::VectorXd l3 = l4.head(3), u3 = u4.head(3);

@@ -10,7 +10,7 @@
 ///     subject to  A_eq x  = b_eq                (m_eq rows)
 ///                 l <= C x <= u                  (m_in rows; l_i = -inf or u_i = +inf for one-sided rows)
 ///
-/// H must be symmetric positive definite; only its lower triangle is used (all of it is checked for NaN/Inf). A positive semi-definite
+/// H must be symmetric positive definite; only its lower triangle is used. A positive semi-definite
 /// Hessian must be regularised by the caller (e.g. H + 1e-8 I); a non-PD H is detected in the Cholesky
 /// factorisation and reported as QpStatus::kNotPositiveDefinite.
 ///
@@ -33,7 +33,8 @@ enum class QpStatus {
   kInfeasible,           ///< The constraints admit no point (inconsistent equalities, empty inequality set, l > u).
   kIterationLimit,       ///< QpSettings::max_iterations active-set changes were made without reaching the optimum.
   kNotPositiveDefinite,  ///< The Cholesky factorisation of H found a pivot <= pd_tol * max_i H_ii.
-  kInvalidInput,         ///< Sizes exceed the maxima or disagree, inputs hold NaN/Inf (bounds may be +-inf), bad warm start.
+  kInvalidInput,         ///< Sizes exceed the maxima or disagree, the used data hold NaN/Inf (bounds may be +-inf;
+                         ///< a row of A_eq or C whose squared norm overflows counts as Inf), bad warm start.
 };
 
 /// Short name of a status ("optimal", "infeasible", ...), for logs written by the caller.
