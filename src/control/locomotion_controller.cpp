@@ -43,6 +43,12 @@ void validateParams(const LocomotionControllerParams& p) {
     throwParam("early_touchdown_min_phase", "a number in [0, 1]", p.early_touchdown_min_phase);
   }
   if (!(std::isfinite(p.foot_point_height_m))) throwParam("foot_point_height_m", "a finite number", p.foot_point_height_m);
+  if (!(std::isfinite(p.blind_obstacle_height_m) && p.blind_obstacle_height_m >= 0.0)) {
+    throwParam("blind_obstacle_height_m", "a finite number >= 0", p.blind_obstacle_height_m);
+  }
+  if (!(p.swing_apex_fraction > 0.0 && p.swing_apex_fraction < 1.0)) {
+    throwParam("swing_apex_fraction", "a number in (0, 1)", p.swing_apex_fraction);
+  }
   if (!(std::isfinite(p.kd_damping) && p.kd_damping >= 0.0)) throwParam("kd_damping", "a finite number >= 0", p.kd_damping);
 }
 
@@ -57,8 +63,9 @@ const GaitPattern& findGait(const std::vector<GaitPattern>& gaits, const std::st
   throw ConfigError(os.str());
 }
 
-SwingTrajectoryParams swingParams(const SwingConfig& c) {
+SwingTrajectoryParams swingParams(const SwingConfig& c, double apex_fraction) {
   SwingTrajectoryParams p;
+  p.apex_fraction = apex_fraction;
   p.apex_height_m = c.apex_height_m;
   p.clearance_m = c.obstacle_clearance_m;
   p.touchdown_speed = c.touchdown_velocity_mps;
@@ -115,8 +122,8 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
         return sp;
       }()),
       schedule_(scheduleParams(foothold)),
-      swing_{{SwingTrajectory(swingParams(config.swing)), SwingTrajectory(swingParams(config.swing)),
-              SwingTrajectory(swingParams(config.swing)), SwingTrajectory(swingParams(config.swing))}},
+      swing_{{SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)),
+              SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction))}},
       wbc_(model_, makeWbcParams(config, robot)),
       impedance_(model_, makeJointImpedanceParams(config.impedance)),
       planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp, params.planning))),
@@ -507,8 +514,9 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
         schedule_.adaptSwing(leg, h.h_stance, h.h_star);                       // eq. (14)
         h_obstacle = h.h_obstacle;
       } else {
-        h_obstacle = std::max(p_stance.z(), target.z());
-        schedule_.adaptSwing(leg, h_obstacle - p_stance.z(), h_obstacle - target.z());  // eq. (13)-(14)
+        const double h_top = std::max(p_stance.z(), target.z());
+        schedule_.adaptSwing(leg, h_top - p_stance.z(), h_top - target.z());  // eq. (13)-(14), known heights only
+        h_obstacle = h_top + params_.blind_obstacle_height_m;  // unseen obstacles: swing higher
       }
       const double t_td = schedule_.nextTouchdownTime(leg);
       if (schedule_.liftedOff(leg)) {

@@ -17,3 +17,8 @@ if(TARGET perceptive_app_common)
   perceptive_add_test(apps/run_trial_integration_test.cpp LABEL integration LIBS perceptive_app_common)
   add_dependencies(test_apps_run_trial_integration_test run_trial)
 endif()
+# Trot (LocomotionController) through run_trial, lockstep flat 0.3 m/s for 10 s (integration; the CI trial).
+if(TARGET perceptive_app_common AND TARGET run_trial AND TARGET sim_anymal AND TARGET perceptive_controller)
+  perceptive_add_test(apps/trot_integration_test.cpp LABEL integration LIBS perceptive_app_common)
+  add_dependencies(test_apps_trot_integration_test run_trial sim_anymal perceptive_controller)
+endif()

@@ -108,6 +108,11 @@ struct LocomotionControllerParams {
   bool early_touchdown = true;         ///< use measured contact flags for early touch-down
   double early_touchdown_min_phase = 0.6;  ///< swing phase after which a contact flag counts
   double foot_point_height_m = 0.0075;     ///< foot point above the terrain surface in contact [m]
+  /// Blind mode (no terrain): the swing assumes an obstacle this high above the higher end point [m], >= 0
+  /// (the apex is then max(this + swing.obstacle_clearance_m, swing.apex_height_m) above it).
+  double blind_obstacle_height_m = 0.08;
+  /// Apex time as a fraction of the swing, in (0, 1) (SwingTrajectoryParams::apex_fraction).
+  double swing_apex_fraction = 0.4;
   double kd_damping = 5.0;             ///< damping gain of the safe command [N·m·s/rad]
 };
 
