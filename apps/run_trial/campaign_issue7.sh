@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Issue #7 "Done when" campaign for the trot (LocomotionController), by hand:
+#   apps/run_trial/campaign_issue7.sh [BUILD_DIR] [DURATION_S]
+# BUILD_DIR defaults to build/<anything with run_trial>; DURATION_S (default 60) is the length of the flat
+# and real-time trials. Runs every trial through run_trial (its own private network namespace, never the
+# host network), sequentially, and prints one table row per trial. Reports land in $OUT (default
+# /tmp/campaign_issue7). Exit status 0 when every trial met its expectation, 1 otherwise.
+# Expectations: walking trials end by time ("timeout") or at the goal; slope/blocks reach the goal; the
+# stand trial ends by time (9.9 s: the simulator declares "stuck" after 10 s without progress); turning in
+# place cannot progress toward a goal, so "stuck" (not a fall) is its expected outcome; real time: no
+# overruns.
+set -u
+ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
+BUILD="${1:-}"
+DUR="${2:-60}"
+if [[ -z "$BUILD" ]]; then
+  for d in "$ROOT"/build/*/; do [[ -x "$d/apps/run_trial/run_trial" ]] && BUILD="$d" && break; done
+fi
+RUN="$BUILD/apps/run_trial/run_trial"
+[[ -x "$RUN" ]] || { echo "no run_trial in '$BUILD'" >&2; exit 2; }
+OUT="${OUT:-/tmp/campaign_issue7}"
+mkdir -p "$OUT"
+PUSH_T=$(python3 -c "print(min(20.0, $DUR / 2))")
+
+# name | expected outcomes (comma list) | run_trial arguments
+TRIALS=(
+  "flat_0.3_blind|timeout,goal|--scenario flat --controller blind --velocity 0.3 --duration $DUR --goal 100,0"
+  "flat_0.3_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0.3 --duration $DUR --goal 100,0"
+  "flat_0.5_blind|timeout,goal|--scenario flat --controller blind --velocity 0.5 --duration $DUR --goal 100,0"
+  "flat_0.5_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0.5 --duration $DUR --goal 100,0"
+  "side_0.2_blind|timeout,goal|--scenario flat --controller blind --velocity 0,0.2 --duration $DUR --goal 0,100"
+  "side_0.2_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0,0.2 --duration $DUR --goal 0,100"
+  "turn_0.5_blind|stuck,timeout|--scenario flat --controller blind --velocity 0,0,0.5 --duration $DUR"
+  "turn_0.5_perceptive|stuck,timeout|--scenario flat --controller perceptive --velocity 0,0,0.5 --duration $DUR"
+  "push_100N_blind|timeout,goal|--scenario flat --controller blind --velocity 0.3 --duration $DUR --goal 100,0 --sim-arg --push --sim-arg $PUSH_T,0.2,0,100,0"
+  "push_100N_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0.3 --duration $DUR --goal 100,0 --sim-arg --push --sim-arg $PUSH_T,0.2,0,100,0"
+  "stand_blind|timeout|--scenario flat --controller blind --velocity 0 --duration 9.9"
+  "slope_0.3_blind|goal|--scenario slope --controller blind --velocity 0.3"
+  "blocks_0.3_blind|goal|--scenario blocks --controller blind --velocity 0.3"
+  "realtime_flat_0.3_blind|timeout,goal|--scenario flat --controller blind --velocity 0.3 --duration $DUR --goal 100,0 --realtime"
+)
+
+printf "%-24s %-8s %-28s %7s %20s %20s %9s %9s %5s %s\n" trial outcome reason dist_m "meas vx,vy,wz" "|err| vx,vy,wz" p99_us max_us ovr ok
+all_ok=0
+for t in "${TRIALS[@]}"; do
+  IFS='|' read -r name expect args <<< "$t"
+  # shellcheck disable=SC2086
+  "$RUN" --controller-kind trot --sim-arg --camera --sim-arg off $args --report "$OUT/$name.json" \
+    > /dev/null 2> "$OUT/$name.log"
+  python3 - "$OUT/$name.json" "$name" "$expect" <<'PY' || all_ok=1
+import json, sys
+path, name, expect = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
+try:
+    r = json.load(open(path))
+except Exception as e:
+    print(f"{name:<24} no report ({e})"); sys.exit(1)
+cs = r.get("controller_stats", {}); l = cs.get("locomotion", {})
+m = l.get("mean_measured_twist", [0, 0, 0]); e = l.get("mean_abs_twist_error", [0, 0, 0])
+tick = r.get("control_tick_us", {})
+ok = r["outcome"] in expect and (r.get("mode") != "realtime" or r.get("overruns", 1) == 0)
+print(f"{name:<24} {r['outcome']:<8} {r['failure_reason'][:28]:<28} {r['distance_m']:7.2f} "
+      f"{m[0]:6.3f},{m[1]:6.3f},{m[2]:6.3f} {e[0]:6.3f},{e[1]:6.3f},{e[2]:6.3f} "
+      f"{tick.get('p99', 0):9.1f} {tick.get('max', 0):9.1f} {r.get('overruns', -1):5d} {'yes' if ok else 'NO'}")
+sys.exit(0 if ok else 1)
+PY
+done
+exit $all_ok
