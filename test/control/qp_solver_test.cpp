@@ -797,12 +797,19 @@ TEST(QpSolver, SolveDoesNotAllocate) {
   ASSERT_EQ(solve(solver, qp), QpStatus::kOptimal);
   const Eigen::VectorXi prev = solver.ineqStatus();
   ASSERT_GT(solver.numActiveIneq(), 0);
+  Eigen::VectorXi wrong_guess(40);
+  for (int i = 0; i < 40; ++i) wrong_guess[i] = (i % 3) - 1;
+  ASSERT_EQ(solveWarm(solver, qp, wrong_guess), QpStatus::kOptimal);  // warm-up of this path too
   {
     test::AllocationCounter counter;
     const QpStatus cold = solve(solver, qp);
     const QpStatus warm = solveWarm(solver, qp, prev);
     const QpStatus smaller = solve(solver, small);
+    // A wrong guess: the shortcut fails and the [GI] warm path (adds, drops, iterations) runs.
+    const QpStatus wrong = solveWarm(solver, qp, wrong_guess);
     EXPECT_EQ(counter.count(), 0u);
+    EXPECT_EQ(wrong, QpStatus::kOptimal);
+    EXPECT_GT(solver.iterations(), 0);
     EXPECT_EQ(cold, QpStatus::kOptimal);
     EXPECT_EQ(warm, QpStatus::kOptimal);
     EXPECT_EQ(smaller, QpStatus::kOptimal);
