@@ -46,10 +46,14 @@ struct QpSettings {
   /// Cap on the number of active-set changes (one constraint added or dropped = one iteration) after
   /// the initial working set (equalities and warm-start rows) is formed.
   int max_iterations = 1000;
-  /// A half-space n^T x >= b counts as violated when n^T x - b < -feasibility_tol * max(1, |b|, ||n||_2 ||x||_inf).
+  /// A half-space n^T x >= b counts as violated when n^T x - b < -feasibility_tol * max(1, |b|, ||n||_2 ||x||_inf);
+  /// the same relative tolerance checks dependent equality rows for consistency, and a warm-start bound
+  /// counts as dual infeasible when its multiplier is < -feasibility_tol * max(1, max_j |u_j|).
   double feasibility_tol = 1e-10;
   /// A constraint normal n is linearly dependent on the active normals when, in the Cholesky-factored
-  /// space, the part of J^T n orthogonal to the active set satisfies ||(J^T n)_2|| <= dependence_tol * ||J^T n||.
+  /// space, the part of J^T n orthogonal to the active set satisfies ||(J^T n)_2|| <= dependence_tol * ||J^T n||
+  /// (warm-start shortcut: an LU pivot <= dependence_tol * ||n||). Dual step components r_j <=
+  /// dependence_tol * max(1, ||r||_inf) are treated as zero in the partial-step ratio test.
   double dependence_tol = 1e-10;
   /// H is not positive definite when a Cholesky pivot is <= pd_tol * max_i H_ii.
   double pd_tol = 1e-14;
