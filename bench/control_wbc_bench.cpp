@@ -15,8 +15,8 @@
 //   BM_WbcHoQp4Stance              112 µs / 36.8 µs     BM_WbcHoQp4StanceCold   100 µs / 39.2 µs
 //   BM_WbcHoQp2Stance               52 µs / 26.5 µs     BM_WbcHoQp2StanceCold    57 µs / 26.0 µs
 //   BM_WbcHoQp4StanceWithDynamics  104 µs / 41.6 µs
-// Target (issue): full HO-QP ≤ 150 µs median — met. For comparison, legged_control (OCS2 + HQP WBC on
-// ANYmal/A1) reports 0.33–0.53 ms average for its WBC.
+// Target (issue): full HO-QP ≤ 150 µs median — met. For comparison, the issue quotes legged_control's
+// reported 0.33–0.53 ms average for its WBC.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Dense>

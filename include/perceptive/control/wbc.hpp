@@ -25,11 +25,13 @@
 ///  3. contact-force regularisation  w_f ‖f‖².
 ///
 /// ## HO-QP (why the priorities are strict)
-/// Level 1: x̂ = A₁⁺ b₁ (minimum-norm solution of the level-1 equalities) and Z₁ = orthonormal basis of
-/// null(A₁), both from one column-pivoted Householder QR of A₁ᵀ; then z₁ = argmin ½‖z‖² subject to
+/// Level 1: x̂ = A₁⁺ b₁ (minimum-norm solution of the level-1 equalities; if A₁ is rank deficient and
+/// inconsistent, e.g. a stance leg at its singularity, x̂ solves the pivot rows and the level-1 residual
+/// reports the rest) and Z₁ = orthonormal basis of null(A₁), both from one column-pivoted Householder QR
+/// of A₁ᵀ; then z₁ = argmin ½‖z‖² subject to
 /// l₁ ≤ C₁ (x̂ + Z₁ z) ≤ u₁, i.e. x₁* is the minimum-norm point satisfying all hard constraints.
 /// Level k = 2, 3: x = x*_{k−1} + Z_{k−1} z,
-///     z* = argmin ½‖W_k^{1/2} (A_k x − b_k)‖² + ½ ε_k ‖z‖²   s.t.  l₁ ≤ C₁ x ≤ u₁,
+///     z* = argmin ½‖W_k^{1/2} (A_k x − b_k)‖² + ½ zᵀ E_k z   s.t.  l₁ ≤ C₁ x ≤ u₁   (E_k below),
 /// then x_k* = x*_{k−1} + Z_{k−1} z*, Z_k = Z_{k−1} · null(A_k Z_{k−1}) (QR of (A_k Z_{k−1})ᵀ). Every lower
 /// level therefore moves only along directions that leave all higher-level equality rows unchanged (their
 /// residuals are kept exactly, not traded off against a weight), and it retains the level-1 inequalities
@@ -41,11 +43,13 @@
 /// is rank deficient: it pulls the directions level k cannot see toward x*_{k−1} (the next level decides
 /// them), and the 10⁻³ ε_k floor on all directions guards against near-singular pivots. It changes level
 /// k's own optimum by O(10⁻³ ε_k) (O(ε_k) where inequalities couple the directions) and cannot change any
-/// higher level's residual (tested: < 1e-9).
+/// higher level's residual (tested: < 1e-9). WbcParams::refinement_steps proximal re-solves about the new
+/// x (same H, warm-started on the active set just found) then remove that bias and the rounding error the
+/// ε-conditioned H leaves relative to |z*| (x*_{k−1} may be far from level k's optimum).
 ///
 /// ## Friction pyramid (inscribed in the Coulomb cone)
-/// For a stance foot with unit terrain normal n (world): t₁ = normalise(e_x − (e_x·n) n) (e_y instead of e_x if n is
-/// within 30° of ±e_x, i.e. ‖e_x − (e_x·n) n‖ < 1/2), t₂ = n × t₁, and
+/// For a stance foot with unit terrain normal n (world): t₁ = normalise(e_x − (e_x·n) n) (e_y instead of
+/// e_x if n is within 30° of ±e_x, i.e. ‖e_x − (e_x·n) n‖ < 1/2), t₂ = n × t₁, and
 ///     |f·t₁| ≤ μ' f·n,  |f·t₂| ≤ μ' f·n,  f_min ≤ f·n ≤ f_max,   μ' = μ/√2,
 /// so every force of the pyramid lies inside the cone ‖f_t‖ ≤ μ f·n (the pyramid is inscribed).
 ///
@@ -150,7 +154,7 @@ const char* toString(WbcStatus status);
 struct WbcLevelInfo {
   bool solved = false;            ///< the level's QP ran and returned kOptimal (false if skipped)
   QpStatus qp_status = QpStatus::kInvalidInput;  ///< status of the level's QP (if it ran)
-  int iterations = 0;             ///< active-set changes of the level's QP
+  int iterations = 0;  ///< active-set changes of the level's QP solves (incl. refinement; 0 with a backend)
   int num_vars = 0;               ///< dimension of the level's reduced problem (dim of Z_{k−1})
   int num_rows = 0;               ///< equality-task rows of the level
   /// Level 1: ‖A₁x − b₁‖_∞ (EOM base rows [N, N·m], contact accelerations [m/s²]).
