@@ -69,6 +69,7 @@ QpSolver::QpSolver(int max_vars, int max_eq, int max_ineq, const QpSettings& set
   dependent_eq_.setZero(std::max(max_eq_, 1));
   Cx_.setZero(max_in_);
   c_norm_.setZero(max_in_);
+  c_inv_norm_.setZero(max_in_);
   a_norm_.setZero(max_eq_);
   y_eq_.setZero(max_eq_);
   z_in_.setZero(max_in_);
@@ -342,7 +343,7 @@ int QpSolver::mostViolated(const Eigen::Ref<const Eigen::MatrixXd>& C, const Eig
   for (int i = 0; i < m_in_; ++i) {
     if (ineq_status_[i] != 0) continue;
     const double scale = c_norm_[i] * x_inf;
-    const double inv_norm = 1.0 / std::max(c_norm_[i], std::numeric_limits<double>::min());
+    const double inv_norm = c_inv_norm_[i];
     if (l[i] != -kInf) {
       const double viol = l[i] - Cx_[i];
       if (viol > settings_.feasibility_tol * std::max({1.0, std::abs(l[i]), scale}) && viol * inv_norm > best) {
@@ -566,6 +567,8 @@ QpStatus QpSolver::solveImpl(const Eigen::Ref<const Eigen::MatrixXd>& H, const E
   if (!allFiniteCols(c_norm_.head(m_in_)) || !allFiniteCols(a_norm_.head(m_eq_))) {
     return status_ = QpStatus::kInvalidInput;
   }
+  c_inv_norm_.head(m_in_) =
+      c_norm_.head(m_in_).cwiseMax(std::numeric_limits<double>::min()).cwiseInverse();
 
   if (!factorHessian(H)) {
     bool h_finite = true;

@@ -189,6 +189,7 @@ class QpSolver {
 
   Eigen::VectorXd Cx_;      // (max_in) C x
   Eigen::VectorXd c_norm_;  // (max_in) ||C_i||_2
+  Eigen::VectorXd c_inv_norm_;  // (max_in) 1 / ||C_i||_2 (guarded against 0)
   Eigen::VectorXd a_norm_;  // (max_eq) ||A_eq,i||_2
 
   // Results.
