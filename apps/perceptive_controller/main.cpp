@@ -284,6 +284,8 @@ int main(int argc, char** argv) {
       l["wbc_failures"] = c.wbc_failures;
       l["early_touchdowns"] = c.early_touchdowns;
       l["touchdowns"] = c.touchdowns;
+      l["late_touchdowns"] = c.late_touchdowns;
+      l["late_touchdown_timeouts"] = c.late_touchdown_timeouts;
       const Eigen::Vector3d td = c.sum_touchdown_error / (c.touchdowns > 0 ? static_cast<double>(c.touchdowns) : 1.0);
       l["mean_touchdown_error_m"] = Json::numbers({td.x(), td.y(), td.z()});
       l["invalid_states"] = c.invalid_states;
@@ -294,7 +296,8 @@ int main(int argc, char** argv) {
       l["mean_measured_twist"] = Json::numbers({meas.x(), meas.y(), meas.z()});
       l["mean_commanded_twist"] = Json::numbers({cmd.x(), cmd.y(), cmd.z()});
       const Eigen::Vector3d ref = c.sum_reference_velocity / n;
-      l["mean_reference_velocity"] = Json::numbers({ref.x(), ref.y(), ref.z()});
+      l["mean_reference_velocity"] = Json::numbers({ref.x(), ref.y()});
+      l["mean_reference_lead_m"] = c.sum_reference_lead_m / n;
       l["mean_abs_twist_error"] = Json::numbers({err.x(), err.y(), err.z()});
       l["mean_twist_error"] = Json::numbers({meas.x() - cmd.x(), meas.y() - cmd.y(), meas.z() - cmd.z()});
       j["locomotion"] = l;

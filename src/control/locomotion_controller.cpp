@@ -49,6 +49,15 @@ void validateParams(const LocomotionControllerParams& p) {
   if (!(p.swing_apex_fraction > 0.0 && p.swing_apex_fraction < 1.0)) {
     throwParam("swing_apex_fraction", "a number in (0, 1)", p.swing_apex_fraction);
   }
+  if (!(std::isfinite(p.touchdown_penetration_m) && p.touchdown_penetration_m >= 0.0)) {
+    throwParam("touchdown_penetration_m", "a finite number >= 0", p.touchdown_penetration_m);
+  }
+  if (!(std::isfinite(p.late_touchdown_max_s) && p.late_touchdown_max_s >= 0.0)) {
+    throwParam("late_touchdown_max_s", "a finite number >= 0", p.late_touchdown_max_s);
+  }
+  if (!(std::isfinite(p.late_touchdown_speed_mps) && p.late_touchdown_speed_mps >= 0.0)) {
+    throwParam("late_touchdown_speed_mps", "a finite number >= 0", p.late_touchdown_speed_mps);
+  }
   if (!(std::isfinite(p.kd_damping) && p.kd_damping >= 0.0)) throwParam("kd_damping", "a finite number >= 0", p.kd_damping);
 }
 
@@ -140,6 +149,8 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
   }
   contact_.fill(true);
   early_.fill(false);
+  late_.fill(false);
+  for (auto& p : p_late_) p.setZero();
 }
 
 LocomotionController::~LocomotionController() = default;
@@ -177,6 +188,7 @@ void LocomotionController::reset(const RobotState& state) noexcept {
   cmd_.setZero();
   contact_.fill(true);
   early_.fill(false);
+  late_.fill(false);
 }
 
 void LocomotionController::enterBalance(const RobotState& s) noexcept {
@@ -395,7 +407,7 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
 
     for (std::size_t i = 0; i < kNumLegs; ++i) {
       const Leg leg = static_cast<Leg>(i);
-      if (schedule_.liftedOff(leg)) early_[i] = false;
+      if (schedule_.liftedOff(leg)) early_[i] = late_[i] = false;
       const bool sched = schedule_.inContact(leg);
       if (!sched && !early_[i] && params_.early_touchdown && state.contact[i] &&
           schedule_.swingPhase(leg) >= params_.early_touchdown_min_phase) {
@@ -406,12 +418,27 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
         p_W_hold_[i] = data_.p_WF[i];
       }
       if (sched && schedule_.touchedDown(leg) && !early_[i]) {
+        if (params_.late_touchdown && !state.contact[i]) {
+          // Late: no contact at the scheduled touch-down; keep swinging downward (swing stage).
+          late_[i] = true;
+          t_late_[i] = schedule_.lastTouchdownTime(leg);
+          p_late_[i] = swing_[i].target();
+          ++counters_.late_touchdowns;
+        } else {
+          p_W_hold_[i] = data_.p_WF[i];
+          ++counters_.touchdowns;
+          counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+        }
+      }
+      if (late_[i] && (state.contact[i] || t - t_late_[i] >= params_.late_touchdown_max_s)) {
+        if (!state.contact[i]) ++counters_.late_touchdown_timeouts;
+        late_[i] = false;
         p_W_hold_[i] = data_.p_WF[i];
         ++counters_.touchdowns;
-        counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+        counters_.sum_touchdown_error += data_.p_WF[i] - p_late_[i];
       }
       if (sched) early_[i] = false;
-      contact_[i] = sched || early_[i];
+      contact_[i] = (sched && !late_[i]) || early_[i];
     }
     if (!schedule_.isStanding()) {
       ++counters_.walking_ticks;
@@ -431,14 +458,12 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
     planes_.updateControlPlane(contact_, data_.p_WF);
     const TerrainPlane& plane = planes_.controlPlane();
     const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
-    const double stance_s = gait_.cycle_s;  // upper bound; refined per leg below
-    (void)stance_s;
     Matrix6x18d J;
     FootholdQuery query;
     for (std::size_t i = 0; i < kNumLegs; ++i) query.p_W_stance_all[i] = planes_.stanceFoot(static_cast<Leg>(i));
     for (std::size_t i = 0; i < kNumLegs; ++i) {
       const Leg leg = static_cast<Leg>(i);
-      if (early_[i]) continue;  // landed: keep its foothold
+      if (early_[i] || late_[i]) continue;  // landed or landing: keep its foothold
       const std::size_t thigh = bodyIndex(leg, 1);
       computeFrameJacobian(model_, data_, thigh, Eigen::Vector3d::Zero(), J);
       NominalFootholdInput in;
@@ -493,7 +518,8 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
     if (!schedule_.isStanding()) {
       const Eigen::Vector3d v_C = planes_.controlFrame(yaw_meas_).transpose() * com_ref_.v_W;
       const Eigen::Vector3d d_C = planes_.controlFrame(yaw_meas_).transpose() * (com_ref_.p_W - data_.com_W);
-      counters_.sum_reference_velocity += Eigen::Vector3d(v_C.x(), v_C.y(), d_C.x());
+      counters_.sum_reference_velocity += Eigen::Vector3d(v_C.x(), v_C.y(), 0.0);
+      counters_.sum_reference_lead_m += d_C.x();
     }
   }
 
@@ -505,6 +531,13 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
       wbc_in_.p_WF_des[i] = p_W_hold_[i];
       wbc_in_.v_WF_des[i].setZero();
       wbc_in_.a_WF_des[i].setZero();
+      if (late_[i]) {
+        // Late touch-down: move straight down from the foothold until contact (or late_touchdown_max_s).
+        const double v = params_.late_touchdown_speed_mps;
+        wbc_in_.p_WF_des[i] = p_late_[i] - Eigen::Vector3d::UnitZ() * (v * (t - t_late_[i]));
+        wbc_in_.v_WF_des[i] = -v * Eigen::Vector3d::UnitZ();
+        continue;
+      }
       if (schedule_.inContact(leg) || early_[i]) continue;
       const Eigen::Vector3d& target = p_W_foothold_[i];
       const Eigen::Vector3d& p_stance = planes_.stanceFoot(leg);
@@ -519,10 +552,11 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
         h_obstacle = h_top + params_.blind_obstacle_height_m;  // unseen obstacles: swing higher
       }
       const double t_td = schedule_.nextTouchdownTime(leg);
+      const Eigen::Vector3d aim = target - params_.touchdown_penetration_m * Eigen::Vector3d::UnitZ();
       if (schedule_.liftedOff(leg)) {
-        swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, target, h_obstacle);
+        swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, aim, h_obstacle);
       } else {
-        swing_[i].replan(t, t_td, target, h_obstacle);
+        swing_[i].replan(t, t_td, aim, h_obstacle);
       }
       swing_[i].evaluate(t, wbc_in_.p_WF_des[i], wbc_in_.v_WF_des[i], wbc_in_.a_WF_des[i]);
     }

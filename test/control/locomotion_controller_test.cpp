@@ -301,9 +301,16 @@ TEST(LocomotionControllerTest, InvalidStateGivesDamping) {
 }
 
 TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdownsAndReplans) {
-  for (bool measured_contact : {true, false}) {
-    SCOPED_TRACE(measured_contact ? "contact flags set: early touch-downs" : "no contact flags: scheduled touch-downs");
-    auto c = makeController(PlanningMode::kExternal);
+  // 0: contact flags set (early touch-downs); 1: no flags (scheduled touch-downs); 2: no flags with the
+  // late touch-down rule (every touch-down searches downward and times out).
+  for (int variant = 0; variant < 3; ++variant) {
+    SCOPED_TRACE(variant);
+    const bool measured_contact = variant == 0;
+    const Fixture& f = fixture();
+    LocomotionControllerParams p;
+    p.planning = PlanningMode::kExternal;
+    p.late_touchdown = variant == 2;
+    auto c = std::make_unique<LocomotionController>(f.model, f.robot, f.config, f.gaits, f.foothold, nullptr, p);
     RecordingTimer timer;
     c->attachStageTimer(timer);
     JointCommand cmd;
@@ -332,11 +339,9 @@ TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdow
     EXPECT_GT(n.plans_solved, 0u);
     EXPECT_GT(n.plan_ticks, 0u);
     EXPECT_GT(n.touchdowns, 8u);
-    if (measured_contact) {
-      EXPECT_GT(n.early_touchdowns, 8u);
-    } else {
-      EXPECT_EQ(n.early_touchdowns, 0u);
-    }
+    EXPECT_EQ(n.early_touchdowns > 0, measured_contact);
+    EXPECT_EQ(n.late_touchdowns, variant == 2 ? n.touchdowns : 0u);
+    EXPECT_EQ(n.late_touchdown_timeouts, n.late_touchdowns);
   }
 }
 

@@ -4,12 +4,16 @@
 /// until the map-dependent parts arrive). Each tick, in this order (each a stage of the StageTimer hook):
 ///  1. "schedule": contact schedule advanced to the state's time (ContactSchedule, Sec. V-A); contact
 ///     state from the schedule, plus early touch-down: a swinging leg whose measured contact flag is set
-///     after `early_touchdown_min_phase` of its swing is treated as grounded for the rest of that swing.
-///     Late touch-down is not detected (the schedule's touch-down is trusted).
+///     after `early_touchdown_min_phase` of its swing is treated as grounded for the rest of that swing;
+///     late touch-down: a leg without measured contact at its scheduled touch-down keeps moving straight
+///     down (swing task, not a stance constraint) until contact or late_touchdown_max_s.
 ///  2. "footholds": control frame C from the terrain plane of the stance feet (Sec. IV-A), smoothed
 ///     command twist, nominal footholds of eq. (12) with the eq. (4) velocity feedback (nominal_foothold
 ///     .hpp) for every leg, optionally replaced by a FootholdProvider (the seam of the batch search, #9);
-///     foothold height from the terrain if one is given, else from the control plane (blind).
+///     foothold height from the terrain if one is given, else from the control plane (blind). A grounded
+///     leg's foothold (used by the ZMP plan for its next stance) takes eq. (1)'s swinging-case times as if
+///     it already swung: t_lift-off = t until stance + the gait's stance duration (the paper's grounded
+///     case, t until swing, would put the foot under the thigh's mid-swing position instead).
 ///  3. "plan": ZMP COM plan hand-off. Every plan_every_n_ticks the support phases over the horizon are
 ///     built from the schedule and footholds (buildSupportPhases) into a request; in kSynchronous mode the
 ///     tick solves it itself (deterministic lockstep; Ipopt allocates then), in kExternal mode it only
@@ -107,7 +111,15 @@ struct LocomotionControllerParams {
   bool terrain_normals = false;        ///< friction cones along terrain normals (perceptive) or world z
   bool early_touchdown = true;         ///< use measured contact flags for early touch-down
   double early_touchdown_min_phase = 0.6;  ///< swing phase after which a contact flag counts
+  /// Late touch-down: a leg without a measured contact at its scheduled touch-down keeps swinging straight
+  /// down at late_touchdown_speed_mps until contact, for at most late_touchdown_max_s [s], then stands.
+  bool late_touchdown = false;
+  double late_touchdown_max_s = 0.1;
+  double late_touchdown_speed_mps = 0.2;
   double foot_point_height_m = 0.0075;     ///< foot point above the terrain surface in contact [m]
+  /// The swing aims this far below the foothold height [m], >= 0, so that the foot reaches the ground by
+  /// the scheduled touch-down despite tracking lag (the early touch-down rule catches the contact).
+  double touchdown_penetration_m = 0.015;
   /// Blind mode (no terrain): the swing assumes an obstacle this high above the higher end point [m], >= 0
   /// (the apex is then max(this + swing.obstacle_clearance_m, swing.apex_height_m) above it).
   double blind_obstacle_height_m = 0.08;
@@ -133,7 +145,9 @@ struct LocomotionCounters {
   std::uint64_t wbc_lower_level_failures = 0;  ///< kLevel2Failed / kLevel3Failed (output still applied)
   std::uint64_t wbc_failures = 0;      ///< kLevel1Infeasible / kInvalidInput (held torques applied)
   std::uint64_t early_touchdowns = 0;  ///< swings ended early by a measured contact
-  std::uint64_t touchdowns = 0;        ///< scheduled or early touch-downs
+  std::uint64_t touchdowns = 0;        ///< scheduled, early or late touch-downs
+  std::uint64_t late_touchdowns = 0;   ///< scheduled touch-downs without measured contact (kept swinging down)
+  std::uint64_t late_touchdown_timeouts = 0;  ///< of those: no contact within late_touchdown_max_s
   /// Sum over touch-downs of the measured foot minus its swing target at that instant (W, [m]): the
   /// mean is the foothold tracking bias of the swing.
   Eigen::Vector3d sum_touchdown_error = Eigen::Vector3d::Zero();
@@ -144,6 +158,7 @@ struct LocomotionCounters {
   Eigen::Vector3d sum_measured_twist = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum_commanded_twist = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum_reference_velocity = Eigen::Vector3d::Zero();  ///< COM reference velocity in C (x, y, 0)
+  double sum_reference_lead_m = 0.0;  ///< COM reference minus measured COM along x_C [m]
   Eigen::Vector3d sum_abs_twist_error = Eigen::Vector3d::Zero();
 };
 
@@ -270,6 +285,9 @@ class LocomotionController final : public Controller, public StageTimedControlle
   bool gait_requested_ = false;
   std::array<bool, kNumLegs> contact_{};
   std::array<bool, kNumLegs> early_{};
+  std::array<bool, kNumLegs> late_{};
+  std::array<double, kNumLegs> t_late_{};
+  std::array<Eigen::Vector3d, kNumLegs> p_late_{};
   std::array<Eigen::Vector3d, kNumLegs> p_W_foothold_{};
   std::array<Eigen::Vector3d, kNumLegs> p_W_hold_{};  // stance foot hold points (touch-down positions)
   std::array<NominalFoothold, kNumLegs> nominal_{};
