@@ -24,7 +24,9 @@
 ///     velocity and relaxes toward the centroid of the stance feet with time constant
 ///     fallback_time_constant_s) is, and the tick is counted in LocomotionCounters::fallback_ticks.
 ///  4. "swing": per swinging leg a SwingTrajectory started at lift-off and re-planned every tick toward the
-///     (moving) foothold; eq. (13)–(14) swing-over heights feed ContactSchedule::adaptSwing.
+///     (moving) foothold, aimed touchdown_penetration_m below it so the foot reaches the ground on time
+///     (the early touch-down rule then stands it); eq. (13)–(14) swing-over heights feed
+///     ContactSchedule::adaptSwing. Blind: the apex clears an assumed blind_obstacle_height_m.
 ///  5. "wbc": torso reference (plan COM + measured COM→base offset in xy; base height nominal_height_m
 ///     above the control plane; orientation from the torso plane of Sec. V-C with the yaw of the integrated
 ///     command) and the WholeBodyController (friction cones along world z in blind mode, along the terrain
