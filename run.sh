@@ -22,9 +22,9 @@ configure_release() {
 case "$mode" in
   main)
     configure_release
-    # Until the blind/perceptive trot lands (issue #7), the main job is the most complete part that exists:
-    # the simulated ANYmal standing up and standing on the default (flat) scenario, in lockstep.
-    if [ $# -eq 0 ]; then set -- --scenario flat --controller-kind stand --duration 10; fi
+    # The main job: the simulated ANYmal trotting across the default scenario (flat) with the perceptive
+    # controller (which equals the blind trot until the elevation map and foothold search land), lockstep.
+    if [ $# -eq 0 ]; then set -- --scenario flat; fi
     exec build/release/apps/run_trial/run_trial "$@"
     ;;
   test)

@@ -1,7 +1,7 @@
 // run_trial: runs one trial — the simulator and the controller as separate processes on a private LCM
 // network inside a private network namespace this process creates — and writes a JSON report.
 //
-//   run_trial --scenario flat --controller-kind stand --duration 3 --report /tmp/r.json
+//   run_trial --scenario flat --duration 10 --report /tmp/r.json
 //
 // Exit status: 0 when the trial ran (whatever its outcome: see "success" / "failure_reason" in the
 // report); 2 usage error; 3 the private network namespace could not be created; 4 the trial could not
@@ -45,7 +45,7 @@ constexpr const char* kUsage = R"(usage: run_trial (--scenario NAME | --scene FI
   --scene FILE --start x,y,z,yaw  an MJCF scene and start pose (with --goal)
   --goal x,y                      goal (overrides the scenario's)
   --controller perceptive|blind   pipeline mode of the controller (default perceptive)
-  --controller-kind stand|trot    controller (default stand until the trot controller exists)
+  --controller-kind stand|trot    controller: trot (default, the blind/perceptive trot) or stand
   --stand-only                    same as --controller-kind stand
   --impedance on|off              joint impedance (default on)
   --velocity VX[,VY,WZ]           operator command (default: the scenario's command, else 0)
@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
   std::string scenario, scene, repo, scenarios_file, report_path, sim_exe, controller_exe;
   std::optional<std::vector<double>> start, goal, velocity;
   std::optional<double> duration, wall_timeout;
-  std::string mode = "perceptive", kind = "stand", impedance = "on";
+  std::string mode = "perceptive", kind = "trot", impedance = "on";
   long long seed = 0;
   bool realtime = false, keep_temp = false;
   std::vector<std::string> sim_extra, controller_extra;

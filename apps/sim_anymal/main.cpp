@@ -47,6 +47,7 @@ void onMujocoError(const char* msg) {
   std::cerr << "sim_anymal: " << why << "\n"
             << "usage: sim_anymal (--scenario NAME [--scenarios-file FILE] | --scene FILE --start x,y,z,yaw)\n"
             << "  [--goal x,y] [--duration S] [--seed N] [--timestep S] [--control-rate HZ] [--drift-z MPS]\n"
+            << "  [--stuck-window S]  (stuck = < 0.1 m progress toward the goal in S seconds; 0 = off)\n"
             << "  [--push T0,DUR,FX,FY,FZ]... [--camera on|off] [--camera-width W] [--camera-height H]\n"
             << "  [--lockstep | --realtime] [--lockstep-timeout S] [--watchdog-ms MS] [--summary FILE]\n"
             << "  [--lcm-url URL] [--repo DIR]\n";
@@ -128,6 +129,7 @@ int main(int argc, char** argv) {
     else if (a == "--realtime") run.lockstep = false;
     else if (a == "--lockstep-timeout") run.lockstep_timeout_s = number(a, value());
     else if (a == "--watchdog-ms") core_config.watchdog_timeout_s = 1e-3 * number(a, value());
+    else if (a == "--stuck-window") run.monitor.stuck_window_s = number(a, value());
     else if (a == "--summary") summary_file = value();
     else if (a == "--lcm-url") lcm_url = value();
     else if (a == "--repo") repo = value();

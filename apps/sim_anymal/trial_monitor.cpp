@@ -25,8 +25,8 @@ TrialMonitor::TrialMonitor(const TrialMonitorConfig& config) : config_(config) {
   if (!(config_.duration_s > 0.0)) {
     throw ConfigError("trial monitor: duration_s: expected > 0, got " + std::to_string(config_.duration_s));
   }
-  if (!(config_.stuck_window_s >= config_.period_s)) {
-    throw ConfigError("trial monitor: stuck_window_s: expected >= period_s, got " +
+  if (!(config_.stuck_window_s == 0.0 || config_.stuck_window_s >= config_.period_s)) {
+    throw ConfigError("trial monitor: stuck_window_s: expected 0 (off) or >= period_s, got " +
                       std::to_string(config_.stuck_window_s));
   }
   const Eigen::Vector2d to_goal = config_.goal_xy - config_.start_xy;
@@ -67,7 +67,7 @@ Outcome TrialMonitor::update(std::int64_t k, const Eigen::Vector3d& p_WB, const 
              (goal_distance0_ > 0.0 && (p_xy - config_.start_xy).dot(heading_) >= goal_distance0_)) {
     outcome_ = Outcome::kGoal;
     failure_reason_.clear();
-  } else if (k >= window_ticks_ &&
+  } else if (window_ticks_ > 0 && k >= window_ticks_ &&
              distance_ring_[static_cast<std::size_t>(k - window_ticks_) % n] - goal_distance <
                  config_.stuck_min_progress_m) {
     outcome_ = Outcome::kStuck;

@@ -35,7 +35,7 @@ struct TrialMonitorConfig {
   double goal_radius_m = 0.3;
   double min_base_height_m = 0.25;
   double max_tilt_rad = 60.0 * 3.14159265358979323846 / 180.0;
-  double stuck_window_s = 10.0;
+  double stuck_window_s = 10.0;        ///< 0 turns stuck detection off (e.g. turning in place)
   double stuck_min_progress_m = 0.1;
 };
 
@@ -43,7 +43,7 @@ struct TrialMonitorConfig {
 /// construction; update() does not allocate and never throws.
 class TrialMonitor {
  public:
-  /// \throws ConfigError if period_s <= 0, duration_s <= 0 or stuck_window_s < period_s.
+  /// \throws ConfigError if period_s <= 0, duration_s <= 0 or 0 < stuck_window_s < period_s.
   explicit TrialMonitor(const TrialMonitorConfig& config);
 
   /// Evaluates tick k (must be called for k = 0, 1, 2, ... in order). `p_WB` base position [m],

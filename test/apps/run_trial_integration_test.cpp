@@ -115,7 +115,7 @@ TEST(RunTrialIntegrationTest, FlatStandLockstepReportsAStandingRobot) {
 TEST(RunTrialIntegrationTest, FallIsReportedWithExitZero) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
   // 3 kN sideways on the base for 0.3 s from t = 1 s (sim option passed through).
-  const Result r = runTrial("--scenario flat --duration 3 --sim-arg --push --sim-arg 1.0,0.3,0,3000,0");
+  const Result r = runTrial("--scenario flat --controller-kind stand --duration 3 --sim-arg --push --sim-arg 1.0,0.3,0,3000,0");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json rep = Json::parse(r.out);
   EXPECT_FALSE(rep.at("success").asBool());
@@ -133,7 +133,7 @@ TEST(RunTrialIntegrationTest, FallIsReportedWithExitZero) {
 // figures belong to benchmarks and reports, not to unit tests).
 TEST(RunTrialIntegrationTest, RealtimeTrialRunsAndRecordsItsMode) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
-  const Result r = runTrial("--scenario flat --duration 1 --realtime --sim-arg --camera --sim-arg off");
+  const Result r = runTrial("--scenario flat --controller-kind stand --duration 1 --realtime --sim-arg --camera --sim-arg off");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json rep = Json::parse(r.out);
   EXPECT_EQ(rep.at("mode").asString(), "realtime");
@@ -143,12 +143,12 @@ TEST(RunTrialIntegrationTest, RealtimeTrialRunsAndRecordsItsMode) {
   EXPECT_NE(r.err.find("perceptive_controller: real-time loop at 400 Hz: "), std::string::npos) << r.err;
 }
 
-TEST(RunTrialIntegrationTest, TrotIsRefusedAndTheTrialDoesNotRun) {
+TEST(RunTrialIntegrationTest, AControllerThatCannotStartMeansTheTrialDoesNotRun) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
-  const Result r = runTrial("--scenario flat --controller-kind trot --duration 1");
+  // The controller cannot load its configuration, exits before subscribing: no trial, exit status 4.
+  const Result r = runTrial("--scenario flat --duration 1 --controller-arg --config-dir --controller-arg /nonexistent");
   EXPECT_EQ(r.exit_code, 4);
-  EXPECT_NE(r.err.find("arrives with the WBC issue"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("the controller did not come up (exit status 2)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the controller did not come up"), std::string::npos) << r.err;
   EXPECT_TRUE(r.out.empty());
 }
 

@@ -123,6 +123,21 @@ TEST(SimMonitor, StuckAfterTenSecondsWithLessThanTenCentimetresProgress) {
   }
 }
 
+TEST(SimMonitor, StuckWindowZeroTurnsStuckDetectionOff) {
+  TrialMonitorConfig c = config();
+  c.stuck_window_s = 0.0;
+  TrialMonitor m(c);
+  // Standing still (turning in place) for the whole 30 s duration: never stuck, ends by timeout.
+  const int duration_ticks = static_cast<int>(std::llround(c.duration_s / kT));
+  for (int k = 0; k < duration_ticks; ++k) {
+    ASSERT_EQ(m.update(k, Vector3d(0, 0, 0.5), kLevel, 0.5, nullptr), Outcome::kRunning) << k;
+  }
+  EXPECT_EQ(m.update(duration_ticks, Vector3d(0, 0, 0.5), kLevel, 0.5, nullptr), Outcome::kTimeout);
+  // A window shorter than one control period is still rejected.
+  c.stuck_window_s = 0.5 * kT;
+  EXPECT_THROW(TrialMonitor{c}, ConfigError);
+}
+
 TEST(SimMonitor, TimeoutAtDuration) {
   TrialMonitorConfig c = config();
   c.duration_s = 2.0;
