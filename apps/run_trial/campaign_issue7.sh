@@ -6,9 +6,9 @@
 # host network), sequentially, and prints one table row per trial. Reports land in $OUT (default
 # /tmp/campaign_issue7). Exit status 0 when every trial met its expectation, 1 otherwise.
 # Expectations: walking trials end by time ("timeout") or at the goal; slope/blocks reach the goal; the
-# stand trial ends by time (9.9 s: the simulator declares "stuck" after 10 s without progress); turning in
-# place cannot progress toward a goal, so "stuck" (not a fall) is its expected outcome; real time: no
-# overruns.
+# stand and turning-in-place trials make no progress toward a goal by design, so they run with the
+# simulator's stuck detection off (--stuck-window 0) and must end by time; real time: no overruns (the
+# controller thread pinned to CPU 1). The camera is off: the blind trot does not use it.
 set -u
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="${1:-}"
@@ -30,14 +30,14 @@ TRIALS=(
   "flat_0.5_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0.5 --duration $DUR --goal 100,0"
   "side_0.2_blind|timeout,goal|--scenario flat --controller blind --velocity 0,0.2 --duration $DUR --goal 0,100"
   "side_0.2_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0,0.2 --duration $DUR --goal 0,100"
-  "turn_0.5_blind|stuck,timeout|--scenario flat --controller blind --velocity 0,0,0.5 --duration $DUR"
-  "turn_0.5_perceptive|stuck,timeout|--scenario flat --controller perceptive --velocity 0,0,0.5 --duration $DUR"
+  "turn_0.5_blind|timeout|--scenario flat --controller blind --velocity 0,0,0.5 --duration $DUR --sim-arg --stuck-window --sim-arg 0"
+  "turn_0.5_perceptive|timeout|--scenario flat --controller perceptive --velocity 0,0,0.5 --duration $DUR --sim-arg --stuck-window --sim-arg 0"
   "push_100N_blind|timeout,goal|--scenario flat --controller blind --velocity 0.3 --duration $DUR --goal 100,0 --sim-arg --push --sim-arg $PUSH_T,0.2,0,100,0"
   "push_100N_perceptive|timeout,goal|--scenario flat --controller perceptive --velocity 0.3 --duration $DUR --goal 100,0 --sim-arg --push --sim-arg $PUSH_T,0.2,0,100,0"
-  "stand_blind|timeout|--scenario flat --controller blind --velocity 0 --duration 9.9"
+  "stand_blind|timeout|--scenario flat --controller blind --velocity 0 --duration $DUR --sim-arg --stuck-window --sim-arg 0"
   "slope_0.3_blind|goal|--scenario slope --controller blind --velocity 0.3"
   "blocks_0.3_blind|goal|--scenario blocks --controller blind --velocity 0.3"
-  "realtime_flat_0.3_blind|timeout,goal|--scenario flat --controller blind --velocity 0.3 --duration $DUR --goal 100,0 --realtime"
+  "realtime_flat_0.3_blind|timeout,goal|--scenario flat --controller blind --velocity 0.3 --duration $DUR --goal 100,0 --realtime --controller-arg --cpu --controller-arg 1"
 )
 
 printf "%-24s %-8s %-28s %7s %20s %20s %9s %9s %5s %s\n" trial outcome reason dist_m "meas vx,vy,wz" "|err| vx,vy,wz" p99_us max_us ovr ok
