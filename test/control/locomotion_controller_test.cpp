@@ -153,7 +153,11 @@ std::unique_ptr<LocomotionController> makeController(PlanningMode mode) {
   const Fixture& f = fixture();
   LocomotionControllerParams p;
   p.planning = mode;
-  return std::make_unique<LocomotionController>(f.model, f.robot, f.config, f.gaits, f.foothold, nullptr, p);
+  // These tests check the plan hand-off logic, not the solver deadline: in external mode the deadline
+  // (config 20 ms, an Ipopt CPU-time limit) is ~10x too tight for a cold solve in a sanitizer build.
+  ControllerConfig config = f.config;
+  config.zmp.max_wall_time_s = 1.0;
+  return std::make_unique<LocomotionController>(f.model, f.robot, config, f.gaits, f.foothold, nullptr, p);
 }
 
 constexpr double kDt = 0.0025;

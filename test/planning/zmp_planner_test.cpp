@@ -724,6 +724,7 @@ TEST(ZmpPlanner, DerivativesMatchFiniteDifferences) {
     ZmpPlannerParams p;
     p.terrain_following = terrain;
     p.max_iterations = 1;  // the check runs before the first iteration
+    p.max_cpu_time_s = 600.0;  // the checker itself is slow (seconds under the sanitizers)
     p.ipopt_options = "derivative_test second-order\nderivative_test_tol 1e-5\n"
                       "derivative_test_perturbation 1e-6\nfile_print_level 5\noutput_file " +
                       log + "\n";
