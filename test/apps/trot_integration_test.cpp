@@ -97,4 +97,22 @@ TEST(TrotIntegrationTest, BlindFlatTrotAt03MpsWalksTenSecondsWithoutFalling) {
   }
 }
 
+// The CI trial in the report's own terms: the blind trot reaches a goal 1.5 m ahead (success = base within
+// 0.3 m of the goal, no fall) well before the time limit.
+TEST(TrotIntegrationTest, BlindFlatTrotReachesAGoalAndTheReportSaysSuccess) {
+  if (!haveBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+  const Result r = runTrial(
+      "--scenario flat --controller blind --controller-kind trot --velocity 0.3 --goal 1.5,0 --duration 10 "
+      "--seed 2 --sim-arg --camera --sim-arg off");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json rep = Json::parse(r.out);
+  EXPECT_TRUE(rep.at("success").asBool()) << r.out;
+  EXPECT_EQ(rep.at("outcome").asString(), "goal");
+  EXPECT_EQ(rep.at("failure_reason").asString(), "");
+  // 1.5 s of stand-up and settling, then 1.2 m (goal radius 0.3 m) at about 0.3 m/s: ~5.5 s.
+  EXPECT_GT(rep.at("duration_s").asNumber(), 4.5);
+  EXPECT_LT(rep.at("duration_s").asNumber(), 7.0);
+  EXPECT_NEAR(rep.at("distance_m").asNumber(), 1.2, 0.1);
+}
+
 }  // namespace
