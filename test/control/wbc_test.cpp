@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "ipopt_qp_reference.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/config/controller_config.hpp"
 #include "perceptive/config/robot_config.hpp"
@@ -209,118 +210,14 @@ double pyramidViolation(const Eigen::Vector3d& f, const Eigen::Vector3d& t1, con
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Ipopt reference for one level in the full space.
-struct FullQp {
-  Eigen::MatrixXd H, A, C;
-  Eigen::VectorXd g, b, l, u;
-};
-
-class IpoptQp : public Ipopt::TNLP {
- public:
-  explicit IpoptQp(const FullQp& qp) : qp_(qp) {}
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
-                    IndexStyleEnum& style) override {
-    n = static_cast<int>(qp_.H.rows());
-    m = static_cast<int>(qp_.A.rows() + qp_.C.rows());
-    nnz_jac = n * m;
-    nnz_h = n * (n + 1) / 2;
-    style = C_STYLE;
-    return true;
-  }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index, Ipopt::Number* g_l,
-                       Ipopt::Number* g_u) override {
-    for (int i = 0; i < n; ++i) {
-      x_l[i] = -2e19;
-      x_u[i] = 2e19;
-    }
-    const int me = static_cast<int>(qp_.A.rows());
-    for (int i = 0; i < me; ++i) g_l[i] = g_u[i] = qp_.b[i];
-    for (int i = 0; i < qp_.C.rows(); ++i) {
-      g_l[me + i] = std::isinf(qp_.l[i]) ? -2e19 : qp_.l[i];
-      g_u[me + i] = std::isinf(qp_.u[i]) ? 2e19 : qp_.u[i];
-    }
-    return true;
-  }
-  bool get_starting_point(Ipopt::Index n, bool, Ipopt::Number* x, bool, Ipopt::Number*, Ipopt::Number*,
-                          Ipopt::Index, bool, Ipopt::Number*) override {
-    std::fill(x, x + n, 0.0);
-    return true;
-  }
-  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    f = 0.5 * xv.dot(qp_.H * xv) + qp_.g.dot(xv);
-    return true;
-  }
-  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
-    Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    Eigen::Map<Eigen::VectorXd>(grad, n) = qp_.H * xv + qp_.g;
-    return true;
-  }
-  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* gv) override {
-    Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    Eigen::Map<Eigen::VectorXd> out(gv, m);
-    out.head(qp_.A.rows()) = qp_.A * xv;
-    out.tail(qp_.C.rows()) = qp_.C * xv;
-    return true;
-  }
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Index m, Ipopt::Index, Ipopt::Index* row,
-                  Ipopt::Index* col, Ipopt::Number* values) override {
-    int k = 0;
-    const int me = static_cast<int>(qp_.A.rows());
-    for (int i = 0; i < m; ++i) {
-      for (int j = 0; j < n; ++j, ++k) {
-        if (values == nullptr) {
-          row[k] = i;
-          col[k] = j;
-        } else {
-          values[k] = i < me ? qp_.A(i, j) : qp_.C(i - me, j);
-        }
-      }
-    }
-    return true;
-  }
-  bool eval_h(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index, const Ipopt::Number*,
-              bool, Ipopt::Index, Ipopt::Index* row, Ipopt::Index* col, Ipopt::Number* values) override {
-    int k = 0;
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j <= i; ++j, ++k) {
-        if (values == nullptr) {
-          row[k] = i;
-          col[k] = j;
-        } else {
-          values[k] = obj_factor * qp_.H(i, j);
-        }
-      }
-    }
-    return true;
-  }
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
-                         const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
-                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
-  }
-  const FullQp& qp_;
-  Eigen::VectorXd x_;
-};
+// Ipopt reference for one level in the full space (test/support/ipopt_qp_reference.hpp).
+using FullQp = perceptive::test::Qp;
 
 bool solveWithIpopt(const FullQp& qp, Eigen::VectorXd& x) {
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetStringValue("sb", "yes");
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetNumericValue("tol", 1e-12);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  app->Options()->SetStringValue("hessian_constant", "yes");
-  app->Options()->SetStringValue("jac_c_constant", "yes");
-  app->Options()->SetStringValue("jac_d_constant", "yes");
-  app->Options()->SetNumericValue("bound_relax_factor", 0.0);
-  app->Options()->SetIntegerValue("max_iter", 3000);
-  if (app->Initialize() != Ipopt::Solve_Succeeded) return false;
-  Ipopt::SmartPtr<IpoptQp> nlp = new IpoptQp(qp);
-  const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
-  x = nlp->x_;
-  return (st == Ipopt::Solve_Succeeded || st == Ipopt::Solved_To_Acceptable_Level ||
-          st == Ipopt::Search_Direction_Becomes_Too_Small) &&
-         x.size() == qp.H.rows();
+  static perceptive::test::IpoptReference ipopt;
+  const perceptive::test::IpoptResult r = ipopt.solve(qp);
+  x = r.x;
+  return r.ok && x.size() == qp.H.rows();
 }
 
 // Runs the WBC with 1, 2 and 3 levels (each level's optimum x_k*) and returns them.
