@@ -14,44 +14,17 @@
 #include <string>
 
 #include "json.hpp"
+#include "run_trial_process.hpp"
 
 namespace {
 
 using perceptive::app::Json;
 
-const std::string kBin = PERCEPTIVE_BINARY_DIR;
-const std::string kRunTrial = kBin + "/apps/run_trial/run_trial";
-const std::string kSim = kBin + "/apps/sim_anymal/sim_anymal";
-
-struct Result {
-  int exit_code = -1;
-  std::string out;  // stdout: the report
-  std::string err;  // stderr: logs
-};
-
-Result runTrial(const std::string& args) {
-  char dir[] = "/tmp/run_trial_test.XXXXXX";
-  if (mkdtemp(dir) == nullptr) return {};
-  const std::string err_path = std::string(dir) + "/stderr.txt";
-  const std::string cmd = kRunTrial + " " + args + " 2>" + err_path;
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_path);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  std::remove(err_path.c_str());
-  rmdir(dir);
-  return r;
-}
-
-bool haveBinaries() { return access(kRunTrial.c_str(), X_OK) == 0 && access(kSim.c_str(), X_OK) == 0; }
+using perceptive::test::kRunTrial;
+using perceptive::test::kSim;
+using perceptive::test::runTrial;
+using Result = perceptive::test::TrialResult;
+bool haveBinaries() { return perceptive::test::haveTrialBinaries(); }
 
 TEST(RunTrialIntegrationTest, FlatStandLockstepReportsAStandingRobot) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;

@@ -14,43 +14,17 @@
 #include <string>
 
 #include "json.hpp"
+#include "run_trial_process.hpp"
 
 namespace {
 
 using perceptive::app::Json;
 
-const std::string kBin = PERCEPTIVE_BINARY_DIR;
-const std::string kRunTrial = kBin + "/apps/run_trial/run_trial";
-const std::string kSim = kBin + "/apps/sim_anymal/sim_anymal";
-const std::string kController = kBin + "/apps/perceptive_controller/perceptive_controller";
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-Result runTrial(const std::string& args) {
-  const std::string err_path = "/tmp/trot_integration_" + std::to_string(getpid()) + ".err";
-  Result r;
-  FILE* p = popen((kRunTrial + " " + args + " 2>" + err_path).c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(err_path);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  std::remove(err_path.c_str());
-  return r;
-}
-
-bool haveBinaries() {
-  return access(kRunTrial.c_str(), X_OK) == 0 && access(kSim.c_str(), X_OK) == 0 &&
-         access(kController.c_str(), X_OK) == 0;
-}
+using perceptive::test::kRunTrial;
+using perceptive::test::kSim;
+using perceptive::test::runTrial;
+using Result = perceptive::test::TrialResult;
+bool haveBinaries() { return perceptive::test::haveTrialBinaries(); }
 
 TEST(TrotIntegrationTest, BlindFlatTrotAt03MpsWalksTenSecondsWithoutFalling) {
   if (!haveBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
