@@ -49,4 +49,36 @@ zmp:
   acceleration_weight: 1.0e-3
   path_weight: 1.0
   max_iterations: 100
-  max_wall_time_s: 0.02
+  max_wall_time_s: 0.02      # real-time deadline of one solve (the app's planner thread enforces it)
+  lockstep_latency_ticks: 2  # lockstep: a plan requested at tick k is usable from tick k + 2 (measured
+                             # real-time latency, docs/results.md); at most locomotion.plan_every_n_ticks
+
+# The locomotion controller (perceptive::LocomotionController): start-up, plan hand-off, command
+# smoothing, touch-down handling, swing shaping, safe state.
+locomotion:
+  gait: trot                     # name in config/gaits.yaml
+  stand_up_duration_s: 1.0       # stand controller ramp after reset
+  settle_duration_s: 0.5         # WBC standing before the gait may start
+  plan_every_n_ticks: 8          # ZMP plan request period (8 ticks at 400 Hz = 50 Hz)
+  max_plan_age_s: 0.3            # older plans are stale (fallback COM reference)
+  max_plan_deviation_m: 0.15     # plans this far from the measured COM are rejected
+  plan_merge_s: 0.005            # support-phase boundaries closer than this merge
+  max_linear_acceleration_mps2: 1.0   # command smoothing
+  max_yaw_acceleration_radps2: 2.0
+  stop_threshold: 0.02           # |vx| + |vy| + |wz| below this stops the gait
+  fallback_time_constant_s: 0.5  # fallback COM relaxes toward the stance centroid
+  max_yaw_lead_rad: 0.3          # integrated yaw target kept this close to the measured yaw
+  # Perceptive pipeline only; `--controller blind` turns both off (paper footnote 4: no map-dependent
+  # tasks and no gait adaptation).
+  terrain_normals: true          # friction cones along the terrain normal at each foot
+  gait_adaptation: true          # eqs. (13)-(14): swing extension from the swing-over heights
+  early_touchdown: true          # a measured contact late in the swing ends it
+  early_touchdown_min_phase: 0.6
+  late_touchdown: false          # keep swinging down when no contact at the scheduled touch-down
+  late_touchdown_max_s: 0.1
+  late_touchdown_speed_mps: 0.2
+  foot_point_height_m: 0.0075    # foot point above the surface in contact
+  touchdown_penetration_m: 0.015 # the swing aims this far below the foothold
+  blind_obstacle_height_m: 0.08  # no terrain: assumed obstacle above the higher swing end point
+  swing_apex_fraction: 0.4       # apex time as a fraction of the swing
+  kd_damping: 5.0                # damping gain of the safe command [N m s/rad]

@@ -11,7 +11,8 @@ add_library(perceptive_app_common STATIC
   control_tick.cpp
   controller_node.cpp
   json.cpp
-  latency_stats.cpp)
+  latency_stats.cpp
+  planner_thread.cpp)
 target_include_directories(perceptive_app_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(perceptive_app_common PUBLIC perceptive::perceptive perceptive_lcm_msgs perceptive_dep::lcm
   Threads::Threads)

@@ -44,7 +44,8 @@ ControllerNode::ControllerNode(lcm::LCM& lcm, Controller& controller, const Oper
 
 ControllerNode::~ControllerNode() { stop(); }
 
-void ControllerNode::startLockstep() {
+void ControllerNode::startLockstep(LockstepPlanner* planner) {
+  lockstep_planner_ = planner;
   subscription_ = lcm_.subscribe(lcm_channels::ROBOT_STATE, &ControllerNode::onStateLockstep, this);
 }
 
@@ -54,8 +55,10 @@ void ControllerNode::onStateLockstep(const lcm::ReceiveBuffer* rbuf, const std::
     return;
   }
   ++states_received_;
+  if (lockstep_planner_ != nullptr) lockstep_planner_->beforeTick();  // between ticks: not timed
   const double compute_us = tick_.run(lockstep_state_, sink_);
   stats_.recordTick(compute_us, 0.0, period_us_);
+  if (lockstep_planner_ != nullptr) lockstep_planner_->afterTick();
 }
 
 void ControllerNode::onStateRealtime(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {

@@ -20,6 +20,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "control_tick.hpp"
+#include "perceptive/control/locomotion_controller.hpp"
 #include "triple_buffer.hpp"
 
 namespace perceptive::app {
@@ -38,8 +39,11 @@ class ControllerNode {
   ControllerNode(const ControllerNode&) = delete;
   ControllerNode& operator=(const ControllerNode&) = delete;
 
-  /// Subscribes ROBOT_STATE; each state runs a tick inside lcm.handle*(). Call once.
-  void startLockstep();
+  /// Subscribes ROBOT_STATE; each state runs a tick inside lcm.handle*(). Call once. `planner` (may be
+  /// null: a controller without a ZMP plan) runs its beforeTick()/afterTick() around every tick, so the
+  /// plan requested at tick k is solved between ticks and usable at tick k + L (LockstepPlanner); it must
+  /// outlive the node.
+  void startLockstep(LockstepPlanner* planner = nullptr);
   /// Subscribes ROBOT_STATE (the handler only stores the latest state) and starts the tick thread.
   /// Returns a human-readable line about the scheduling obtained (SCHED_FIFO / pinning or why not).
   std::string startRealtime(const RealtimeOptions& options);
@@ -67,6 +71,7 @@ class ControllerNode {
   double period_us_;
   std::int64_t period_ns_;
   lcm::Subscription* subscription_ = nullptr;
+  LockstepPlanner* lockstep_planner_ = nullptr;
   perceptive_lcm::robot_state_t lockstep_state_{};
   TripleBuffer<perceptive_lcm::robot_state_t> latest_;
   std::atomic<bool> stop_{false};

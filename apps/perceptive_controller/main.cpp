@@ -23,6 +23,7 @@
 #include "app_util.hpp"
 #include "controller_node.hpp"
 #include "json.hpp"
+#include "planner_thread.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/config/controller_config.hpp"
 #include "perceptive/config/foothold_config.hpp"
@@ -155,6 +156,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<Controller> controller;
   LocomotionController* locomotion = nullptr;
   double period_s = 0.0025;
+  std::int64_t lockstep_latency_ticks = 1;
+  double plan_deadline_s = 0.02;
   try {
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
     ControllerConfig ccfg = loadControllerConfig(config_dir + "/controller.yaml");
@@ -172,12 +175,15 @@ int main(int argc, char** argv) {
       impedance = ccfg.impedance.enabled;
       const std::vector<GaitPattern> gaits = loadGaits(config_dir + "/gaits.yaml");
       const FootholdConfig fcfg = loadFootholdConfig(config_dir + "/foothold.yaml");
-      LocomotionControllerParams lp;
-      lp.planning = lockstep ? PlanningMode::kSynchronous : PlanningMode::kExternal;
-      // Perceptive mode equals blind until the elevation map (#8) and its terrain normals exist: no
-      // terrain is passed, so the friction cones stay along world z either way.
-      lp.terrain_normals = mode == "perceptive";
-      auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, nullptr, lp);
+      LocomotionControllerParams lp = ccfg.locomotion;
+      if (mode == "blind") {
+        // The paper's blind trot (footnote 4): no map-dependent tasks and no gait adaptation.
+        lp.terrain_normals = false;
+        lp.gait_adaptation = false;
+      }
+      auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, lp);
+      lockstep_latency_ticks = ccfg.zmp.lockstep_latency_ticks;
+      plan_deadline_s = ccfg.zmp.max_wall_time_s;
       locomotion = loco.get();
       controller = std::move(loco);
     }
@@ -200,8 +206,12 @@ int main(int argc, char** argv) {
 
   ControllerNode node(lcm, *controller, command, period_s);
   std::string scheduling = "lockstep (event driven in the LCM thread)";
+  std::unique_ptr<LockstepPlanner> lockstep_planner;
   if (lockstep) {
-    node.startLockstep();
+    if (locomotion != nullptr) {
+      lockstep_planner = std::make_unique<LockstepPlanner>(*locomotion, lockstep_latency_ticks);
+    }
+    node.startLockstep(lockstep_planner.get());
   } else {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
       std::cerr << "perceptive_controller: mlockall not permitted (" << std::strerror(errno)
@@ -213,19 +223,12 @@ int main(int argc, char** argv) {
     scheduling = node.startRealtime(ro);
     std::cerr << "perceptive_controller: real-time loop at " << 1.0 / period_s << " Hz: " << scheduling << "\n";
   }
-  // Real time: the ZMP planner runs beside the loop; the tick only hands requests over and samples the
-  // latest accepted plan (lock-free). Lockstep solves synchronously inside the tick (deterministic).
-  std::atomic<bool> planner_stop{false};
-  std::thread planner;
-  if (locomotion != nullptr && !lockstep) {
-    planner = std::thread([&] {
-      while (!planner_stop.load()) {
-        if (locomotion->planOnce() == LocomotionController::PlanOnceResult::kNoRequest) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(1));
-        }
-      }
-    });
-  }
+  // The one planning path: the tick only publishes plan requests and samples the latest accepted plan
+  // (lock-free). Real time: the planner thread solves them beside the loop under a wall-clock deadline.
+  // Lockstep: LockstepPlanner solves them between ticks, usable zmp.lockstep_latency_ticks after the
+  // request (the measured real-time latency), so a trial is deterministic for a seed.
+  std::unique_ptr<PlannerThread> planner;
+  if (locomotion != nullptr && !lockstep) planner = std::make_unique<PlannerThread>(*locomotion, plan_deadline_s);
   if (ready_fd >= 0) {
     const char byte = 'R';
     if (write(ready_fd, &byte, 1) != 1) {
@@ -242,11 +245,7 @@ int main(int argc, char** argv) {
     }
   }
   node.stop();
-  if (planner.joinable()) {
-    planner_stop.store(true);
-    locomotion->requestPlannerStop();
-    planner.join();
-  }
+  if (planner) planner->stop();
 
   const LoopStats& stats = node.stats();
   std::cerr << "perceptive_controller: stopped after " << stats.ticks() << " ticks ("

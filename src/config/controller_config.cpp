@@ -1,5 +1,8 @@
 #include "perceptive/config/controller_config.hpp"
 
+#include <string>
+
+#include "perceptive/common/errors.hpp"
 #include "perceptive/config/yaml_reader.hpp"
 
 namespace perceptive {
@@ -63,9 +66,42 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   c.zmp.path_weight = zmp.number("path_weight", ValueRange::nonNegative());
   c.zmp.max_iterations = zmp.integer("max_iterations", ValueRange::atLeast(1));
   c.zmp.max_wall_time_s = zmp.number("max_wall_time_s", ValueRange::positive());
+  c.zmp.lockstep_latency_ticks = zmp.integer("lockstep_latency_ticks", ValueRange::atLeast(1));
+
+  const YamlSection loco = root.section("locomotion");
+  LocomotionConfig& l = c.locomotion;
+  l.gait = loco.string("gait");
+  l.stand_up_duration_s = loco.number("stand_up_duration_s", ValueRange::positive());
+  l.settle_duration_s = loco.number("settle_duration_s", ValueRange::nonNegative());
+  l.plan_every_n_ticks = loco.integer("plan_every_n_ticks", ValueRange::atLeast(1));
+  l.max_plan_age_s = loco.number("max_plan_age_s", ValueRange::positive());
+  l.max_plan_deviation_m = loco.number("max_plan_deviation_m", ValueRange::positive());
+  l.plan_merge_s = loco.number("plan_merge_s", ValueRange::positive());
+  l.max_linear_acceleration_mps2 = loco.number("max_linear_acceleration_mps2", ValueRange::positive());
+  l.max_yaw_acceleration_radps2 = loco.number("max_yaw_acceleration_radps2", ValueRange::positive());
+  l.stop_threshold = loco.number("stop_threshold", ValueRange::nonNegative());
+  l.fallback_time_constant_s = loco.number("fallback_time_constant_s", ValueRange::positive());
+  l.max_yaw_lead_rad = loco.number("max_yaw_lead_rad", ValueRange::positive());
+  l.terrain_normals = loco.boolean("terrain_normals");
+  l.gait_adaptation = loco.boolean("gait_adaptation");
+  l.early_touchdown = loco.boolean("early_touchdown");
+  l.early_touchdown_min_phase = loco.number("early_touchdown_min_phase", ValueRange::unitInterval());
+  l.late_touchdown = loco.boolean("late_touchdown");
+  l.late_touchdown_max_s = loco.number("late_touchdown_max_s", ValueRange::nonNegative());
+  l.late_touchdown_speed_mps = loco.number("late_touchdown_speed_mps", ValueRange::nonNegative());
+  l.foot_point_height_m = loco.number("foot_point_height_m", ValueRange::closed(-0.1, 0.1));
+  l.touchdown_penetration_m = loco.number("touchdown_penetration_m", ValueRange::nonNegative());
+  l.blind_obstacle_height_m = loco.number("blind_obstacle_height_m", ValueRange::nonNegative());
+  l.swing_apex_fraction = loco.number("swing_apex_fraction", ValueRange{0.0, 1.0, false, false});
+  l.kd_damping = loco.number("kd_damping", ValueRange::nonNegative());
 
   file.checkNoUnknownKeys();
+  if (c.zmp.lockstep_latency_ticks > l.plan_every_n_ticks) {
+    throw ConfigError(path + ": key 'zmp.lockstep_latency_ticks': expected at most locomotion.plan_every_n_ticks (" +
+                      std::to_string(l.plan_every_n_ticks) + "), got " + std::to_string(c.zmp.lockstep_latency_ticks));
+  }
   return c;
+
 }
 
 }  // namespace perceptive

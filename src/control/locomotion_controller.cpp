@@ -87,7 +87,7 @@ ContactScheduleParams scheduleParams(const FootholdConfig& f) {
   return p;
 }
 
-ZmpPlannerParams plannerParams(const ZmpConfig& z, PlanningMode mode) {
+ZmpPlannerParams plannerParams(const ZmpConfig& z) {
   ZmpPlannerParams p;
   p.max_phases = ComPlan::kMaxPhases;
   p.samples_per_phase = static_cast<std::size_t>(std::max<std::int64_t>(2, z.samples_per_phase));
@@ -96,9 +96,10 @@ ZmpPlannerParams plannerParams(const ZmpConfig& z, PlanningMode mode) {
   p.w_acc = z.acceleration_weight;
   p.w_path = z.path_weight;
   p.max_iterations = static_cast<int>(z.max_iterations);
-  // Lockstep (synchronous) runs must be deterministic: no CPU-time limit that could cut a solve short
-  // depending on load; the backstop stays. Real time: the configured budget.
-  p.max_cpu_time_s = mode == PlanningMode::kSynchronous ? 1.0 : z.max_wall_time_s;
+  // Ipopt's max_cpu_time counts the whole process's CPU time, so it is only a backstop here (and must
+  // never cut a lockstep solve short depending on load). The real-time deadline, zmp.max_wall_time_s, is
+  // a wall-clock one enforced by the app through requestPlannerStop().
+  p.max_cpu_time_s = 1.0;
   return p;
 }
 
@@ -113,15 +114,18 @@ double approach(double x, double target, double max_step) {
 
 LocomotionController::LocomotionController(const RobotModel& model, const RobotConfig& robot,
                                            const ControllerConfig& config, const std::vector<GaitPattern>& gaits,
-                                           const FootholdConfig& foothold, const Terrain* terrain,
-                                           const LocomotionControllerParams& params)
+                                           const FootholdConfig& foothold)
+    : LocomotionController(model, robot, config, gaits, foothold, config.locomotion) {}
+
+LocomotionController::LocomotionController(const RobotModel& model, const RobotConfig& robot,
+                                           const ControllerConfig& config, const std::vector<GaitPattern>& gaits,
+                                           const FootholdConfig& foothold, const LocomotionControllerParams& params)
     : model_(model),
       robot_(robot),
       config_(config),
       params_((validateParams(params), params)),
       gait_(findGait(gaits, params.gait)),
       foothold_params_(makeNominalFootholdParams(config.torso)),
-      terrain_(terrain),
       dt_nominal_(1.0 / config.control_rate_hz),
       data_(model_),
       stand_(model_, robot, [&] {
@@ -135,7 +139,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
               SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction))}},
       wbc_(model_, makeWbcParams(config, robot)),
       impedance_(model_, makeJointImpedanceParams(config.impedance)),
-      planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp, params.planning))),
+      planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp))),
       zmp_request_(ComPlan::kMaxPhases) {
   validateGaitPattern(gait_, "gaits");
   validateNominalFootholdParams(foothold_params_);
@@ -150,6 +154,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
   contact_.fill(true);
   early_.fill(false);
   late_.fill(false);
+  have_foothold_.fill(false);
   for (auto& p : p_late_) p.setZero();
 }
 
@@ -204,6 +209,7 @@ void LocomotionController::enterBalance(const RobotState& s) noexcept {
     p_W_hold_[i] = data_.p_WF[i];
     p_W_foothold_[i] = data_.p_WF[i];
   }
+  have_foothold_.fill(false);
   p_fallback_ = data_.com_W.head<2>();
   com_ref_.p_W = data_.com_W;
   com_ref_.v_W.setZero();
@@ -269,11 +275,7 @@ void LocomotionController::buildAndSendRequest(double t) noexcept {
   r.sequence = ++request_sequence_;
   phases_ = r.phases;
   ++counters_.plan_requests;
-  if (params_.planning == PlanningMode::kSynchronous) {
-    solveRequest(r);
-  } else {
-    request_exchange_.publish(r);
-  }
+  request_exchange_.publish(r);
 }
 
 LocomotionController::PlanOnceResult LocomotionController::solveRequest(const PlanRequestData& r) noexcept {
@@ -309,10 +311,26 @@ LocomotionController::PlanOnceResult LocomotionController::planOnce() noexcept {
   return solveRequest(*r);
 }
 
+bool LocomotionController::planRequestPending() noexcept {
+  const PlanRequestData* r = request_exchange_.latest();
+  return r != nullptr && r->sequence != last_solved_request_;
+}
+
 void LocomotionController::requestPlannerStop() noexcept { planner_->requestStop(); }
 
+void LocomotionController::clearPlannerStop() noexcept { planner_->clearStopRequest(); }
+
 void LocomotionController::computeComReference(double t, double dt) noexcept {
-  const ComPlan* plan = plan_exchange_.latest();
+  bool fresh = false;
+  const ComPlan* plan = plan_exchange_.latest(&fresh);
+  if (fresh && plan != nullptr) {
+    // Latency of the hand-off: ticks from the requesting tick (the plan's start time) to this one.
+    const double ticks = std::max(0.0, std::round((t - plan->startTime()) / dt_nominal_));
+    const auto n = static_cast<std::uint64_t>(ticks);
+    ++counters_.plans_received;
+    ++counters_.plan_latency_ticks_histogram[std::min<std::size_t>(n, LocomotionCounters::kLatencyBins - 1)];
+    counters_.plan_latency_ticks_max = std::max(counters_.plan_latency_ticks_max, n);
+  }
   bool use = false;
   ComSample s;
   if (plan != nullptr && !plan->empty()) {
@@ -363,6 +381,10 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
   if (!(dt >= 0.0) || dt > 0.1) dt = dt_nominal_;
   t_prev_ = t;
 
+  // The terrain snapshot of this tick (the seam of map/terrain_source.hpp), taken once per tick so that
+  // every stage sees the same map even while the app publishes a new one.
+  terrain_ = terrain_source_ != nullptr ? terrain_source_->acquire() : nullptr;
+
   if (phase_ == Phase::kStandUp) {
     if (t - t_reset_ < params_.stand_up_duration_s) {
       ++counters_.stand_up_ticks;
@@ -385,251 +407,318 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
   yaw_meas_ = std::atan2(data_.R_WB(1, 0), data_.R_WB(0, 0));
   if (phase_ == Phase::kStandUp) enterBalance(state);
   ++tick_in_balance_;
+  if (terrain_ != nullptr) ++counters_.terrain_ticks;
 
-  // ---- 1. contact schedule ----
   {
     ScopedStage stage(timer_, stage_ids_[kStageSchedule]);
-    const bool allowed = t - t_balance_ >= params_.settle_duration_s;
-    const Eigen::Vector3d target(command.vx_mps, command.vy_mps, command.wz_radps);
-    const bool want = allowed && target.allFinite() && target.cwiseAbs().sum() > params_.stop_threshold;
-    if (want && !gait_requested_) {
-      if (schedule_.start(gait_) == ScheduleStatus::kOk) gait_requested_ = true;
-    } else if (!want && gait_requested_) {
-      schedule_.stop();
-      gait_requested_ = false;
-    }
-    // Command smoothing (acceleration limits); zero until the gait may start.
-    const Eigen::Vector3d goal = want ? target : Eigen::Vector3d::Zero();
-    cmd_.x() = approach(cmd_.x(), goal.x(), params_.max_linear_acceleration_mps2 * dt);
-    cmd_.y() = approach(cmd_.y(), goal.y(), params_.max_linear_acceleration_mps2 * dt);
-    cmd_.z() = approach(cmd_.z(), goal.z(), params_.max_yaw_acceleration_radps2 * dt);
-    schedule_.advance(dt);
-
-    for (std::size_t i = 0; i < kNumLegs; ++i) {
-      const Leg leg = static_cast<Leg>(i);
-      if (schedule_.liftedOff(leg)) early_[i] = late_[i] = false;
-      const bool sched = schedule_.inContact(leg);
-      if (!sched && !early_[i] && params_.early_touchdown && state.contact[i] &&
-          schedule_.swingPhase(leg) >= params_.early_touchdown_min_phase) {
-        early_[i] = true;
-        ++counters_.early_touchdowns;
-        ++counters_.touchdowns;
-        counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
-        p_W_hold_[i] = data_.p_WF[i];
-      }
-      if (sched && schedule_.touchedDown(leg) && !early_[i]) {
-        if (params_.late_touchdown && !state.contact[i]) {
-          // Late: no contact at the scheduled touch-down; keep swinging downward (swing stage).
-          late_[i] = true;
-          t_late_[i] = schedule_.lastTouchdownTime(leg);
-          p_late_[i] = swing_[i].target();
-          ++counters_.late_touchdowns;
-        } else {
-          p_W_hold_[i] = data_.p_WF[i];
-          ++counters_.touchdowns;
-          counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
-        }
-      }
-      if (late_[i] && (state.contact[i] || t - t_late_[i] >= params_.late_touchdown_max_s)) {
-        if (!state.contact[i]) ++counters_.late_touchdown_timeouts;
-        late_[i] = false;
-        p_W_hold_[i] = data_.p_WF[i];
-        ++counters_.touchdowns;
-        counters_.sum_touchdown_error += data_.p_WF[i] - p_late_[i];
-      }
-      if (sched) early_[i] = false;
-      contact_[i] = (sched && !late_[i]) || early_[i];
-    }
-    if (!schedule_.isStanding()) {
-      ++counters_.walking_ticks;
-      const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
-      const Eigen::Vector3d v_C = R_WC.transpose() * state.v_WB_W;
-      const double wz = (data_.R_WB * state.w_WB_B).z();
-      const Eigen::Vector3d meas(v_C.x(), v_C.y(), wz);
-      counters_.sum_measured_twist += meas;
-      counters_.sum_commanded_twist += target;
-      counters_.sum_abs_twist_error += (meas - target).cwiseAbs();
-    }
+    stageSchedule(state, command, dt);
   }
-
-  // ---- 2. control frame and footholds ----
   {
     ScopedStage stage(timer_, stage_ids_[kStageFootholds]);
-    planes_.updateControlPlane(contact_, data_.p_WF);
-    const TerrainPlane& plane = planes_.controlPlane();
-    const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
-    Matrix6x18d J;
-    FootholdQuery query;
-    for (std::size_t i = 0; i < kNumLegs; ++i) query.p_W_stance_all[i] = planes_.stanceFoot(static_cast<Leg>(i));
-    for (std::size_t i = 0; i < kNumLegs; ++i) {
-      const Leg leg = static_cast<Leg>(i);
-      if (early_[i] || late_[i]) continue;  // landed or landing: keep its foothold
-      const std::size_t thigh = bodyIndex(leg, 1);
-      computeFrameJacobian(model_, data_, thigh, Eigen::Vector3d::Zero(), J);
-      NominalFootholdInput in;
-      in.p_W_thigh = data_.p_WL[thigh];
-      in.v_W_thigh = J.topRows<3>() * v_;
-      in.p_W_base = state.p_WB;
-      in.R_WC = R_WC;
-      in.v_C_des = cmd_.head<2>();
-      in.wz_des_radps = cmd_.z();
-      in.n_plane_W = plane.normal();
-      const bool swinging = !schedule_.inContact(leg);
-      in.t_touchdown_s = schedule_.timeToTouchdown(leg);  // eq. (1)
-      if (swinging) {
-        in.t_liftoff_s = schedule_.timeToLiftoff(leg);  // eq. (1), swinging case
-      } else {
-        // Grounded: the foothold it will get once it swings (eq. (1), swinging case, with the gait's
-        // stance duration), so the ZMP plan sees where the leg will land.
-        const double stance = gait_.cycle_s * (1.0 - gait_.swing_fraction[i]);
-        in.t_liftoff_s = in.t_touchdown_s + stance;
-      }
-      NominalFoothold nom = computeNominalFoothold(foothold_params_, in, terrain_);
-      if (nom.height_from_terrain) {
-        nom.p_W.z() += params_.foot_point_height_m;
-      } else {
-        nom.p_W.z() = plane.height(nom.p_W.x(), nom.p_W.y());  // blind: the plane of the stance feet
-      }
-      nominal_[i] = nom;
-      Eigen::Vector3d p = nom.p_W;
-      if (provider_ != nullptr) {
-        query.leg = leg;
-        query.t_s = t;
-        query.swinging = swinging;
-        query.nominal = nom;
-        query.p_W_stance = query.p_W_stance_all[i];
-        Eigen::Vector3d chosen;
-        if (provider_->selectFoothold(query, chosen) && chosen.allFinite()) p = chosen;
-      }
-      if (p.allFinite()) p_W_foothold_[i] = p;
-    }
+    stageFootholds(state);
   }
-
-  // ---- 3. ZMP plan hand-off ----
   {
     ScopedStage stage(timer_, stage_ids_[kStagePlan]);
-    // The reference of this tick first: a request starts from it at the same instant t (starting from an
-    // older sample would set the COM back by v·dt at every re-plan).
-    computeComReference(t, dt);
-    if ((tick_in_balance_ - 1) % static_cast<std::uint64_t>(params_.plan_every_n_ticks) == 0) buildAndSendRequest(t);
-    counters_.plans_solved = plans_solved_.load(std::memory_order_relaxed);
-    counters_.plans_failed = plans_failed_.load(std::memory_order_relaxed);
-    counters_.plans_infeasible = plans_infeasible_.load(std::memory_order_relaxed);
-    if (!schedule_.isStanding()) {
-      const Eigen::Vector3d v_C = planes_.controlFrame(yaw_meas_).transpose() * com_ref_.v_W;
-      const Eigen::Vector3d d_C = planes_.controlFrame(yaw_meas_).transpose() * (com_ref_.p_W - data_.com_W);
-      counters_.sum_reference_velocity += Eigen::Vector3d(v_C.x(), v_C.y(), 0.0);
-      counters_.sum_reference_lead_m += d_C.x();
-    }
+    stagePlan(t, dt);
   }
-
-  // ---- 4. swing trajectories, eqs. (13)-(14) ----
   {
     ScopedStage stage(timer_, stage_ids_[kStageSwing]);
-    for (std::size_t i = 0; i < kNumLegs; ++i) {
-      const Leg leg = static_cast<Leg>(i);
-      wbc_in_.p_WF_des[i] = p_W_hold_[i];
-      wbc_in_.v_WF_des[i].setZero();
-      wbc_in_.a_WF_des[i].setZero();
-      if (late_[i]) {
-        // Late touch-down: move straight down from the foothold until contact (or late_touchdown_max_s).
-        const double v = params_.late_touchdown_speed_mps;
-        wbc_in_.p_WF_des[i] = p_late_[i] - Eigen::Vector3d::UnitZ() * (v * (t - t_late_[i]));
-        wbc_in_.v_WF_des[i] = -v * Eigen::Vector3d::UnitZ();
-        continue;
-      }
-      if (schedule_.inContact(leg) || early_[i]) continue;
-      const Eigen::Vector3d& target = p_W_foothold_[i];
-      const Eigen::Vector3d& p_stance = planes_.stanceFoot(leg);
-      double h_obstacle;
-      if (terrain_ != nullptr) {
-        const SwingOverHeight h = swingOverHeight(*terrain_, p_stance, target);  // eq. (13)
-        schedule_.adaptSwing(leg, h.h_stance, h.h_star);                       // eq. (14)
-        h_obstacle = h.h_obstacle;
-      } else {
-        const double h_top = std::max(p_stance.z(), target.z());
-        schedule_.adaptSwing(leg, h_top - p_stance.z(), h_top - target.z());  // eq. (13)-(14), known heights only
-        h_obstacle = h_top + params_.blind_obstacle_height_m;  // unseen obstacles: swing higher
-      }
-      const double t_td = schedule_.nextTouchdownTime(leg);
-      const Eigen::Vector3d aim = target - params_.touchdown_penetration_m * Eigen::Vector3d::UnitZ();
-      if (schedule_.liftedOff(leg)) {
-        swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, aim, h_obstacle);
-      } else {
-        swing_[i].replan(t, t_td, aim, h_obstacle);
-      }
-      swing_[i].evaluate(t, wbc_in_.p_WF_des[i], wbc_in_.v_WF_des[i], wbc_in_.a_WF_des[i]);
-    }
+    stageSwing(t);
   }
-
-  // ---- 5. torso reference and WBC ----
   WbcStatus wbc_status;
   {
     ScopedStage stage(timer_, stage_ids_[kStageWbc]);
-    const TerrainPlane& plane = planes_.controlPlane();
-    com_offset_ = state.p_WB - data_.com_W;
-    Eigen::Vector3d p_des;
-    p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
-    p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
-    Eigen::Vector3d v_des;
-    v_des.head<2>() = com_ref_.v_W.head<2>();
-    v_des.z() = plane.a * v_des.x() + plane.b * v_des.y();
-    Eigen::Vector3d a_des(com_ref_.a_W.x(), com_ref_.a_W.y(), 0.0);
-    // Yaw target: the integrated command, kept within max_yaw_lead of the measured heading.
-    yaw_ref_ += cmd_.z() * dt;
-    yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
-                                      params_.max_yaw_lead_rad);
-    planes_.updateTorsoPlane(contact_, data_.p_WF, p_W_foothold_);  // Sec. V-C
-    const Eigen::Matrix3d R_des = planes_.torsoOrientationTarget(yaw_ref_);
+    wbc_status = stageWbc(state, dt);
+  }
+  ScopedStage stage(timer_, stage_ids_[kStageImpedance]);
+  return stageImpedance(state, wbc_status, out);
+}
 
-    wbc_in_.q = q_;
-    wbc_in_.v = v_;
-    wbc_in_.stance = contact_;
-    for (std::size_t i = 0; i < kNumLegs; ++i) {
-      Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
-      if (params_.terrain_normals && terrain_ != nullptr) {
-        const Eigen::Vector2d xy = data_.p_WF[i].head<2>();
-        if (terrain_->isValid(xy)) {
-          const Eigen::Vector3d m = terrain_->normal(xy);
-          if (m.allFinite() && m.norm() > 0.5) n = m.normalized();
-        }
-      }
-      wbc_in_.n_W[i] = n;
+// ---- 1. contact schedule (Sec. V-A), early / late touch-down ----
+void LocomotionController::stageSchedule(const RobotState& state, const OperatorCommand& command,
+                                         double dt) noexcept {
+  const double t = state.t_s;
+  const bool allowed = t - t_balance_ >= params_.settle_duration_s;
+  const Eigen::Vector3d target(command.vx_mps, command.vy_mps, command.wz_radps);
+  const bool want = allowed && target.allFinite() && target.cwiseAbs().sum() > params_.stop_threshold;
+  if (want && !gait_requested_) {
+    if (schedule_.start(gait_) == ScheduleStatus::kOk) gait_requested_ = true;
+  } else if (!want && gait_requested_) {
+    schedule_.stop();
+    gait_requested_ = false;
+  }
+  // Command smoothing (acceleration limits); zero until the gait may start.
+  const Eigen::Vector3d goal = want ? target : Eigen::Vector3d::Zero();
+  cmd_.x() = approach(cmd_.x(), goal.x(), params_.max_linear_acceleration_mps2 * dt);
+  cmd_.y() = approach(cmd_.y(), goal.y(), params_.max_linear_acceleration_mps2 * dt);
+  cmd_.z() = approach(cmd_.z(), goal.z(), params_.max_yaw_acceleration_radps2 * dt);
+  schedule_.advance(dt);
+
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    const Leg leg = static_cast<Leg>(i);
+    if (schedule_.liftedOff(leg)) early_[i] = late_[i] = false;
+    const bool sched = schedule_.inContact(leg);
+    if (!sched && !early_[i] && params_.early_touchdown && state.contact[i] &&
+        schedule_.swingPhase(leg) >= params_.early_touchdown_min_phase) {
+      early_[i] = true;
+      ++counters_.early_touchdowns;
+      ++counters_.touchdowns;
+      counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+      p_W_hold_[i] = data_.p_WF[i];
     }
-    wbc_in_.p_WB_des = p_des;
-    wbc_in_.v_WB_des = v_des;
-    wbc_in_.a_WB_des = a_des;
-    wbc_in_.q_WB_des = Eigen::Quaterniond(R_des);
-    wbc_in_.w_WB_des_W = Eigen::Vector3d(0.0, 0.0, cmd_.z());
-    wbc_in_.dw_WB_des_W.setZero();
-    wbc_status = wbc_.solve(data_, wbc_in_, wbc_out_);
+    if (sched && schedule_.touchedDown(leg) && !early_[i]) {
+      if (params_.late_touchdown && !state.contact[i]) {
+        // Late: no contact at the scheduled touch-down; keep swinging downward (swing stage).
+        late_[i] = true;
+        t_late_[i] = schedule_.lastTouchdownTime(leg);
+        p_late_[i] = swing_[i].target();
+        ++counters_.late_touchdowns;
+      } else {
+        p_W_hold_[i] = data_.p_WF[i];
+        ++counters_.touchdowns;
+        counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+      }
+    }
+    if (late_[i] && (state.contact[i] || t - t_late_[i] >= params_.late_touchdown_max_s)) {
+      if (!state.contact[i]) ++counters_.late_touchdown_timeouts;
+      late_[i] = false;
+      p_W_hold_[i] = data_.p_WF[i];
+      ++counters_.touchdowns;
+      counters_.sum_touchdown_error += data_.p_WF[i] - p_late_[i];
+    }
+    if (sched) early_[i] = false;
+    contact_[i] = (sched && !late_[i]) || early_[i];
+  }
+  if (!schedule_.isStanding()) {
+    ++counters_.walking_ticks;
+    const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+    const Eigen::Vector3d v_C = R_WC.transpose() * state.v_WB_W;
+    const double wz = (data_.R_WB * state.w_WB_B).z();
+    const Eigen::Vector3d meas(v_C.x(), v_C.y(), wz);
+    counters_.sum_measured_twist += meas;
+    counters_.sum_commanded_twist += target;
+    counters_.sum_abs_twist_error += (meas - target).cwiseAbs();
+  }
+}
+
+// ---- 2. control frame (Sec. IV-A) and footholds: eq. (12) nominal, then the provider's batch search ----
+void LocomotionController::stageFootholds(const RobotState& state) noexcept {
+  planes_.updateControlPlane(contact_, data_.p_WF);
+  const TerrainPlane& plane = planes_.controlPlane();
+  const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+  FootholdBatchQuery& query = foothold_query_;
+  query.t_s = state.t_s;
+  query.n_plane_W = plane.normal();
+  query.terrain = terrain_;
+  Matrix6x18d J;
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    const Leg leg = static_cast<Leg>(i);
+    query.p_W_stance[i] = planes_.stanceFoot(leg);
+    query.p_W_foot_measured[i] = data_.p_WF[i];
+    query.p_W_previous[i] = p_W_foothold_[i];
+    query.has_previous[i] = have_foothold_[i];
+    query.requested[i] = !(early_[i] || late_[i]);  // landed or landing: keep its foothold
+    query.swinging[i] = !schedule_.inContact(leg);
+    if (!query.requested[i]) continue;
+    const std::size_t thigh = bodyIndex(leg, 1);
+    computeFrameJacobian(model_, data_, thigh, Eigen::Vector3d::Zero(), J);
+    NominalFootholdInput in;
+    in.p_W_thigh = data_.p_WL[thigh];
+    in.v_W_thigh = J.topRows<3>() * v_;
+    in.p_W_base = state.p_WB;
+    in.R_WC = R_WC;
+    in.v_C_des = cmd_.head<2>();
+    in.wz_des_radps = cmd_.z();
+    in.n_plane_W = plane.normal();
+    in.t_touchdown_s = schedule_.timeToTouchdown(leg);  // eq. (1)
+    if (query.swinging[i]) {
+      in.t_liftoff_s = schedule_.timeToLiftoff(leg);  // eq. (1), swinging case
+    } else {
+      // Grounded: the foothold it will get once it swings (eq. (1), swinging case, with the gait's
+      // stance duration), so the ZMP plan sees where the leg will land.
+      const double stance = gait_.cycle_s * (1.0 - gait_.swing_fraction[i]);
+      in.t_liftoff_s = in.t_touchdown_s + stance;
+    }
+    query.t_liftoff_s[i] = in.t_liftoff_s;
+    query.t_touchdown_s[i] = in.t_touchdown_s;
+    NominalFoothold nom = computeNominalFoothold(foothold_params_, in, terrain_);
+    if (nom.height_from_terrain) {
+      nom.p_W.z() += params_.foot_point_height_m;
+    } else {
+      nom.p_W.z() = plane.height(nom.p_W.x(), nom.p_W.y());  // no terrain there: the plane of the stance feet
+    }
+    nominal_[i] = nom;
+    query.nominal[i] = nom;
   }
 
-  // ---- 6. joint impedance, eq. (15) ----
-  ControlStatus status = ControlStatus::kOk;
-  {
-    ScopedStage stage(timer_, stage_ids_[kStageImpedance]);
-    if (wbc_status == WbcStatus::kOk || wbc_status == WbcStatus::kLevel2Failed ||
-        wbc_status == WbcStatus::kLevel3Failed) {
-      if (wbc_status != WbcStatus::kOk) ++counters_.wbc_lower_level_failures;
-      tau_hold_ = wbc_out_.tau;
+  FootholdBatchResult& result = foothold_result_;
+  const bool ask = provider_ != nullptr;
+  if (ask) {
+    for (std::size_t i = 0; i < kNumLegs; ++i) result.status[i] = FootholdStatus::kFailed;
+    provider_->selectFootholds(query, result);
+    ++counters_.foothold_provider_calls;
+  }
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    if (!query.requested[i]) continue;
+    Eigen::Vector3d p = nominal_[i].p_W;
+    if (ask) {
+      const auto k = static_cast<std::size_t>(result.status[i]);
+      if (k < kNumFootholdStatus) ++counters_.foothold_status_counts[k];
+      if (result.status[i] == FootholdStatus::kOk && result.p_W[i].allFinite()) p = result.p_W[i];
+    }
+    if (p.allFinite()) {
+      p_W_foothold_[i] = p;
+      have_foothold_[i] = true;
+    }
+  }
+}
+
+// ---- 3. ZMP plan hand-off ----
+void LocomotionController::stagePlan(double t, double dt) noexcept {
+  // The reference of this tick first: a request starts from it at the same instant t (starting from an
+  // older sample would set the COM back by v·dt at every re-plan).
+  computeComReference(t, dt);
+  if ((tick_in_balance_ - 1) % static_cast<std::uint64_t>(params_.plan_every_n_ticks) == 0) buildAndSendRequest(t);
+  counters_.plans_solved = plans_solved_.load(std::memory_order_relaxed);
+  counters_.plans_failed = plans_failed_.load(std::memory_order_relaxed);
+  counters_.plans_infeasible = plans_infeasible_.load(std::memory_order_relaxed);
+  if (!schedule_.isStanding()) {
+    const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+    const Eigen::Vector3d v_C = R_WC.transpose() * com_ref_.v_W;
+    const Eigen::Vector3d d_C = R_WC.transpose() * (com_ref_.p_W - data_.com_W);
+    counters_.sum_reference_velocity += Eigen::Vector3d(v_C.x(), v_C.y(), 0.0);
+    counters_.sum_reference_lead_m += d_C.x();
+  }
+}
+
+// ---- 4. swing trajectories, eqs. (13)-(14) ----
+void LocomotionController::stageSwing(double t) noexcept {
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    const Leg leg = static_cast<Leg>(i);
+    wbc_in_.p_WF_des[i] = p_W_hold_[i];
+    wbc_in_.v_WF_des[i].setZero();
+    wbc_in_.a_WF_des[i].setZero();
+    if (late_[i]) {
+      // Late touch-down: move straight down from the foothold until contact (or late_touchdown_max_s).
+      const double v = params_.late_touchdown_speed_mps;
+      wbc_in_.p_WF_des[i] = p_late_[i] - Eigen::Vector3d::UnitZ() * (v * (t - t_late_[i]));
+      wbc_in_.v_WF_des[i] = -v * Eigen::Vector3d::UnitZ();
+      continue;
+    }
+    if (schedule_.inContact(leg) || early_[i]) continue;
+    const Eigen::Vector3d& target = p_W_foothold_[i];
+    const Eigen::Vector3d& p_stance = planes_.stanceFoot(leg);
+    double h_obstacle;
+    if (terrain_ != nullptr) {
+      const SwingOverHeight h = swingOverHeight(*terrain_, p_stance, target);  // eq. (13)
+      if (params_.gait_adaptation) schedule_.adaptSwing(leg, h.h_stance, h.h_star);  // eq. (14)
+      h_obstacle = h.h_obstacle;
     } else {
-      ++counters_.wbc_failures;
-      status = ControlStatus::kSolverFailed;
+      const double h_top = std::max(p_stance.z(), target.z());
+      // eq. (13)-(14) from the two known heights only
+      if (params_.gait_adaptation) schedule_.adaptSwing(leg, h_top - p_stance.z(), h_top - target.z());
+      h_obstacle = h_top + params_.blind_obstacle_height_m;  // unseen obstacles: swing higher
     }
-    imp_in_.p_WB_des = wbc_in_.p_WB_des;
-    imp_in_.q_WB_des = wbc_in_.q_WB_des;
-    imp_in_.v_WB_des = wbc_in_.v_WB_des;
-    imp_in_.w_WB_des_W = wbc_in_.w_WB_des_W;
-    imp_in_.p_WF_des = wbc_in_.p_WF_des;
-    imp_in_.v_WF_des = wbc_in_.v_WF_des;
-    imp_in_.q_j = state.q_j;
-    const auto ik = impedance_.writeCommand(imp_in_, tau_hold_, out);
-    for (const LegIkStatus s : ik) {
-      if (hasFlag(s, LegIkStatus::kUnreachable)) ++counters_.ik_unreachable;
+    const double t_td = schedule_.nextTouchdownTime(leg);
+    const Eigen::Vector3d aim = target - params_.touchdown_penetration_m * Eigen::Vector3d::UnitZ();
+    if (schedule_.liftedOff(leg)) {
+      swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, aim, h_obstacle);
+    } else {
+      swing_[i].replan(t, t_td, aim, h_obstacle);
     }
+    swing_[i].evaluate(t, wbc_in_.p_WF_des[i], wbc_in_.v_WF_des[i], wbc_in_.a_WF_des[i]);
+  }
+}
+
+// ---- 5. torso reference (Sec. V-C) and the WBC (friction cones on terrain normals) ----
+WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noexcept {
+  const TerrainPlane& plane = planes_.controlPlane();
+  com_offset_ = state.p_WB - data_.com_W;
+  Eigen::Vector3d p_des;
+  p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
+  p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
+  Eigen::Vector3d v_des;
+  v_des.head<2>() = com_ref_.v_W.head<2>();
+  v_des.z() = plane.a * v_des.x() + plane.b * v_des.y();
+  const Eigen::Vector3d a_des(com_ref_.a_W.x(), com_ref_.a_W.y(), 0.0);
+  // Yaw target: the integrated command, kept within max_yaw_lead of the measured heading.
+  yaw_ref_ += cmd_.z() * dt;
+  yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
+                                    params_.max_yaw_lead_rad);
+  planes_.updateTorsoPlane(contact_, data_.p_WF, p_W_foothold_);  // Sec. V-C
+  const Eigen::Matrix3d R_des = planes_.torsoOrientationTarget(yaw_ref_);
+
+  wbc_in_.q = q_;
+  wbc_in_.v = v_;
+  wbc_in_.stance = contact_;
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    Eigen::Vector3d n = Eigen::Vector3d::UnitZ();
+    if (params_.terrain_normals && terrain_ != nullptr) {
+      const Eigen::Vector2d xy = data_.p_WF[i].head<2>();
+      if (terrain_->isValid(xy)) {
+        const Eigen::Vector3d m = terrain_->normal(xy);
+        if (m.allFinite() && m.norm() > 0.5) n = m.normalized();
+      }
+    }
+    wbc_in_.n_W[i] = n;
+  }
+  wbc_in_.p_WB_des = p_des;
+  wbc_in_.v_WB_des = v_des;
+  wbc_in_.a_WB_des = a_des;
+  wbc_in_.q_WB_des = Eigen::Quaterniond(R_des);
+  wbc_in_.w_WB_des_W = Eigen::Vector3d(0.0, 0.0, cmd_.z());
+  wbc_in_.dw_WB_des_W.setZero();
+  return wbc_.solve(data_, wbc_in_, wbc_out_);
+}
+
+// ---- 6. joint impedance, eq. (15) ----
+ControlStatus LocomotionController::stageImpedance(const RobotState& state, WbcStatus wbc_status,
+                                                   JointCommand& out) noexcept {
+  ControlStatus status = ControlStatus::kOk;
+  if (wbc_status == WbcStatus::kOk || wbc_status == WbcStatus::kLevel2Failed ||
+      wbc_status == WbcStatus::kLevel3Failed) {
+    if (wbc_status != WbcStatus::kOk) ++counters_.wbc_lower_level_failures;
+    tau_hold_ = wbc_out_.tau;
+  } else {
+    ++counters_.wbc_failures;
+    status = ControlStatus::kSolverFailed;
+  }
+  imp_in_.p_WB_des = wbc_in_.p_WB_des;
+  imp_in_.q_WB_des = wbc_in_.q_WB_des;
+  imp_in_.v_WB_des = wbc_in_.v_WB_des;
+  imp_in_.w_WB_des_W = wbc_in_.w_WB_des_W;
+  imp_in_.p_WF_des = wbc_in_.p_WF_des;
+  imp_in_.v_WF_des = wbc_in_.v_WF_des;
+  imp_in_.q_j = state.q_j;
+  const auto ik = impedance_.writeCommand(imp_in_, tau_hold_, out);
+  for (const LegIkStatus s : ik) {
+    if (hasFlag(s, LegIkStatus::kUnreachable)) ++counters_.ik_unreachable;
   }
   return status;
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+LockstepPlanner::LockstepPlanner(LocomotionController& controller, std::int64_t latency_ticks)
+    : controller_(controller), latency_(latency_ticks), seen_requests_(controller.planRequestCount()) {
+  if (latency_ticks < 1 || latency_ticks > controller.params().plan_every_n_ticks) {
+    std::ostringstream os;
+    os << "LockstepPlanner: latency_ticks: expected an integer in [1, plan_every_n_ticks = "
+       << controller.params().plan_every_n_ticks << "], got " << latency_ticks;
+    throw ConfigError(os.str());
+  }
+}
+
+void LockstepPlanner::beforeTick() noexcept {
+  if (countdown_ > 0 && --countdown_ == 0) controller_.planOnce();
+}
+
+void LockstepPlanner::afterTick() noexcept {
+  const std::uint64_t n = controller_.planRequestCount();
+  if (n != seen_requests_) {
+    seen_requests_ = n;
+    countdown_ = latency_;  // a request made at this tick k: solved just before tick k + latency
+  }
 }
 
 }  // namespace perceptive

@@ -57,21 +57,4 @@ ComSample ComPlan::evaluate(double t_s) const noexcept {
   return s;
 }
 
-void ComPlanExchange::publish(const ComPlan& plan) noexcept {
-  slots_[back_] = plan;
-  // Release: the copy above is visible to the consumer that acquires this slot.
-  const std::uint8_t previous =
-      middle_.exchange(static_cast<std::uint8_t>(back_ | kFreshBit), std::memory_order_acq_rel);
-  back_ = previous & kIndexMask;
-}
-
-const ComPlan* ComPlanExchange::latest() noexcept {
-  if (middle_.load(std::memory_order_relaxed) & kFreshBit) {
-    const std::uint8_t previous = middle_.exchange(front_, std::memory_order_acq_rel);
-    front_ = previous & kIndexMask;
-    has_plan_ = true;
-  }
-  return has_plan_ ? &slots_[front_] : nullptr;
-}
-
 }  // namespace perceptive

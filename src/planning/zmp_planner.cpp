@@ -796,6 +796,8 @@ ZmpPlanStatus ZmpPlanner::solveAndPublish(const ZmpPlanRequest& request,
 
 void ZmpPlanner::requestStop() noexcept { impl_->stop.store(true, std::memory_order_relaxed); }
 
+void ZmpPlanner::clearStopRequest() noexcept { impl_->stop.store(false, std::memory_order_relaxed); }
+
 void ZmpPlanner::resetWarmStart() noexcept { impl_->have_warm = false; }
 
 const ComPlan& ZmpPlanner::plan() const noexcept { return impl_->plan; }

@@ -41,6 +41,69 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_EQ(c.zmp.path_weight, 1.0);
   EXPECT_EQ(c.zmp.max_iterations, 100);
   EXPECT_EQ(c.zmp.max_wall_time_s, 0.02);
+  EXPECT_EQ(c.zmp.lockstep_latency_ticks, 2);
+  const LocomotionConfig& l = c.locomotion;
+  EXPECT_EQ(l.gait, "trot");
+  EXPECT_EQ(l.stand_up_duration_s, 1.0);
+  EXPECT_EQ(l.settle_duration_s, 0.5);
+  EXPECT_EQ(l.plan_every_n_ticks, 8);
+  EXPECT_EQ(l.max_plan_age_s, 0.3);
+  EXPECT_EQ(l.max_plan_deviation_m, 0.15);
+  EXPECT_EQ(l.plan_merge_s, 0.005);
+  EXPECT_EQ(l.max_linear_acceleration_mps2, 1.0);
+  EXPECT_EQ(l.max_yaw_acceleration_radps2, 2.0);
+  EXPECT_EQ(l.stop_threshold, 0.02);
+  EXPECT_EQ(l.fallback_time_constant_s, 0.5);
+  EXPECT_EQ(l.max_yaw_lead_rad, 0.3);
+  EXPECT_TRUE(l.terrain_normals);
+  EXPECT_TRUE(l.gait_adaptation);
+  EXPECT_TRUE(l.early_touchdown);
+  EXPECT_EQ(l.early_touchdown_min_phase, 0.6);
+  EXPECT_FALSE(l.late_touchdown);
+  EXPECT_EQ(l.late_touchdown_max_s, 0.1);
+  EXPECT_EQ(l.late_touchdown_speed_mps, 0.2);
+  EXPECT_EQ(l.foot_point_height_m, 0.0075);
+  EXPECT_EQ(l.touchdown_penetration_m, 0.015);
+  EXPECT_EQ(l.blind_obstacle_height_m, 0.08);
+  EXPECT_EQ(l.swing_apex_fraction, 0.4);
+  EXPECT_EQ(l.kd_damping, 5.0);
+}
+
+// The shipped file sets every member of LocomotionConfig to its in-code default: the file, not the code,
+// is where a value is tuned, and a member added to the struct without a key fails here.
+TEST(ControllerConfig, LocomotionSectionMatchesTheStructDefaults) {
+  const LocomotionConfig f = loadControllerConfig(test::repoPath("config/controller.yaml")).locomotion;
+  const LocomotionConfig d;
+  EXPECT_EQ(f.gait, d.gait);
+  EXPECT_EQ(f.plan_every_n_ticks, d.plan_every_n_ticks);
+  EXPECT_EQ(f.terrain_normals, d.terrain_normals);
+  EXPECT_EQ(f.gait_adaptation, d.gait_adaptation);
+  EXPECT_EQ(f.touchdown_penetration_m, d.touchdown_penetration_m);
+  EXPECT_EQ(f.kd_damping, d.kd_damping);
+}
+
+TEST(ControllerConfig, LocomotionKeyMissing) {
+  const std::string p = mutatedConfig("controller.yaml", "  swing_apex_fraction: 0.4 ", "  #swing_apex_fraction: 0.4 ");
+  EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
+            p + ": key 'locomotion.swing_apex_fraction': missing (expected a number in (0, 1))");
+}
+
+TEST(ControllerConfig, LocomotionApexFractionOutOfRange) {
+  const std::string p = mutatedConfig("controller.yaml", "  swing_apex_fraction: 0.4 ", "  swing_apex_fraction: 1.0 ");
+  EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
+            p + ": key 'locomotion.swing_apex_fraction': expected a number in (0, 1), got 1.0");
+}
+
+TEST(ControllerConfig, LocomotionFlagOfWrongType) {
+  const std::string p = mutatedConfig("controller.yaml", "  gait_adaptation: true ", "  gait_adaptation: 3 ");
+  EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
+            p + ": key 'locomotion.gait_adaptation': expected a boolean (true or false), got 3");
+}
+
+TEST(ControllerConfig, LockstepLatencyLongerThanTheRequestPeriod) {
+  const std::string p = mutatedConfig("controller.yaml", "  lockstep_latency_ticks: 2 ", "  lockstep_latency_ticks: 9 ");
+  EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
+            p + ": key 'zmp.lockstep_latency_ticks': expected at most locomotion.plan_every_n_ticks (8), got 9");
 }
 
 TEST(ControllerConfig, OptionalKeysTakeDocumentedDefaults) {

@@ -18,6 +18,8 @@
 #include "perceptive/config/robot_config.hpp"
 #include "perceptive/control/locomotion_controller.hpp"
 #include "perceptive/control/locomotion_planning.hpp"
+#include "perceptive/map/analytic_terrain.hpp"
+#include "perceptive/map/terrain_source.hpp"
 
 namespace {
 
@@ -117,25 +119,6 @@ TEST(SupportPhasesTest, StandingIsOneFourFootPhaseAndCloseEventsMerge) {
   EXPECT_FALSE(seq.phases[0].in_contact[index(Leg::LF)]);
 }
 
-TEST(LatestExchangeTest, ServesTheNewestValueAndTellsFreshness) {
-  LatestExchange<int> x;
-  bool fresh = true;
-  EXPECT_EQ(x.latest(&fresh), nullptr);
-  EXPECT_FALSE(fresh);
-  x.publish(1);
-  x.publish(2);
-  const int* v = x.latest(&fresh);
-  ASSERT_NE(v, nullptr);
-  EXPECT_EQ(*v, 2);
-  EXPECT_TRUE(fresh);
-  v = x.latest(&fresh);
-  EXPECT_EQ(*v, 2);
-  EXPECT_FALSE(fresh);
-  x.publish(3);
-  EXPECT_EQ(*x.latest(&fresh), 3);
-  EXPECT_TRUE(fresh);
-}
-
 // ---------------------------------------------------------------------------------------------------
 // LocomotionController on a synthetic (kinematic) standing state
 
@@ -149,15 +132,9 @@ RobotState standingState(double t) {
   return s;
 }
 
-std::unique_ptr<LocomotionController> makeController(PlanningMode mode) {
+std::unique_ptr<LocomotionController> makeController(const LocomotionControllerParams& p = fixture().config.locomotion) {
   const Fixture& f = fixture();
-  LocomotionControllerParams p;
-  p.planning = mode;
-  // These tests check the plan hand-off logic, not the solver deadline: in external mode the deadline
-  // (config 20 ms, an Ipopt CPU-time limit) is ~10x too tight for a cold solve in a sanitizer build.
-  ControllerConfig config = f.config;
-  config.zmp.max_wall_time_s = 1.0;
-  return std::make_unique<LocomotionController>(f.model, f.robot, config, f.gaits, f.foothold, nullptr, p);
+  return std::make_unique<LocomotionController>(f.model, f.robot, f.config, f.gaits, f.foothold, p);
 }
 
 constexpr double kDt = 0.0025;
@@ -167,7 +144,7 @@ TEST(LocomotionControllerTest, UnknownGaitThrowsNamingIt) {
   LocomotionControllerParams p;
   p.gait = "gallop";
   try {
-    LocomotionController c(f.model, f.robot, f.config, f.gaits, f.foothold, nullptr, p);
+    LocomotionController c(f.model, f.robot, f.config, f.gaits, f.foothold, p);
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("gait 'gallop' not found"), std::string::npos) << e.what();
@@ -175,27 +152,42 @@ TEST(LocomotionControllerTest, UnknownGaitThrowsNamingIt) {
   }
   p = LocomotionControllerParams{};
   p.plan_every_n_ticks = 0;
-  EXPECT_THROW(LocomotionController(f.model, f.robot, f.config, f.gaits, f.foothold, nullptr, p), ConfigError);
+  EXPECT_THROW(LocomotionController(f.model, f.robot, f.config, f.gaits, f.foothold, p), ConfigError);
+}
+
+// One lockstep tick: the app's order (LockstepPlanner around update()).
+ControlStatus lockstepTick(LocomotionController& c, LockstepPlanner& planner, const RobotState& s,
+                           const OperatorCommand& command, JointCommand& cmd) {
+  planner.beforeTick();
+  const ControlStatus status = c.update(s, command, cmd);
+  planner.afterTick();
+  return status;
 }
 
 TEST(LocomotionControllerTest, StandsUpThenBalancesAndStandsStillOnZeroCommand) {
-  auto c = makeController(PlanningMode::kSynchronous);
+  auto c = makeController();
+  LockstepPlanner planner(*c, 2);
   JointCommand cmd;
   c->reset(standingState(0.0));
   int k = 1;
-  for (; k < 400; ++k) ASSERT_EQ(c->update(standingState(k * kDt), OperatorCommand{}, cmd), ControlStatus::kOk);
+  for (; k < 400; ++k) {
+    ASSERT_EQ(lockstepTick(*c, planner, standingState(k * kDt), OperatorCommand{}, cmd), ControlStatus::kOk);
+  }
   EXPECT_EQ(c->phase(), LocomotionController::Phase::kStandUp);
   EXPECT_EQ(c->counters().stand_up_ticks, 399u);  // the ramp ends at 1.0 s: the tick at t = 1.0 balances
-  for (; k <= 1200; ++k) ASSERT_EQ(c->update(standingState(k * kDt), OperatorCommand{}, cmd), ControlStatus::kOk);
+  for (; k <= 1200; ++k) {
+    ASSERT_EQ(lockstepTick(*c, planner, standingState(k * kDt), OperatorCommand{}, cmd), ControlStatus::kOk);
+  }
   EXPECT_EQ(c->phase(), LocomotionController::Phase::kBalance);
   EXPECT_TRUE(c->schedule().isStanding());
   EXPECT_EQ(c->counters().walking_ticks, 0u);
   EXPECT_EQ(cmd.mode, JointCommand::Mode::kTorque);
-  // Synchronous planning: a plan every 8 ticks, all accepted, and the COM reference comes from them.
+  // Lockstep planning with a latency of 2 ticks: a request every 8 balance ticks (801 of them: 101
+  // requests), each solved before the tick 2 later, except the last one (made at the last tick).
   EXPECT_EQ(c->counters().plan_requests, (801u + 7u) / 8u);
-  EXPECT_EQ(c->counters().plans_solved, c->counters().plan_requests);
+  EXPECT_EQ(c->counters().plans_solved, c->counters().plan_requests - 1u);
   EXPECT_TRUE(c->comReferenceFromPlan());
-  EXPECT_EQ(c->counters().fallback_ticks, 1u);  // the first balance tick, before the first plan
+  EXPECT_EQ(c->counters().fallback_ticks, 2u);  // the first 2 balance ticks, before the first plan
   // Standing still: the reference stays at the COM it started from (no command, 4 feet).
   EXPECT_LT(c->comReference().v_W.head<2>().norm(), 1e-6);
   // Newton on the whole robot from the WBC's own solution: Σ f = m (a_COM + g e_z), a_COM = J_com v̇ (v = 0).
@@ -210,7 +202,7 @@ TEST(LocomotionControllerTest, StandsUpThenBalancesAndStandsStillOnZeroCommand) 
 }
 
 TEST(LocomotionControllerTest, FallbackReferenceUntilAPlanArrivesThenPlanUntilStale) {
-  auto c = makeController(PlanningMode::kExternal);
+  auto c = makeController();
   JointCommand cmd;
   OperatorCommand walk;
   walk.vx_mps = 0.3;
@@ -272,7 +264,7 @@ class RecordingTimer final : public StageTimer {
 };
 
 TEST(LocomotionControllerTest, ReportsItsSixStagesEveryBalanceTick) {
-  auto c = makeController(PlanningMode::kExternal);
+  auto c = makeController();
   RecordingTimer timer;
   c->attachStageTimer(timer);
   EXPECT_EQ(timer.names, (std::vector<std::string>{"schedule", "footholds", "plan", "swing", "wbc", "impedance"}));
@@ -288,7 +280,7 @@ TEST(LocomotionControllerTest, ReportsItsSixStagesEveryBalanceTick) {
 }
 
 TEST(LocomotionControllerTest, InvalidStateGivesDamping) {
-  auto c = makeController(PlanningMode::kExternal);
+  auto c = makeController();
   JointCommand cmd;
   c->reset(standingState(0.0));
   RobotState bad = standingState(0.0025);
@@ -306,47 +298,357 @@ TEST(LocomotionControllerTest, InvalidStateGivesDamping) {
 
 TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdownsAndReplans) {
   // 0: contact flags set (early touch-downs); 1: no flags (scheduled touch-downs); 2: no flags with the
-  // late touch-down rule (every touch-down searches downward and times out).
+  // late touch-down rule (every touch-down searches downward and times out). Each variant runs in both
+  // time modes' planning paths: the planner thread's call every 8 ticks (real time), and LockstepPlanner
+  // (lockstep). A terrain source with a terrain snapshot is attached, so the terrain paths run too.
   for (int variant = 0; variant < 3; ++variant) {
-    SCOPED_TRACE(variant);
-    const bool measured_contact = variant == 0;
-    const Fixture& f = fixture();
-    LocomotionControllerParams p;
-    p.planning = PlanningMode::kExternal;
-    p.late_touchdown = variant == 2;
-    auto c = std::make_unique<LocomotionController>(f.model, f.robot, f.config, f.gaits, f.foothold, nullptr, p);
-    RecordingTimer timer;
-    c->attachStageTimer(timer);
+    for (const bool lockstep : {false, true}) {
+      SCOPED_TRACE(std::to_string(variant) + (lockstep ? " lockstep" : " realtime"));
+      const bool measured_contact = variant == 0;
+      LocomotionControllerParams p = fixture().config.locomotion;
+      p.late_touchdown = variant == 2;
+      auto c = makeController(p);
+      LockstepPlanner planner(*c, 2);
+      LatestTerrain<FlatTerrain> terrain(FlatTerrain(0.0));
+      terrain.publish(FlatTerrain(0.0));
+      c->setTerrainSource(&terrain);
+      RecordingTimer timer;
+      c->attachStageTimer(timer);
+      JointCommand cmd;
+      OperatorCommand walk;
+      walk.vx_mps = 0.3;
+      walk.wz_radps = 0.2;
+      c->reset(standingState(0.0));
+      int k = 1;
+      // Warm-up: the stand-up ramp and the first balance tick.
+      for (; k <= 401; ++k) c->update(standingState(k * kDt), walk, cmd);
+      std::size_t allocations = 0;
+      for (; k <= 401 + 1600; ++k) {
+        RobotState s = standingState(k * kDt);
+        s.contact = {measured_contact, measured_contact, measured_contact, measured_contact};
+        if (lockstep) planner.beforeTick();  // Ipopt allocates: outside the counted tick
+        {
+          perceptive::test::AllocationCounter counter;
+          c->update(s, walk, cmd);
+          allocations += counter.count();
+        }
+        if (lockstep) {
+          planner.afterTick();
+        } else if (k % 8 == 0) {
+          c->planOnce();  // the planner thread's work, outside the tick
+        }
+      }
+      EXPECT_EQ(allocations, 0u);
+      const LocomotionCounters& n = c->counters();
+      EXPECT_GT(n.walking_ticks, 1000u);
+      EXPECT_GT(n.plan_requests, 150u);
+      EXPECT_GT(n.plans_solved, lockstep ? 150u : 0u);
+      EXPECT_GT(n.plan_ticks, 0u);
+      EXPECT_EQ(n.terrain_ticks, 1602u);  // balance from t = 1.0 s (tick 400) to tick 2001
+      EXPECT_GT(n.touchdowns, 8u);
+      EXPECT_EQ(n.early_touchdowns > 0, measured_contact);
+      EXPECT_EQ(n.late_touchdowns, variant == 2 ? n.touchdowns : 0u);
+      EXPECT_EQ(n.late_touchdown_timeouts, n.late_touchdowns);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Lockstep planning: the modelled latency and determinism
+
+TEST(LockstepPlannerTest, PlansBecomeUsableExactlyLatencyTicksAfterTheirRequest) {
+  for (const std::int64_t latency : {1, 3, 8}) {
+    SCOPED_TRACE(latency);
+    auto c = makeController();
+    LockstepPlanner planner(*c, latency);
     JointCommand cmd;
     OperatorCommand walk;
     walk.vx_mps = 0.3;
-    walk.wz_radps = 0.2;
     c->reset(standingState(0.0));
-    int k = 1;
-    // Warm-up: the stand-up ramp and the first balance tick.
-    for (; k <= 401; ++k) c->update(standingState(k * kDt), walk, cmd);
-    std::size_t allocations = 0;
-    for (; k <= 401 + 1600; ++k) {
-      RobotState s = standingState(k * kDt);
-      s.contact = {measured_contact, measured_contact, measured_contact, measured_contact};
-      {
-        perceptive::test::AllocationCounter counter;
-        c->update(s, walk, cmd);
-        allocations += counter.count();
-      }
-      if (k % 8 == 0) c->planOnce();  // the planner thread's work, outside the tick (Ipopt allocates)
-    }
-    EXPECT_EQ(allocations, 0u);
+    for (int k = 1; k <= 400 + 800; ++k) lockstepTick(*c, planner, standingState(k * kDt), walk, cmd);
     const LocomotionCounters& n = c->counters();
-    EXPECT_GT(n.walking_ticks, 1000u);
-    EXPECT_GT(n.plan_requests, 150u);
-    EXPECT_GT(n.plans_solved, 0u);
-    EXPECT_GT(n.plan_ticks, 0u);
-    EXPECT_GT(n.touchdowns, 8u);
-    EXPECT_EQ(n.early_touchdowns > 0, measured_contact);
-    EXPECT_EQ(n.late_touchdowns, variant == 2 ? n.touchdowns : 0u);
-    EXPECT_EQ(n.late_touchdown_timeouts, n.late_touchdowns);
+    EXPECT_GT(n.plans_received, 90u);
+    EXPECT_EQ(n.plans_received, n.plans_solved);
+    // Every plan was first seen `latency` ticks after the tick that requested it.
+    EXPECT_EQ(n.plan_latency_ticks_histogram[static_cast<std::size_t>(latency)], n.plans_received);
+    EXPECT_EQ(n.plan_latency_ticks_max, static_cast<std::uint64_t>(latency));
+    // Before the first plan: `latency` fallback ticks (the requesting tick and the ones in between).
+    EXPECT_GE(n.fallback_ticks, static_cast<std::uint64_t>(latency));
   }
+  auto c = makeController();
+  EXPECT_THROW(LockstepPlanner(*c, 0), ConfigError);
+  EXPECT_THROW(LockstepPlanner(*c, 9), ConfigError);  // > plan_every_n_ticks (8)
+}
+
+TEST(LockstepPlannerTest, TwoRunsWithTheSameInputsGiveIdenticalCommands) {
+  // The lockstep path is deterministic: the same states give bit-identical commands and counters.
+  std::vector<JointVector> tau[2];
+  LocomotionCounters counters[2];
+  for (int run = 0; run < 2; ++run) {
+    auto c = makeController();
+    LockstepPlanner planner(*c, 2);
+    JointCommand cmd;
+    OperatorCommand walk;
+    walk.vx_mps = 0.3;
+    walk.wz_radps = 0.1;
+    c->reset(standingState(0.0));
+    for (int k = 1; k <= 400 + 800; ++k) {
+      RobotState s = standingState(k * kDt);
+      s.q_j(2) += 0.01 * std::sin(0.01 * k);  // a state that changes from tick to tick
+      lockstepTick(*c, planner, s, walk, cmd);
+      tau[run].push_back(cmd.tau_ff + cmd.kp.cwiseProduct(cmd.q_des));
+    }
+    counters[run] = c->counters();
+  }
+  ASSERT_EQ(tau[0].size(), tau[1].size());
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < tau[0].size(); ++k) differing += (tau[0][k].array() != tau[1][k].array()).any() ? 1 : 0;
+  EXPECT_EQ(differing, 0u);
+  EXPECT_EQ(counters[0].plans_solved, counters[1].plans_solved);
+  EXPECT_GT(counters[0].plans_solved, 90u);
+  EXPECT_EQ(counters[0].plan_ticks, counters[1].plan_ticks);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The terrain seam, end to end through the stages (analytic terrains through a LatestTerrain source)
+
+// Runs the controller on the kinematic standing state, walking forward at 0.3 m/s without contact flags
+// (scheduled touch-downs), until LF has finished its third swing (the first at full commanded speed) and
+// records that swing: maximum of the desired foot height, the foothold at its end, the scheduled
+// touch-down time (after any eq. (14) extension), the stance foot it started from. The state does not
+// move, so the eq. (12) foothold slides back toward the thigh during the swing (t_touch-down shrinks);
+// it stays ahead of the stance foot. The state reports the commanded velocity (position fixed).
+struct SwingRecord {
+  double max_foot_z = -1e9;
+  double first_touchdown_s = 0.0;
+  Eigen::Vector3d foothold = Eigen::Vector3d::Zero();
+  Eigen::Vector3d stance = Eigen::Vector3d::Zero();
+  std::array<Eigen::Vector3d, kNumLegs> normals{};
+  bool wbc_ok = true;
+};
+
+SwingRecord recordFirstLfSwing(LocomotionController& c) {
+  LockstepPlanner planner(c, 2);
+  JointCommand cmd;
+  OperatorCommand walk;
+  walk.vx_mps = 0.3;
+  c.reset(standingState(0.0));
+  SwingRecord r;
+  bool swinging = false;
+  int swings = 0;
+  for (int k = 1; k <= 400 + 2400 && !(swings == 3 && !swinging); ++k) {
+    RobotState s = standingState(k * kDt);
+    s.contact = {false, false, false, false};
+    s.v_WB_W.x() = walk.vx_mps;  // measured velocity = command: no eq. (4) feedback pulling the foothold back
+    lockstepTick(c, planner, s, walk, cmd);
+    if (c.phase() != LocomotionController::Phase::kBalance) continue;
+    bool now = !c.contactState()[index(Leg::LF)];
+    if (now && !swinging) ++swings;
+    if (swings < 3) {
+      swinging = now;
+      continue;
+    }
+    if (now && !swinging) {
+      r.first_touchdown_s = c.schedule().nextTouchdownTime(Leg::LF);
+      r.stance = c.wbcInput().p_WF_des[index(Leg::LF)];
+    }
+    if (now) {
+      r.max_foot_z = std::max(r.max_foot_z, c.wbcInput().p_WF_des[index(Leg::LF)].z());
+      r.foothold = c.footholds()[index(Leg::LF)];
+      r.first_touchdown_s = std::max(r.first_touchdown_s, c.schedule().nextTouchdownTime(Leg::LF));
+      r.wbc_ok = r.wbc_ok && c.wbcOutput().status == WbcStatus::kOk;
+    }
+    swinging = now;
+    r.normals = c.wbcInput().n_W;
+  }
+  return r;
+}
+
+TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdaptation) {
+  const Fixture& f = fixture();
+  const double foot_point = f.config.locomotion.foot_point_height_m;
+  // Flat reference run: where LF stands and where it steps.
+  auto flat_c = makeController();
+  const SwingRecord flat = recordFirstLfSwing(*flat_c);
+  ASSERT_GT(flat.foothold.x() - flat.stance.x(), 0.02);  // it steps forward
+  const double z0 = flat.stance.z() - foot_point;          // the ground under the kinematic feet
+  const Eigen::Vector2d mid = 0.5 * (flat.stance.head<2>() + flat.foothold.head<2>());
+  const double gap = flat.foothold.x() - flat.stance.x();
+
+  // A 0.12 m step up halfway to LF's foothold (also under RF's: the step spans y).
+  {
+    auto c = makeController();
+    LatestTerrain<StepTerrain> terrain(StepTerrain(mid.x(), z0, z0 + 0.12));
+    terrain.publish(StepTerrain(mid.x(), z0, z0 + 0.12));
+    c->setTerrainSource(&terrain);
+    const SwingRecord step = recordFirstLfSwing(*c);
+    EXPECT_NE(c->terrain(), nullptr);
+    // Foothold height from the terrain (+ the foot point), not from the plane of the stance feet.
+    EXPECT_NEAR(step.foothold.z(), z0 + 0.12 + foot_point, 1e-9);
+    EXPECT_NEAR(flat.foothold.z(), z0 + foot_point, 1e-3);
+    // Swing over the step edge: the apex clears h_obstacle (= the step top) by the configured clearance.
+    EXPECT_GE(step.max_foot_z, z0 + 0.12 + f.config.swing.obstacle_clearance_m - 0.02);
+    // Eq. (14): the swing over a higher obstacle is extended (touch-down later than on flat ground).
+    EXPECT_GT(step.first_touchdown_s, flat.first_touchdown_s + 0.01);
+    EXPECT_TRUE(step.wbc_ok);
+
+    // The blind trot (footnote 4: no gait adaptation) keeps the nominal timing on the same terrain.
+    LocomotionControllerParams blind = f.config.locomotion;
+    blind.gait_adaptation = false;
+    blind.terrain_normals = false;
+    auto b = makeController(blind);
+    b->setTerrainSource(&terrain);
+    const SwingRecord blind_step = recordFirstLfSwing(*b);
+    EXPECT_NEAR(blind_step.first_touchdown_s, flat.first_touchdown_s, 1e-9);
+  }
+  // A 0.18 m box between the stance foot and the foothold, ground level on both sides: the foothold stays
+  // on the ground, the swing clears the box top (h_obstacle of eq. (13) from the terrain), far higher
+  // than the blind apex over flat ground.
+  {
+    auto c = makeController();
+    const Eigen::Vector2d lo(mid.x() - 0.25 * gap, -1.0), hi(mid.x() + 0.25 * gap, 1.0);
+    LatestTerrain<BoxTerrain> terrain(BoxTerrain(z0, lo, hi, 0.18));
+    terrain.publish(BoxTerrain(z0, lo, hi, 0.18));
+    c->setTerrainSource(&terrain);
+    const SwingRecord box = recordFirstLfSwing(*c);
+    EXPECT_NEAR(box.foothold.z(), z0 + foot_point, 1e-9);
+    EXPECT_GE(box.max_foot_z, z0 + 0.18 + f.config.swing.obstacle_clearance_m - 0.02);
+    EXPECT_LT(flat.max_foot_z, z0 + 0.18);
+  }
+}
+
+TEST(LocomotionTerrainTest, FrictionConesFollowTheTerrainNormalInPerceptiveModeOnly) {
+  const double angle = 10.0 * M_PI / 180.0;
+  LatestTerrain<SlopeTerrain> terrain(SlopeTerrain(angle, Eigen::Vector2d::UnitX()));
+  terrain.publish(SlopeTerrain(angle, Eigen::Vector2d::UnitX()));
+  const Eigen::Vector3d n = terrain.acquire()->normal(Eigen::Vector2d::Zero());
+  ASSERT_NEAR(n.z(), std::cos(angle), 1e-12);
+  for (const bool perceptive : {true, false}) {
+    LocomotionControllerParams p = fixture().config.locomotion;
+    p.terrain_normals = perceptive;
+    auto c = makeController(p);
+    c->setTerrainSource(&terrain);
+    JointCommand cmd;
+    c->reset(standingState(0.0));
+    for (int k = 1; k <= 420; ++k) c->update(standingState(k * kDt), OperatorCommand{}, cmd);
+    ASSERT_EQ(c->phase(), LocomotionController::Phase::kBalance);
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      const Eigen::Vector3d expected = perceptive ? n : Eigen::Vector3d::UnitZ();
+      EXPECT_NEAR((c->wbcInput().n_W[i] - expected).norm(), 0.0, 1e-12) << "leg " << i;
+    }
+  }
+}
+
+TEST(LocomotionTerrainTest, TheTerrainIsTakenFromTheSourceEveryTick) {
+  auto c = makeController();
+  LatestTerrain<FlatTerrain> terrain(FlatTerrain(0.0));
+  c->setTerrainSource(&terrain);
+  JointCommand cmd;
+  c->reset(standingState(0.0));
+  c->update(standingState(kDt), OperatorCommand{}, cmd);
+  EXPECT_EQ(c->terrain(), nullptr);  // nothing published yet
+  terrain.publish(FlatTerrain(0.25));
+  c->update(standingState(2 * kDt), OperatorCommand{}, cmd);
+  ASSERT_NE(c->terrain(), nullptr);
+  EXPECT_EQ(c->terrain()->height(Eigen::Vector2d(3.0, 1.0)), 0.25);
+  terrain.publish(FlatTerrain(0.5));  // the app swaps the map between ticks
+  c->update(standingState(3 * kDt), OperatorCommand{}, cmd);
+  EXPECT_EQ(c->terrain()->height(Eigen::Vector2d(3.0, 1.0)), 0.5);
+  c->setTerrainSource(nullptr);
+  c->update(standingState(4 * kDt), OperatorCommand{}, cmd);
+  EXPECT_EQ(c->terrain(), nullptr);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The foothold seam: a fake provider
+
+class FakeProvider final : public FootholdProvider {
+ public:
+  void selectFootholds(const FootholdBatchQuery& q, FootholdBatchResult& r) noexcept override {
+    ++calls;
+    last = q;
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      if (!q.requested[i]) {
+        r.status[i] = FootholdStatus::kNotRequested;
+        continue;
+      }
+      switch (static_cast<Leg>(i)) {
+        case Leg::LF:  // a foothold of its own, 5 cm ahead and 2 cm inward of the nominal one
+          r.p_W[i] = q.nominal[i].p_W + Eigen::Vector3d(0.05, -0.02, 0.0);
+          r.status[i] = FootholdStatus::kOk;
+          break;
+        case Leg::RF:  // failure with a point that must not be used
+          r.p_W[i] = Eigen::Vector3d(100.0, 100.0, 100.0);
+          r.status[i] = FootholdStatus::kNoFeasibleCell;
+          break;
+        case Leg::LH:  // "ok" but not finite: rejected, nominal used
+          r.p_W[i] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+          r.status[i] = FootholdStatus::kOk;
+          break;
+        default:
+          r.status[i] = FootholdStatus::kNoTerrain;
+      }
+    }
+  }
+  int calls = 0;
+  FootholdBatchQuery last;
+};
+
+TEST(FootholdSeamTest, ControllerUsesTheProvidersFootholdsAndFallsBackToNominalOnFailure) {
+  auto c = makeController();
+  LockstepPlanner planner(*c, 2);
+  FakeProvider provider;
+  c->setFootholdProvider(&provider);
+  LatestTerrain<FlatTerrain> terrain(FlatTerrain(0.0));
+  terrain.publish(FlatTerrain(0.0));
+  c->setTerrainSource(&terrain);
+  JointCommand cmd;
+  OperatorCommand walk;
+  walk.vx_mps = 0.3;
+  c->reset(standingState(0.0));
+  int k = 1;
+  std::uint64_t requests_before_last_tick = 0;
+  // Run on until a tick that sent a plan request, then keep what that request carried.
+  for (; k <= 400 + 300 || c->planRequestCount() == requests_before_last_tick; ++k) {
+    requests_before_last_tick = c->planRequestCount();
+    lockstepTick(*c, planner, standingState(k * kDt), walk, cmd);
+  }
+  ASSERT_EQ(c->phase(), LocomotionController::Phase::kBalance);
+  const int balance_ticks = static_cast<int>(c->counters().ticks - c->counters().stand_up_ticks);
+  EXPECT_EQ(provider.calls, balance_ticks);  // once per balance tick, one batch for all legs
+  const auto LF = index(Leg::LF), RF = index(Leg::RF), LH = index(Leg::LH), RH = index(Leg::RH);
+  const auto& nominal = c->nominalFootholds();
+  EXPECT_NEAR((c->footholds()[LF] - (nominal[LF].p_W + Eigen::Vector3d(0.05, -0.02, 0.0))).norm(), 0.0, 1e-12);
+  for (const std::size_t i : {RF, LH, RH}) EXPECT_EQ(c->footholds()[i], nominal[i].p_W) << "leg " << i;
+  // The query carries what eqs. (2)-(11) need.
+  const FootholdBatchQuery& q = provider.last;
+  EXPECT_EQ(q.terrain, c->terrain());
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    EXPECT_TRUE(q.requested[i]);
+    EXPECT_EQ(q.nominal[i].p_W, nominal[i].p_W);
+    EXPECT_GT((q.nominal[i].p_W_thigh_touchdown - q.nominal[i].p_W_thigh_liftoff).norm(), 0.0);
+    EXPECT_TRUE(q.has_previous[i]);
+    EXPECT_TRUE(q.p_W_foot_measured[i].allFinite());
+    EXPECT_GE(q.t_liftoff_s[i], q.t_touchdown_s[i]);
+  }
+  EXPECT_NEAR(q.n_plane_W.z(), 1.0, 1e-12);
+  // Previous optimum: LF's provider foothold of the previous tick.
+  EXPECT_NEAR((q.p_W_previous[LF] - c->footholds()[LF]).norm(), 0.0, 0.01);
+  // Counts per status over the requested leg-ticks.
+  const LocomotionCounters& n = c->counters();
+  const auto b = static_cast<std::uint64_t>(balance_ticks);
+  EXPECT_EQ(n.foothold_provider_calls, b);
+  EXPECT_EQ(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kOk)], 2u * b);
+  EXPECT_EQ(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kNoFeasibleCell)], b);
+  EXPECT_EQ(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kNoTerrain)], b);
+  // The provider's foothold reaches the swing and the ZMP plan: LF's next stance in the support phases is
+  // at the provider's point.
+  bool found = false;
+  const SupportPhaseSequence& seq = c->lastSupportPhases();
+  for (std::size_t p = 0; p < seq.size; ++p) {
+    if (seq.phases[p].in_contact[LF] && (seq.phases[p].p_W_foot[LF] - c->footholds()[LF]).norm() < 1e-9) found = true;
+  }
+  EXPECT_TRUE(found);
 }
 
 }  // namespace

@@ -458,6 +458,9 @@ TEST(ZmpPlanner, SolverLimitsMapToTheirStatus) {
     EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kTimeLimit);
     EXPECT_TRUE(planner.plan().empty());
     EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);  // the stop applied to one solve only
+    planner.requestStop();  // a deadline that fired just after that solve had ended ...
+    planner.clearStopRequest();  // ... is withdrawn by the caller: the next solve runs to the end
+    EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);
   }
 }
 

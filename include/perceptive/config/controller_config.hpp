@@ -66,7 +66,48 @@ struct ZmpConfig {
   double acceleration_weight = 1e-3;   ///< weight of ∫‖p̈_com‖² [-], >= 0
   double path_weight = 1.0;            ///< weight of the deviation from the path regulariser [-], >= 0
   std::int64_t max_iterations = 100;   ///< solver iteration limit [-], >= 1
-  double max_wall_time_s = 0.02;       ///< solver wall-time limit [s], > 0
+  /// Real-time planner deadline [s], > 0: the app's planner thread asks a solve that runs longer to stop
+  /// (ZmpPlanner::requestStop from a wall-clock watchdog); Ipopt's own CPU-time limit is only a backstop.
+  double max_wall_time_s = 0.02;
+  /// Lockstep: the plan requested at tick k becomes usable at tick k + lockstep_latency_ticks [ticks],
+  /// in [1, locomotion.plan_every_n_ticks]: models the real-time planner's latency (docs/results.md).
+  std::int64_t lockstep_latency_ticks = 2;
+};
+
+/// The locomotion controller's own parameters (section `locomotion`; LocomotionController, control/).
+struct LocomotionConfig {
+  std::string gait = "trot";           ///< name of the gait in config/gaits.yaml
+  double stand_up_duration_s = 1.0;    ///< StandController ramp after reset [s], > 0
+  double settle_duration_s = 0.5;      ///< WBC standing before the gait may start [s], >= 0
+  std::int64_t plan_every_n_ticks = 8; ///< ZMP plan request period [ticks] (8 at 400 Hz = 50 Hz), >= 1
+  double max_plan_age_s = 0.3;         ///< a plan older than this is stale [s], > 0
+  double max_plan_deviation_m = 0.15;  ///< plan COM farther than this from the measured COM is rejected [m], > 0
+  double plan_merge_s = 0.005;         ///< support-phase boundaries closer than this are merged [s], > 0
+  double max_linear_acceleration_mps2 = 1.0;  ///< command smoothing [m/s²], > 0
+  double max_yaw_acceleration_radps2 = 2.0;   ///< command smoothing [rad/s²], > 0
+  double stop_threshold = 0.02;        ///< |command| (m/s and rad/s summed) below which the gait stops, >= 0
+  double fallback_time_constant_s = 0.5;  ///< fallback COM relaxation toward the stance centroid [s], > 0
+  double max_yaw_lead_rad = 0.3;       ///< integrated yaw target kept within this of the measured yaw, > 0
+  /// Perceptive pipeline only (footnote 4: the blind trot has neither): friction cones along the terrain
+  /// normal at each foot instead of world z, and the eq. (13)–(14) swing adaptation to the terrain.
+  bool terrain_normals = true;
+  bool gait_adaptation = true;
+  bool early_touchdown = true;             ///< use measured contact flags for early touch-down
+  double early_touchdown_min_phase = 0.6;  ///< swing phase after which a contact flag counts, in [0, 1]
+  /// Late touch-down: a leg without a measured contact at its scheduled touch-down keeps swinging straight
+  /// down at late_touchdown_speed_mps [m/s] until contact, for at most late_touchdown_max_s [s], then stands.
+  bool late_touchdown = false;
+  double late_touchdown_max_s = 0.1;
+  double late_touchdown_speed_mps = 0.2;
+  double foot_point_height_m = 0.0075;     ///< foot point above the terrain surface in contact [m]
+  /// The swing aims this far below the foothold height [m], >= 0, so that the foot reaches the ground by
+  /// the scheduled touch-down despite tracking lag (the early touch-down rule catches the contact).
+  double touchdown_penetration_m = 0.015;
+  /// Without a terrain the swing assumes an obstacle this high above the higher end point [m], >= 0 (the
+  /// apex is then max(this + swing.obstacle_clearance_m, swing.apex_height_m) above it).
+  double blind_obstacle_height_m = 0.08;
+  double swing_apex_fraction = 0.4;    ///< apex time as a fraction of the swing, in (0, 1)
+  double kd_damping = 5.0;             ///< damping gain of the safe command [N·m·s/rad], >= 0
 };
 
 /// Immutable controller parameters.
@@ -78,11 +119,14 @@ struct ControllerConfig {
   SwingConfig swing;
   TorsoConfig torso;
   ZmpConfig zmp;
+  LocomotionConfig locomotion;
 };
 
 /// Loads config/controller.yaml (or a file of the same layout; see that file for the keys, which mirror
 /// the fields above one to one). Optional keys:
-/// `impedance.enabled` (default true), `swing.touchdown_velocity_mps` (default 0).
+/// `impedance.enabled` (default true), `swing.touchdown_velocity_mps` (default 0). The `locomotion` section
+/// is read whole (every LocomotionConfig member is a required key). Cross-key check:
+/// zmp.lockstep_latency_ticks <= locomotion.plan_every_n_ticks.
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown.
 ControllerConfig loadControllerConfig(const std::string& path);

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// LocomotionController: the paper's locomotion stack as one Controller (Fig. 2; blind trot of footnote 4
-/// until the map-dependent parts arrive). Each tick, in this order (each a stage of the StageTimer hook):
+/// LocomotionController: the paper's locomotion stack as one Controller (Fig. 2). Each tick first takes
+/// the terrain snapshot of the tick from its TerrainSource (map/terrain_source.hpp; none: no map), then
+/// runs, in this order, one method per stage, each inside its StageTimer stage:
 ///  1. "schedule": contact schedule advanced to the state's time (ContactSchedule, Sec. V-A); contact
 ///     state from the schedule, plus early touch-down: a swinging leg whose measured contact flag is set
 ///     after `early_touchdown_min_phase` of its swing is treated as grounded for the rest of that swing;
@@ -9,35 +10,44 @@
 ///     down (swing task, not a stance constraint) until contact or late_touchdown_max_s.
 ///  2. "footholds": control frame C from the terrain plane of the stance feet (Sec. IV-A), smoothed
 ///     command twist, nominal footholds of eq. (12) with the eq. (4) velocity feedback (nominal_foothold
-///     .hpp) for every leg, optionally replaced by a FootholdProvider (the seam of the batch search, #9);
-///     foothold height from the terrain if one is given, else from the control plane (blind). A grounded
+///     .hpp) for every leg; then, if a FootholdProvider is set (foothold/foothold_provider.hpp, the seam of
+///     the batch search), one batch query for all legs, whose kOk results replace the nominal footholds
+///     (any other status keeps the nominal one for that leg); foothold height from the terrain where it
+///     is valid, else from the control plane. A grounded
 ///     leg's foothold (used by the ZMP plan for its next stance) takes eq. (1)'s swinging-case times as if
 ///     it already swung: t_lift-off = t until stance + the gait's stance duration (the paper's grounded
 ///     case, t until swing, would put the foot under the thigh's mid-swing position instead).
 ///  3. "plan": ZMP COM plan hand-off. Every plan_every_n_ticks the support phases over the horizon are
-///     built from the schedule and footholds (buildSupportPhases) into a request; in kSynchronous mode the
-///     tick solves it itself (deterministic lockstep; Ipopt allocates then), in kExternal mode it only
-///     publishes the request and planOnce(), called by the app's planner thread, solves it. The tick then
-///     samples the latest accepted plan without waiting. A plan that is missing, older than
+///     built from the schedule and footholds (buildSupportPhases) into a request, which the tick only
+///     publishes (lock-free); it never solves. planOnce(), called by the app, solves the latest request
+///     and publishes the plan: from a planner thread in real time, or between ticks in lockstep through
+///     LockstepPlanner (the plan requested at tick k becomes usable at tick k + L, L modelling the real-time
+///     planner's latency, so lockstep is deterministic and exercises the same hand-off). The tick samples
+///     the latest accepted plan without waiting. A plan that is missing, older than
 ///     max_plan_age_s, ends before now + 0.05 s or deviates more than max_plan_deviation_m from the
 ///     measured COM is not used: the fallback COM reference (a point that moves with the commanded
 ///     velocity and relaxes toward the centroid of the stance feet with time constant
 ///     fallback_time_constant_s) is, and the tick is counted in LocomotionCounters::fallback_ticks.
 ///  4. "swing": per swinging leg a SwingTrajectory started at lift-off and re-planned every tick toward the
 ///     (moving) foothold, aimed touchdown_penetration_m below it so the foot reaches the ground on time
-///     (the early touch-down rule then stands it); eq. (13)–(14) swing-over heights feed
-///     ContactSchedule::adaptSwing. Blind: the apex clears an assumed blind_obstacle_height_m.
+///     (the early touch-down rule then stands it). With gait_adaptation, the eq. (13) swing-over heights
+///     (from the terrain, or without one from the two end points' heights) extend the swing by eq. (14)
+///     (ContactSchedule::adaptSwing); the blind trot (footnote 4) has no gait adaptation. Without a
+///     terrain the apex clears an assumed blind_obstacle_height_m; with one, h_obstacle of eq. (13).
 ///  5. "wbc": torso reference (plan COM + measured COM→base offset in xy; base height nominal_height_m
 ///     above the control plane; orientation from the torso plane of Sec. V-C with the yaw of the integrated
-///     command) and the WholeBodyController (friction cones along world z in blind mode, along the terrain
-///     normal at each foot when `terrain_normals`).
+///     command) and the WholeBodyController (friction cones along the terrain normal at each foot when
+///     `terrain_normals` and the terrain is valid there, else along world z).
 ///  6. "impedance": joint impedance eq. (15) around IK references (JointImpedance), on/off from config.
 /// Start-up: reset() starts a StandController ramp (stand_up_duration_s) to the standing pose; the WBC
 /// then takes over standing; after settle_duration_s the gait starts when the command is non-zero and
 /// stops (all feet down) when it returns to zero.
 ///
-/// Real time: all buffers are sized at construction; update() never throws and, in kExternal planning
-/// mode, never allocates. It never blocks: the plan exchanges are lock-free triple buffers.
+/// Blind vs perceptive: the blind trot of the paper (footnote 4) is this controller with no terrain source,
+/// terrain_normals and gait_adaptation off; the perceptive one has them on (config/controller.yaml).
+///
+/// Real time: all buffers are sized at construction; update() never throws, never allocates and never
+/// blocks: the plan and terrain exchanges are lock-free triple buffers (common/latest_value.hpp).
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -48,6 +58,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "perceptive/common/latest_value.hpp"
 #include "perceptive/config/controller_config.hpp"
 #include "perceptive/config/foothold_config.hpp"
 #include "perceptive/config/robot_config.hpp"
@@ -57,12 +68,13 @@
 #include "perceptive/control/stage_timer.hpp"
 #include "perceptive/control/stand_controller.hpp"
 #include "perceptive/control/wbc.hpp"
+#include "perceptive/foothold/foothold_provider.hpp"
 #include "perceptive/foothold/nominal_foothold.hpp"
 #include "perceptive/gait/contact_schedule.hpp"
 #include "perceptive/gait/gait_pattern.hpp"
 #include "perceptive/gait/swing_trajectory.hpp"
-#include "perceptive/map/analytic_terrain.hpp"
 #include "perceptive/map/terrain.hpp"
+#include "perceptive/map/terrain_source.hpp"
 #include "perceptive/model/robot_model.hpp"
 #include "perceptive/planning/com_plan.hpp"
 #include "perceptive/planning/terrain_plane.hpp"
@@ -70,65 +82,9 @@
 
 namespace perceptive {
 
-/// What a FootholdProvider sees for one leg (world frame W).
-struct FootholdQuery {
-  Leg leg = Leg::LF;
-  double t_s = 0.0;                  ///< controller time [s]
-  bool swinging = false;             ///< the leg swings now (else: the foothold of its next swing)
-  NominalFoothold nominal;           ///< eq. (12) nominal foothold and its parts
-  Eigen::Vector3d p_W_stance = Eigen::Vector3d::Zero();  ///< previous / current stance foot [m]
-  std::array<Eigen::Vector3d, kNumLegs> p_W_stance_all{};  ///< stance feet of all legs [m]
-};
-
-/// The input seam of the footholds: the batch search of #9 implements it. Called from update() for each
-/// leg every tick: must not allocate, block or throw.
-class FootholdProvider {
- public:
-  virtual ~FootholdProvider() = default;
-  /// Writes the foothold to use (foot point, W [m]) and returns true; returns false to keep the nominal one.
-  virtual bool selectFoothold(const FootholdQuery& query, Eigen::Vector3d& p_W_foothold) noexcept = 0;
-};
-
-/// How the ZMP planner is run.
-enum class PlanningMode : std::uint8_t {
-  kSynchronous,  ///< the tick solves every plan_every_n_ticks (lockstep, deterministic)
-  kExternal,     ///< the tick publishes requests; the app calls planOnce() from its own thread
-};
-
-/// Parameters of the LocomotionController beyond the configuration files.
-struct LocomotionControllerParams {
-  std::string gait = "trot";           ///< name of the gait in the gaits list
-  double stand_up_duration_s = 1.0;    ///< StandController ramp after reset [s], > 0
-  double settle_duration_s = 0.5;      ///< WBC standing before the gait may start [s], >= 0
-  PlanningMode planning = PlanningMode::kSynchronous;
-  int plan_every_n_ticks = 8;          ///< request period in ticks (8 at 400 Hz = 50 Hz), >= 1
-  double max_plan_age_s = 0.3;         ///< a plan older than this is stale [s], > 0
-  double max_plan_deviation_m = 0.15;  ///< plan COM farther than this from the measured COM is rejected [m]
-  double plan_merge_s = 0.005;         ///< support-phase boundaries closer than this are merged [s], > 0
-  double max_linear_acceleration_mps2 = 1.0;  ///< command smoothing [m/s²], > 0
-  double max_yaw_acceleration_radps2 = 2.0;   ///< command smoothing [rad/s²], > 0
-  double stop_threshold = 0.02;        ///< |command| (m/s and rad/s summed) below which the gait stops
-  double fallback_time_constant_s = 0.5;  ///< fallback COM relaxation toward the stance centroid [s], > 0
-  double max_yaw_lead_rad = 0.3;       ///< integrated yaw target kept within this of the measured yaw
-  bool terrain_normals = false;        ///< friction cones along terrain normals (perceptive) or world z
-  bool early_touchdown = true;         ///< use measured contact flags for early touch-down
-  double early_touchdown_min_phase = 0.6;  ///< swing phase after which a contact flag counts
-  /// Late touch-down: a leg without a measured contact at its scheduled touch-down keeps swinging straight
-  /// down at late_touchdown_speed_mps until contact, for at most late_touchdown_max_s [s], then stands.
-  bool late_touchdown = false;
-  double late_touchdown_max_s = 0.1;
-  double late_touchdown_speed_mps = 0.2;
-  double foot_point_height_m = 0.0075;     ///< foot point above the terrain surface in contact [m]
-  /// The swing aims this far below the foothold height [m], >= 0, so that the foot reaches the ground by
-  /// the scheduled touch-down despite tracking lag (the early touch-down rule catches the contact).
-  double touchdown_penetration_m = 0.015;
-  /// Blind mode (no terrain): the swing assumes an obstacle this high above the higher end point [m], >= 0
-  /// (the apex is then max(this + swing.obstacle_clearance_m, swing.apex_height_m) above it).
-  double blind_obstacle_height_m = 0.08;
-  /// Apex time as a fraction of the swing, in (0, 1) (SwingTrajectoryParams::apex_fraction).
-  double swing_apex_fraction = 0.4;
-  double kd_damping = 5.0;             ///< damping gain of the safe command [N·m·s/rad]
-};
+/// Parameters of the LocomotionController: the `locomotion` section of config/controller.yaml
+/// (config/controller_config.hpp), so that every value is tuned in the file and loaded strictly.
+using LocomotionControllerParams = LocomotionConfig;
 
 /// Counts kept by the controller (reported by the app next to the ControlStatus counts).
 struct LocomotionCounters {
@@ -162,6 +118,17 @@ struct LocomotionCounters {
   Eigen::Vector3d sum_reference_velocity = Eigen::Vector3d::Zero();  ///< COM reference velocity in C (x, y, 0)
   double sum_reference_lead_m = 0.0;  ///< COM reference minus measured COM along x_C [m]
   Eigen::Vector3d sum_abs_twist_error = Eigen::Vector3d::Zero();
+  /// Plan latency: for each plan the tick sees for the first time, the ticks since the tick that
+  /// requested it (round((t − plan start) / period)); histogram bins 0 .. kLatencyBins − 1, the last bin
+  /// holding everything longer.
+  static constexpr std::size_t kLatencyBins = 16;
+  std::uint64_t plans_received = 0;
+  std::array<std::uint64_t, kLatencyBins> plan_latency_ticks_histogram{};
+  std::uint64_t plan_latency_ticks_max = 0;
+  std::uint64_t terrain_ticks = 0;  ///< balance ticks that had a terrain from the TerrainSource
+  /// Foothold provider: per status, the leg-ticks it returned that status for (index: FootholdStatus).
+  std::array<std::uint64_t, kNumFootholdStatus> foothold_status_counts{};
+  std::uint64_t foothold_provider_calls = 0;  ///< ticks the provider was called
 };
 
 /// The locomotion controller (see the file comment).
@@ -170,14 +137,15 @@ class LocomotionController final : public Controller, public StageTimedControlle
   /// Phases of the controller.
   enum class Phase : std::uint8_t { kStandUp, kBalance };
 
-  /// Builds everything once. `model` is copied. `terrain` (may be null) is referenced and must outlive the
-  /// controller: null means blind (foothold heights from the control plane, swing apex above the higher
-  /// end point); otherwise foothold heights and swing obstacles come from it.
+  /// Builds everything once with the parameters `params` (the first form: config.locomotion). `model` is
+  /// copied. No terrain source: the controller runs without a map until setTerrainSource().
   /// \throws ConfigError if the gait `params.gait` is not in `gaits` or invalid, or a parameter is out of
   ///   range (the message names it); ModelError never (the model is already built).
   LocomotionController(const RobotModel& model, const RobotConfig& robot, const ControllerConfig& config,
+                       const std::vector<GaitPattern>& gaits, const FootholdConfig& foothold);
+  LocomotionController(const RobotModel& model, const RobotConfig& robot, const ControllerConfig& config,
                        const std::vector<GaitPattern>& gaits, const FootholdConfig& foothold,
-                       const Terrain* terrain, const LocomotionControllerParams& params = {});
+                       const LocomotionControllerParams& params);
   ~LocomotionController() override;
   LocomotionController(const LocomotionController&) = delete;
   LocomotionController& operator=(const LocomotionController&) = delete;
@@ -192,18 +160,30 @@ class LocomotionController final : public Controller, public StageTimedControlle
   /// The foothold seam: `provider` (may be null: nominal footholds) must outlive its use. Not thread-safe
   /// with update(); set it between ticks.
   void setFootholdProvider(FootholdProvider* provider) noexcept { provider_ = provider; }
+  /// The terrain seam: update() takes the terrain of each tick from `source` (may be null: no terrain).
+  /// `source` must outlive its use; set it between ticks.
+  void setTerrainSource(TerrainSource* source) noexcept { terrain_source_ = source; }
+  /// The terrain used by the last tick (nullptr: none). Valid until the next tick.
+  const Terrain* terrain() const { return terrain_; }
 
   /// Result of planOnce().
   enum class PlanOnceResult : std::uint8_t { kNoRequest, kSolved, kFailed };
-  /// kExternal mode, planner thread: solves the latest request not solved yet and publishes an accepted
-  /// plan to the tick. Blocking (Ipopt); returns kNoRequest at once if there is nothing new. Exactly one
-  /// thread may call it. Never throws.
+  /// The planner side (the app's planner thread, or between ticks in lockstep): solves the latest request
+  /// not solved yet and publishes an accepted plan to the tick. Blocking (Ipopt, allocates); returns
+  /// kNoRequest at once if there is nothing new. One thread at a time may call it. Never throws.
   PlanOnceResult planOnce() noexcept;
-  /// Asks a running planOnce() to stop (ZmpPlanner::requestStop). Thread-safe.
+  /// Planner side: true if a request not solved yet is waiting (planOnce() would solve it). Never blocks.
+  bool planRequestPending() noexcept;
+  /// Asks a running planOnce() (or, if none runs, the next one) to stop (ZmpPlanner::requestStop): the
+  /// app's wall-clock deadline. Thread-safe.
   void requestPlannerStop() noexcept;
+  /// Withdraws a stop request that arrived after the solve it was meant for had ended. Thread-safe.
+  void clearPlannerStop() noexcept;
+  /// Number of plan requests the tick has published so far (tick side: read between ticks).
+  std::uint64_t planRequestCount() const { return request_sequence_; }
 
   /// Counters (read them between ticks or after the loop stopped). plans_solved / plans_failed are
-  /// maintained by the planning thread in kExternal mode (relaxed atomics copied here on each tick).
+  /// maintained by the planner side (relaxed atomics copied here on each tick).
   const LocomotionCounters& counters() const { return counters_; }
   Phase phase() const { return phase_; }
   const ContactSchedule& schedule() const { return schedule_; }
@@ -236,6 +216,13 @@ class LocomotionController final : public Controller, public StageTimedControlle
   };
 
   static bool isValid(const RobotState& s) noexcept;
+  // The six stages of update(), in order (file comment).
+  void stageSchedule(const RobotState& state, const OperatorCommand& command, double dt) noexcept;
+  void stageFootholds(const RobotState& state) noexcept;
+  void stagePlan(double t, double dt) noexcept;
+  void stageSwing(double t) noexcept;
+  WbcStatus stageWbc(const RobotState& state, double dt) noexcept;
+  ControlStatus stageImpedance(const RobotState& state, WbcStatus wbc_status, JointCommand& out) noexcept;
   void enterBalance(const RobotState& s) noexcept;
   void writeDamping(JointCommand& out) const noexcept;
   void buildAndSendRequest(double t) noexcept;
@@ -249,7 +236,6 @@ class LocomotionController final : public Controller, public StageTimedControlle
   LocomotionControllerParams params_;
   GaitPattern gait_;
   NominalFootholdParams foothold_params_;
-  const Terrain* terrain_;
   double dt_nominal_ = 0.0025;
 
   // ---- components ----
@@ -263,7 +249,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   std::unique_ptr<ZmpPlanner> planner_;
   ZmpPlanRequest zmp_request_;  // planner side
   ComPlanExchange plan_exchange_;
-  LatestExchange<PlanRequestData> request_exchange_;
+  LatestValue<PlanRequestData> request_exchange_;
   PlanRequestData request_;     // tick side scratch
   std::uint64_t last_solved_request_ = 0;  // planner side
   std::uint64_t request_sequence_ = 0;     // tick side
@@ -271,6 +257,10 @@ class LocomotionController final : public Controller, public StageTimedControlle
   std::atomic<std::uint64_t> plans_failed_{0};
   std::atomic<std::uint64_t> plans_infeasible_{0};
   FootholdProvider* provider_ = nullptr;
+  TerrainSource* terrain_source_ = nullptr;
+  const Terrain* terrain_ = nullptr;  // this tick's snapshot
+  FootholdBatchQuery foothold_query_;
+  FootholdBatchResult foothold_result_;
   StageTimer* timer_ = nullptr;
   std::array<int, 6> stage_ids_{{-1, -1, -1, -1, -1, -1}};
 
@@ -291,6 +281,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   std::array<double, kNumLegs> t_late_{};
   std::array<Eigen::Vector3d, kNumLegs> p_late_{};
   std::array<Eigen::Vector3d, kNumLegs> p_W_foothold_{};
+  std::array<bool, kNumLegs> have_foothold_{};  // p_W_foothold_ holds this leg's previous optimum
   std::array<Eigen::Vector3d, kNumLegs> p_W_hold_{};  // stance foot hold points (touch-down positions)
   std::array<NominalFoothold, kNumLegs> nominal_{};
   SupportPhaseSequence phases_;
@@ -303,6 +294,27 @@ class LocomotionController final : public Controller, public StageTimedControlle
   JointImpedanceInput imp_in_;
   JointVector tau_hold_ = JointVector::Zero();
   LocomotionCounters counters_;
+};
+
+/// Lockstep plan scheduling (the app's side of the one planning path, without a thread): after tick k
+/// publishes a plan request, planOnce() runs just before tick k + latency_ticks, so that plan becomes
+/// usable exactly `latency_ticks` ticks after it was requested, as the real-time planner thread's plans do
+/// on average (docs/results.md), and a trial stays deterministic for a seed. Call beforeTick() and
+/// afterTick() around every update(). Not real-time safe (planOnce runs Ipopt): it runs between ticks.
+class LockstepPlanner {
+ public:
+  /// \throws ConfigError unless 1 <= latency_ticks <= the controller's plan_every_n_ticks (a longer
+  ///   latency would drop requests, which the lockstep model does not represent).
+  LockstepPlanner(LocomotionController& controller, std::int64_t latency_ticks);
+  void beforeTick() noexcept;
+  void afterTick() noexcept;
+  std::int64_t latencyTicks() const { return latency_; }
+
+ private:
+  LocomotionController& controller_;
+  std::int64_t latency_;
+  std::uint64_t seen_requests_ = 0;
+  std::int64_t countdown_ = 0;  // ticks until the pending request is solved; 0: none pending
 };
 
 }  // namespace perceptive

@@ -1,10 +1,9 @@
 #pragma once
 /// \file
 /// Plan hand-off pieces of the LocomotionController: the support-phase sequence the ZMP planner needs,
-/// built from the contact schedule and the footholds, and a lock-free latest-value exchange that carries
-/// plan requests from the 400 Hz tick to the planner thread (the reverse direction uses ComPlanExchange).
+/// built from the contact schedule and the footholds. (Requests travel from the tick to the planner, and
+/// plans back, through LatestValue, common/latest_value.hpp.)
 #include <array>
-#include <atomic>
 #include <cstddef>
 #include <cstdint>
 
@@ -40,44 +39,5 @@ void buildSupportPhases(const ContactSchedule& schedule, double cycle_s,
                         const std::array<Eigen::Vector3d, kNumLegs>& p_W_stance,
                         const std::array<Eigen::Vector3d, kNumLegs>& p_W_foothold, const Eigen::Vector3d& step_W,
                         double horizon_s, double merge_s, SupportPhaseSequence& out);
-
-/// Lock-free single-producer / single-consumer exchange of the latest value of a trivially copyable,
-/// fixed-size T (triple buffer, as ComPlanExchange). publish() and latest() never block or allocate.
-template <typename T>
-class LatestExchange {
- public:
-  LatestExchange() = default;
-  LatestExchange(const LatestExchange&) = delete;
-  LatestExchange& operator=(const LatestExchange&) = delete;
-
-  /// Producer: makes `value` the latest value.
-  void publish(const T& value) noexcept {
-    slots_[back_] = value;
-    const std::uint8_t old = middle_.exchange(static_cast<std::uint8_t>(back_ | kFresh), std::memory_order_acq_rel);
-    back_ = static_cast<std::uint8_t>(old & kMask);
-  }
-  /// Consumer: the latest published value (nullptr before the first publish); valid until the next call.
-  /// `fresh` (optional) tells whether the value was published since the previous call.
-  const T* latest(bool* fresh = nullptr) noexcept {
-    bool is_fresh = false;
-    if (middle_.load(std::memory_order_acquire) & kFresh) {
-      const std::uint8_t old = middle_.exchange(front_, std::memory_order_acq_rel);
-      front_ = static_cast<std::uint8_t>(old & kMask);
-      has_ = true;
-      is_fresh = true;
-    }
-    if (fresh != nullptr) *fresh = is_fresh;
-    return has_ ? &slots_[front_] : nullptr;
-  }
-
- private:
-  static constexpr std::uint8_t kMask = 0x3;
-  static constexpr std::uint8_t kFresh = 0x4;
-  std::array<T, 3> slots_{};
-  std::atomic<std::uint8_t> middle_{1};
-  std::uint8_t back_ = 0;
-  std::uint8_t front_ = 2;
-  bool has_ = false;
-};
 
 }  // namespace perceptive

@@ -13,6 +13,8 @@
 
 #include <Eigen/Core>
 
+#include "perceptive/common/latest_value.hpp"
+
 namespace perceptive {
 
 /// COM position, velocity and acceleration in the world frame W at one instant.
@@ -84,34 +86,10 @@ class ComPlan {
   ComHeightModel height_{};
 };
 
-/// Lock-free single-producer / single-consumer exchange of the latest ComPlan (a triple buffer).
-/// The producer (the planner thread) calls publish(); the consumer (the 400 Hz loop) calls latest().
-/// Neither call waits for the other, blocks or allocates: publish copies the plan into a free slot and
-/// swaps it in with one atomic exchange; latest() swaps the newest published slot in, if there is one,
-/// and otherwise keeps serving the plan it had. Exactly one producer thread and one consumer thread.
-class ComPlanExchange {
- public:
-  ComPlanExchange() = default;
-  ComPlanExchange(const ComPlanExchange&) = delete;
-  ComPlanExchange& operator=(const ComPlanExchange&) = delete;
-
-  /// Producer side: makes `plan` the latest plan. Never blocks or allocates.
-  void publish(const ComPlan& plan) noexcept;
-
-  /// Consumer side: the most recently published plan, or nullptr if nothing was published yet. The
-  /// pointer stays valid, and the plan unchanged, until the consumer's next call to latest().
-  const ComPlan* latest() noexcept;
-
- private:
-  static constexpr std::uint8_t kIndexMask = 0x3;
-  static constexpr std::uint8_t kFreshBit = 0x4;
-  std::array<ComPlan, 3> slots_{};
-  // Index of the slot between producer and consumer, plus kFreshBit when it holds an unread plan.
-  std::atomic<std::uint8_t> middle_{1};
-  std::uint8_t back_ = 0;    // producer-owned slot
-  std::uint8_t front_ = 2;   // consumer-owned slot
-  bool has_plan_ = false;    // consumer-owned: front_ holds a published plan
-  static_assert(std::atomic<std::uint8_t>::is_always_lock_free, "exchange must be lock-free");
-};
+/// Lock-free single-producer / single-consumer exchange of the latest ComPlan (the project's one triple
+/// buffer, common/latest_value.hpp). The producer (the planner thread) calls publish(); the consumer (the
+/// 400 Hz loop) calls latest(). Neither call waits for the other, blocks or allocates (ComPlan is
+/// fixed-size plain data).
+using ComPlanExchange = LatestValue<ComPlan>;
 
 }  // namespace perceptive

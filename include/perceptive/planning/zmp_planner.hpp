@@ -142,6 +142,9 @@ class ZmpPlanner {
   /// Asks the running solve (or, if none runs, the next one) to stop at its next iteration with
   /// kTimeLimit. Thread-safe; lets the caller enforce a wall-clock deadline.
   void requestStop() noexcept;
+  /// Withdraws a pending stop request (one that arrived after the solve it was meant for had ended, so
+  /// that it does not cut the next solve short). Thread-safe.
+  void clearStopRequest() noexcept;
 
   /// Drops the warm start; the next solve starts cold.
   void resetWarmStart() noexcept;

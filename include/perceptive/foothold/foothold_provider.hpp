@@ -1,0 +1,74 @@
+#pragma once
+/// \file
+/// The foothold seam: what the controller hands to a foothold optimiser once per tick, for all four legs
+/// together, and what it gets back. The batch search of the paper (Sec. IV-B..IV-F, eqs. (2)–(11))
+/// implements FootholdProvider; the LocomotionController calls it from its "footholds" stage and falls
+/// back to the nominal foothold of eq. (12) for every leg whose status is not kOk.
+///
+/// Everything a search needs is in the query, per leg (world frame W):
+///  - the nominal foothold p_nom of eq. (12) with its parts: the predicted thigh positions at lift-off and
+///    touch-down with the eq. (4) feedback (p̃_thigh,lift-off, p̃_thigh,touch-down: eqs. (2), (9)) and the
+///    eq. (3) default foot vector; the search space S_i is the disc about p_nom (Sec. IV-B);
+///  - the measured feet p̂_j (eqs. (7), (11)), the current or previous stance foot p_i,stance (eq. (10)),
+///    the previous optimum p*_i,prev (eqs. (6), (8)) and whether the leg swings (eq. (6));
+///  - the eq. (1) times, the terrain-plane normal n_plane (eq. (3)) and the terrain (grid map) itself.
+/// A provider must not allocate, block or throw (it runs in the 400 Hz loop).
+#include <array>
+#include <cstdint>
+
+#include <Eigen/Core>
+
+#include "perceptive/common/legs.hpp"
+#include "perceptive/foothold/nominal_foothold.hpp"
+#include "perceptive/map/terrain.hpp"
+
+namespace perceptive {
+
+/// The batch query of one tick (see the file comment). Legs in the order of common/legs.hpp.
+struct FootholdBatchQuery {
+  double t_s = 0.0;  ///< controller time [s]
+  /// The controller wants a foothold for this leg (false: it has landed or is landing, its foothold is
+  /// fixed; the provider must leave it alone and report kNotRequested).
+  std::array<bool, kNumLegs> requested{};
+  /// The leg swings now (else the foothold is the one of its next swing); the two cases of eqs. (1), (6).
+  std::array<bool, kNumLegs> swinging{};
+  std::array<NominalFoothold, kNumLegs> nominal{};  ///< eq. (12) and its parts (eqs. (3), (4))
+  std::array<double, kNumLegs> t_liftoff_s{};       ///< eq. (1) t_lift-off used for the prediction [s]
+  std::array<double, kNumLegs> t_touchdown_s{};     ///< eq. (1) t_touch-down [s]
+  std::array<Eigen::Vector3d, kNumLegs> p_W_foot_measured{};  ///< measured feet p̂_j [m]
+  std::array<Eigen::Vector3d, kNumLegs> p_W_stance{};         ///< current / previous stance feet [m]
+  /// Previous optimum p*_i,prev [m] (the foothold used on the previous tick), valid if has_previous.
+  std::array<Eigen::Vector3d, kNumLegs> p_W_previous{};
+  std::array<bool, kNumLegs> has_previous{};
+  Eigen::Vector3d n_plane_W = Eigen::Vector3d::UnitZ();  ///< unit normal of the local terrain plane
+  const Terrain* terrain = nullptr;  ///< the terrain snapshot of this tick; null: no map (blind)
+};
+
+/// Outcome of one leg's search.
+enum class FootholdStatus : std::uint8_t {
+  kOk = 0,            ///< p_W holds the foothold to use
+  kNotRequested,      ///< query.requested was false; p_W untouched
+  kNoTerrain,         ///< no terrain, or the search space is off the map: the nominal foothold is used
+  kNoFeasibleCell,    ///< every candidate violated a constraint: the nominal foothold is used
+  kFailed,            ///< any other failure (e.g. non-finite input): the nominal foothold is used
+};
+
+/// Number of FootholdStatus values (for counters indexed by status).
+inline constexpr std::size_t kNumFootholdStatus = 5;
+
+/// What the provider returns per leg.
+struct FootholdBatchResult {
+  std::array<Eigen::Vector3d, kNumLegs> p_W{};  ///< foothold (foot point in W [m]) where status == kOk
+  std::array<FootholdStatus, kNumLegs> status{};
+};
+
+/// The foothold optimiser seam (see the file comment).
+class FootholdProvider {
+ public:
+  virtual ~FootholdProvider() = default;
+  /// Chooses the footholds of the requested legs. Writes result.status for every leg and result.p_W for
+  /// every leg reported kOk. Must not allocate, block or throw.
+  virtual void selectFootholds(const FootholdBatchQuery& query, FootholdBatchResult& result) noexcept = 0;
+};
+
+}  // namespace perceptive
