@@ -21,7 +21,7 @@
 
 #include "control_tick.hpp"
 #include "perceptive/control/locomotion_controller.hpp"
-#include "triple_buffer.hpp"
+#include "perceptive/common/latest_value.hpp"
 
 namespace perceptive::app {
 
@@ -73,7 +73,7 @@ class ControllerNode {
   lcm::Subscription* subscription_ = nullptr;
   LockstepPlanner* lockstep_planner_ = nullptr;
   perceptive_lcm::robot_state_t lockstep_state_{};
-  TripleBuffer<perceptive_lcm::robot_state_t> latest_;
+  LatestValue<perceptive_lcm::robot_state_t> latest_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> decode_errors_{0};
   std::atomic<std::uint64_t> states_received_{0};

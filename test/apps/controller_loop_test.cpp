@@ -26,7 +26,6 @@
 #include "perceptive/config/robot_config.hpp"
 #include "perceptive/control/stand_controller.hpp"
 #include "perceptive/model/robot_model.hpp"
-#include "triple_buffer.hpp"
 
 namespace {
 
@@ -364,47 +363,6 @@ TEST(ControllerNodeTest, RealtimeTicksOnTheLatestState) {
   EXPECT_GT(node.stats().ticks(), 0u);
 }
 
-// --- TripleBuffer --------------------------------------------------------------------------------------
-
-TEST(TripleBufferTest, ConsumerSeesLatestCompleteValueAcrossThreads) {
-  struct Pair {
-    std::int64_t a = 0, b = 0;  // always written equal: a torn read would differ
-  };
-  perceptive::app::TripleBuffer<Pair> tb;
-  EXPECT_FALSE(tb.fetch());
-  tb.writeSlot() = {5, 5};
-  tb.publish();
-  tb.writeSlot() = {6, 6};
-  tb.publish();
-  ASSERT_TRUE(tb.fetch());
-  EXPECT_EQ(tb.read().a, 6);  // latest, not oldest
-  EXPECT_FALSE(tb.fetch());
-  EXPECT_EQ(tb.read().a, 6);
-
-  std::atomic<bool> done{false};
-  const std::int64_t n = 200000;
-  std::thread producer([&] {
-    for (std::int64_t i = 1; i <= n; ++i) {
-      tb.writeSlot() = {i, i};
-      tb.publish();
-    }
-    done = true;
-  });
-  std::int64_t last = 0;
-  bool monotone = true, consistent = true;
-  while (!done.load()) {
-    tb.fetch();
-    const Pair p = tb.read();
-    consistent = consistent && p.a == p.b;
-    monotone = monotone && p.a >= last;
-    last = p.a;
-  }
-  producer.join();
-  tb.fetch();
-  EXPECT_TRUE(consistent);
-  EXPECT_TRUE(monotone);
-  EXPECT_EQ(tb.read().a, n);
-}
 
 // --- JSON -----------------------------------------------------------------------------------------------
 
