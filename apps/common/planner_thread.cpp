@@ -19,6 +19,7 @@ void PlannerThread::stop() {
   if (planner_.joinable()) planner_.join();
   cv_.notify_all();
   if (watchdog_.joinable()) watchdog_.join();
+  controller_.clearPlannerStop();  // the controller may get another planner later
 }
 
 void PlannerThread::plannerLoop() {
@@ -46,6 +47,7 @@ void PlannerThread::plannerLoop() {
     // watchdog cannot fire any more: it is disarmed under the same lock).
     if (fired && !stop_.load()) controller_.clearPlannerStop();
     if (r == LocomotionController::PlanOnceResult::kNoRequest) continue;
+    if (stop_.load()) break;  // stopped by stop(), not by its deadline: not counted
     solve_us_.add(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
     if (r == LocomotionController::PlanOnceResult::kSolved) {
       ++solves_;

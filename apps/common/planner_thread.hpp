@@ -38,7 +38,7 @@ class PlannerThread {
   std::uint64_t solves() const { return solves_; }
   std::uint64_t failures() const { return failures_; }
   std::uint64_t deadlineStops() const { return deadline_stops_; }
-  /// Wall time of each planOnce() that solved or failed [µs].
+  /// Wall time of each planOnce() that solved or failed [µs] (a solve cut short by stop() is not counted).
   const LatencyHistogram& solveTimes() const { return solve_us_; }
 
  private:

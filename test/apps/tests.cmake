@@ -6,6 +6,8 @@ perceptive_add_test(apps/sim_camera_test.cpp MUJOCO LIBS sim_anymal_core)
 # perceptive_controller loop (apps/common): stats, control tick, lockstep/real-time node over memq://, JSON.
 if(TARGET perceptive_app_common)
   perceptive_add_test(apps/controller_loop_test.cpp LCM LIBS perceptive_app_common)
+  # The real-time planner thread and its wall-clock deadline (apps/common/planner_thread.hpp).
+  perceptive_add_test(apps/planner_thread_test.cpp LIBS perceptive_app_common)
 endif()
 perceptive_add_test(apps/sim_scene_test.cpp MUJOCO LIBS sim_anymal_core)
 perceptive_add_test(apps/sim_monitor_test.cpp LIBS sim_anymal_core)
