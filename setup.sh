@@ -12,6 +12,8 @@ PACKAGES=(
   # apps: simulator, transport (lcm.pc needs glib's -dev package), offscreen depth rendering
   # libqhull-dev: Debian's MuJoCo CMake config names /usr/include/libqhull_r as an include directory
   libmujoco-dev libqhull-dev liblcm-dev liblcm-bin libglib2.0-dev libegl-dev libegl1 libegl-mesa0 libgl1-mesa-dri
+  # apps: JSON reports and statistics, command lines (both header-only)
+  nlohmann-json3-dev libcli11-dev
   # tests and benchmarks; iproute2 gives `ip` for the private network namespaces of multi-process tests
   libgtest-dev libbenchmark-dev iproute2 util-linux
 )

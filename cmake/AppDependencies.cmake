@@ -2,6 +2,10 @@
 #   perceptive_dep::mujoco  MuJoCo 2.2 (Debian's libmujoco-dev ships a CMake config).
 #   perceptive_dep::lcm     LCM. Debian's lcm.pc lists glib, so `pkg-config lcm` fails without
 #                           libglib2.0-dev; liblcm.so records its glib dependency itself, so we link it alone.
+#   perceptive_dep::json    nlohmann-json 3 (header-only; Debian's nlohmann-json3-dev ships a CMake config):
+#                           the apps' statistics, summaries and reports.
+#   perceptive_dep::cli11   CLI11 2 (header-only; Debian's libcli11-dev ships a CMake config): the apps'
+#                           command lines.
 include_guard(GLOBAL)
 
 find_package(mujoco 2.2 REQUIRED)
@@ -21,4 +25,16 @@ if(NOT TARGET perceptive_dep::lcm)
   set_target_properties(perceptive_dep::lcm PROPERTIES
     IMPORTED_LOCATION "${PERCEPTIVE_LCM_LIBRARY}"
     INTERFACE_INCLUDE_DIRECTORIES "${PERCEPTIVE_LCM_INCLUDE_DIR}")
+endif()
+
+find_package(nlohmann_json 3.11 REQUIRED)
+if(NOT TARGET perceptive_dep::json)
+  add_library(perceptive_dep::json INTERFACE IMPORTED)
+  target_link_libraries(perceptive_dep::json INTERFACE nlohmann_json::nlohmann_json)
+endif()
+
+find_package(CLI11 2.1 REQUIRED)
+if(NOT TARGET perceptive_dep::cli11)
+  add_library(perceptive_dep::cli11 INTERFACE IMPORTED)
+  target_link_libraries(perceptive_dep::cli11 INTERFACE CLI11::CLI11)
 endif()

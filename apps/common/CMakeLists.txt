@@ -1,6 +1,15 @@
-# Code shared by perceptive_controller and run_trial (and their tests): JSON, latency statistics, the
-# control tick and its LCM node, command-line helpers. Static, linked into the apps only (never into
-# libperceptive, which does no I/O). Needs the control stage (StandController) in PERCEPTIVE_STAGES.
+# Code shared by the apps (and their tests), linked into the apps only (never into libperceptive, which
+# does no I/O):
+#   perceptive_app_headers  header-only, every app: JSON files on nlohmann-json (json_file.hpp) and
+#                           CLI11 helpers (cli.hpp).
+#   perceptive_app_common   static, perceptive_controller and run_trial: latency statistics, the control
+#                           tick and its LCM node, paths. Needs the control stage (StandController) in
+#                           PERCEPTIVE_STAGES.
+add_library(perceptive_app_headers INTERFACE)
+target_include_directories(perceptive_app_headers INTERFACE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(perceptive_app_headers INTERFACE perceptive_dep::json perceptive_dep::cli11)
+target_compile_features(perceptive_app_headers INTERFACE cxx_std_17)
+
 if(NOT "control" IN_LIST PERCEPTIVE_STAGES OR NOT "config" IN_LIST PERCEPTIVE_STAGES
    OR NOT "model" IN_LIST PERCEPTIVE_STAGES)
   return()
@@ -10,9 +19,8 @@ add_library(perceptive_app_common STATIC
   app_util.cpp
   control_tick.cpp
   controller_node.cpp
-  json.cpp
   latency_stats.cpp)
 target_include_directories(perceptive_app_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(perceptive_app_common PUBLIC perceptive::perceptive perceptive_lcm_msgs perceptive_dep::lcm
-  Threads::Threads)
+  perceptive_app_headers Threads::Threads)
 set_target_properties(perceptive_app_common PROPERTIES POSITION_INDEPENDENT_CODE ON)

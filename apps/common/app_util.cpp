@@ -3,11 +3,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <climits>
-#include <cmath>
 #include <cstdlib>
-#include <sstream>
 
 namespace perceptive::app {
 
@@ -15,39 +12,6 @@ std::string defaultLcmUrl() {
   const char* env = std::getenv("LCM_DEFAULT_URL");
   if (env != nullptr && *env != '\0') return env;
   return "udpm://239.255.76.67:7667?ttl=0";
-}
-
-std::optional<double> parseNumber(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (errno != 0 || end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
-  return v;
-}
-
-std::optional<long long> parseInteger(const std::string& text) {
-  if (text.empty()) return std::nullopt;
-  char* end = nullptr;
-  errno = 0;
-  const long long v = std::strtoll(text.c_str(), &end, 10);
-  if (errno != 0 || end != text.c_str() + text.size()) return std::nullopt;
-  return v;
-}
-
-std::optional<std::vector<double>> parseNumberList(const std::string& text, std::size_t min_count,
-                                                   std::size_t max_count) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    const auto v = parseNumber(item);
-    if (!v) return std::nullopt;
-    out.push_back(*v);
-  }
-  if (!text.empty() && text.back() == ',') return std::nullopt;
-  if (out.size() < min_count || out.size() > max_count) return std::nullopt;
-  return out;
 }
 
 std::string executablePath() {

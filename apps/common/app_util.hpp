@@ -1,23 +1,14 @@
 #pragma once
 /// \file
-/// Small helpers shared by the apps: command-line values, locating the repository and the executables.
-#include <optional>
+/// Small helpers shared by the apps: the LCM URL, locating the repository and the executables.
+/// (Command-line helpers: cli.hpp; JSON files: json_file.hpp.)
 #include <string>
-#include <vector>
 
 namespace perceptive::app {
 
 /// Default LCM URL of the protocol: $LCM_DEFAULT_URL if set and non-empty, else
 /// "udpm://239.255.76.67:7667?ttl=0".
 std::string defaultLcmUrl();
-
-/// Parses "a,b,c" into numbers; nullopt if any element is not a finite number or the count is not in
-/// [min_count, max_count].
-std::optional<std::vector<double>> parseNumberList(const std::string& text, std::size_t min_count,
-                                                   std::size_t max_count);
-/// Parses a whole string as a finite double / a decimal integer; nullopt otherwise.
-std::optional<double> parseNumber(const std::string& text);
-std::optional<long long> parseInteger(const std::string& text);
 
 /// Absolute path of the running executable (/proc/self/exe), "" if unknown.
 std::string executablePath();

@@ -18,6 +18,8 @@ std::int64_t steadyNowNs() noexcept {
       .count();
 }
 
+const char* timeModeName(TimeMode mode) noexcept { return mode == TimeMode::kLockstep ? "lockstep" : "realtime"; }
+
 // ---------------------------------------------------------------------------------------------------
 
 LcmCommandSink::LcmCommandSink(lcm_t* lcm)
@@ -32,7 +34,7 @@ void LcmCommandSink::publish(const perceptive_lcm::joint_command_t& msg) noexcep
 
 // ---------------------------------------------------------------------------------------------------
 
-LoopStats::LoopStats(NowFn now) : now_(now) {
+LoopStats::LoopStats(TimeMode mode, NowFn now) : mode_(mode), now_(now) {
   names_.reserve(kMaxStages);
   stages_.reserve(kMaxStages);
   addStage("decode");
@@ -66,9 +68,11 @@ void LoopStats::recordStage(int id, double us) noexcept {
 
 void LoopStats::recordTick(double compute_us, double late_us, double period_us) noexcept {
   tick_.add(compute_us);
+  const bool over = compute_us > period_us;
   const bool late = late_us > period_us;
+  if (over) ++ticks_over_period_;
   if (late) ++late_starts_;
-  if (compute_us > period_us || late) ++overruns_;
+  if (over || late) ++overruns_;
 }
 
 void LoopStats::recordStatus(ControlStatus status) noexcept {
@@ -88,22 +92,22 @@ Json percentiles(const LatencyHistogram& h, bool with_p99) {
 
 Json LoopStats::toJson() const {
   Json j = Json::object();
+  j["time_mode"] = timeModeName(mode_);
   j["ticks"] = ticks();
-  j["overruns"] = overruns_;
-  j["late_starts"] = late_starts_;
+  j["control_tick_us"] = percentiles(tick_, true);
+  j["ticks_over_period"] = ticks_over_period_;
+  if (mode_ == TimeMode::kRealtime) {  // lockstep has no deadline to overrun
+    j["overruns"] = overruns_;
+    j["late_starts"] = late_starts_;
+  }
   j["stale_state_ticks"] = stale_state_ticks_;
   j["no_state_ticks"] = no_state_ticks_;
-  j["control_tick_us"] = percentiles(tick_, true);
   Json stages = Json::object();
   for (std::size_t i = 0; i < stages_.size(); ++i) stages[names_[i]] = percentiles(stages_[i], true);
   j["stages_us"] = std::move(stages);
-  // Filled once the foothold search and the mapper exist (protocol: zeros until then).
-  j["foothold_search_us"] = Json::object();
-  j["foothold_search_us"]["p50"] = 0.0;
-  j["foothold_search_us"]["max"] = 0.0;
-  j["map_update_ms"] = Json::object();
-  j["map_update_ms"]["p50"] = 0.0;
-  j["map_update_ms"]["max"] = 0.0;
+  // No foothold search and no mapper run yet: their figures do not exist (null, not 0).
+  j["foothold_search_us"] = nullptr;
+  j["map_update_ms"] = nullptr;
   Json counts = Json::object();
   counts["ok"] = statusCount(ControlStatus::kOk);
   counts["solver_failed"] = statusCount(ControlStatus::kSolverFailed);
@@ -124,9 +128,15 @@ std::string LoopStats::summaryText() const {
   };
   for (std::size_t i = 0; i < stages_.size(); ++i) row(names_[i], stages_[i]);
   row("control_tick", tick_);
-  os << "ticks " << ticks() << ", overruns " << overruns_ << " (late starts " << late_starts_ << "), stale "
-     << stale_state_ticks_ << ", status ok/solver_failed/invalid_state " << statusCount(ControlStatus::kOk) << "/"
-     << statusCount(ControlStatus::kSolverFailed) << "/" << statusCount(ControlStatus::kInvalidState) << "\n";
+  os << timeModeName(mode_) << ": ticks " << ticks() << ", ticks over period " << ticks_over_period_;
+  if (mode_ == TimeMode::kRealtime) {
+    os << ", overruns " << overruns_ << " (late starts " << late_starts_ << ")";
+  } else {
+    os << " (compute+publish > one period; lockstep has no deadline, so no overruns)";
+  }
+  os << ", stale " << stale_state_ticks_ << ", status ok/solver_failed/invalid_state "
+     << statusCount(ControlStatus::kOk) << "/" << statusCount(ControlStatus::kSolverFailed) << "/"
+     << statusCount(ControlStatus::kInvalidState) << "\n";
   return os.str();
 }
 

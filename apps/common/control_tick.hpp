@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "json.hpp"
+#include "json_file.hpp"
 #include "latency_stats.hpp"
 #include "perceptive/control/controller_interface.hpp"
 #include "perceptive/control/stage_timer.hpp"
@@ -31,6 +31,11 @@ using NowFn = std::int64_t (*)() noexcept;
 /// controllers can implement StageTimedController; these aliases keep the app-side names.
 using StageTimer = perceptive::StageTimer;
 using StageTimedController = perceptive::StageTimedController;
+
+/// The protocol's two time modes (controller_node.hpp). JSON / command line: "lockstep", "realtime".
+enum class TimeMode { kLockstep, kRealtime };
+/// "lockstep" or "realtime".
+const char* timeModeName(TimeMode mode) noexcept;
 
 /// Receives the command message of each tick.
 class CommandSink {
@@ -56,8 +61,10 @@ class LcmCommandSink final : public CommandSink {
   std::uint64_t errors_ = 0;
 };
 
-/// Timing and outcome statistics of the loop: per-stage histograms, whole-tick histogram, overruns,
-/// controller status counts. Implements StageTimer for controller sub-stages.
+/// Timing and outcome statistics of the loop: per-stage histograms, whole-tick histogram, ticks over the
+/// period, real-time overruns, controller status counts. Implements StageTimer for controller sub-stages.
+/// Lockstep has no deadline (the simulator waits for every answer), so it has no overruns: its figure is
+/// the controller's own compute time against the period (ticks_over_period).
 class LoopStats final : public StageTimer {
  public:
   static constexpr int kMaxStages = 16;
@@ -66,8 +73,9 @@ class LoopStats final : public StageTimer {
   static constexpr int kUpdate = 1;         ///< Controller::update
   static constexpr int kEncodePublish = 2;  ///< JointCommand → joint_command_t → CommandSink
 
-  /// Registers the loop's own stages "decode", "update", "encode_publish". `now` times begin()/end().
-  explicit LoopStats(NowFn now = steadyNowNs);
+  /// Registers the loop's own stages "decode", "update", "encode_publish". `mode` decides which figures
+  /// toJson()/summaryText() report; `now` times begin()/end().
+  explicit LoopStats(TimeMode mode, NowFn now = steadyNowNs);
 
   int addStage(const std::string& name) override;
   void begin(int id) noexcept override;
@@ -76,8 +84,8 @@ class LoopStats final : public StageTimer {
   /// Records a duration [µs] for stage `id` (ignored if unknown).
   void recordStage(int id, double us) noexcept;
   /// Records one whole tick: compute+publish time and how late the tick started (0 in lockstep), both
-  /// [µs]. An overrun is a tick whose compute+publish exceeded `period_us` or that started more than one
-  /// period late.
+  /// [µs]. A tick over the period is one whose compute+publish exceeded `period_us`; an overrun (real
+  /// time) is a tick over the period or one that started more than one period late.
   void recordTick(double compute_us, double late_us, double period_us) noexcept;
   /// Counts one controller outcome.
   void recordStatus(ControlStatus status) noexcept;
@@ -86,7 +94,9 @@ class LoopStats final : public StageTimer {
   /// Counts a real-time tick skipped because no state had arrived yet.
   void recordNoState() noexcept { ++no_state_ticks_; }
 
+  TimeMode timeMode() const { return mode_; }
   std::uint64_t ticks() const { return tick_.count(); }
+  std::uint64_t ticksOverPeriod() const { return ticks_over_period_; }
   std::uint64_t overruns() const { return overruns_; }
   std::uint64_t lateStarts() const { return late_starts_; }
   std::uint64_t staleStateTicks() const { return stale_state_ticks_; }
@@ -97,19 +107,22 @@ class LoopStats final : public StageTimer {
   const std::string& stageName(int id) const { return names_[static_cast<std::size_t>(id)]; }
   const LatencyHistogram& stage(int id) const { return stages_[static_cast<std::size_t>(id)]; }
 
-  /// The stats JSON of the protocol: ticks, overruns, control_tick_us {p50, p99, max},
-  /// stages_us {name: {p50, p99, max}}, foothold_search_us {p50, max}, map_update_ms {p50, max},
-  /// controller_status_counts, late_starts, stale_state_ticks, no_state_ticks.
+  /// The stats JSON of the protocol: time_mode, ticks, control_tick_us {p50, p99, max},
+  /// ticks_over_period, (real time only) overruns and late_starts, stale_state_ticks, no_state_ticks,
+  /// stages_us {name: {p50, p99, max}}, foothold_search_us and map_update_ms (null: those stages do not
+  /// run yet), controller_status_counts {ok, solver_failed, invalid_state}.
   Json toJson() const;
-  /// Human-readable table of the same figures (for stderr at exit).
+  /// Human-readable table of the same figures (for stderr at exit), overruns in real time only.
   std::string summaryText() const;
 
  private:
+  TimeMode mode_;
   NowFn now_;
   std::vector<std::string> names_;
   std::vector<LatencyHistogram> stages_;
   std::array<std::int64_t, kMaxStages> begin_ns_{};
   LatencyHistogram tick_;
+  std::uint64_t ticks_over_period_ = 0;
   std::uint64_t overruns_ = 0;
   std::uint64_t late_starts_ = 0;
   std::uint64_t stale_state_ticks_ = 0;

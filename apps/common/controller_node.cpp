@@ -32,9 +32,9 @@ timespec toTimespec(std::int64_t ns) {
 }  // namespace
 
 ControllerNode::ControllerNode(lcm::LCM& lcm, Controller& controller, const OperatorCommand& command,
-                               double period_s)
+                               double period_s, TimeMode time_mode)
     : lcm_(lcm),
-      stats_(steadyNowNs),
+      stats_(time_mode, steadyNowNs),
       tick_(controller, stats_, steadyNowNs),
       sink_(lcm.getUnderlyingLCM()),
       period_us_(period_s * 1e6),

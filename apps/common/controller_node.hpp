@@ -32,8 +32,10 @@ struct RealtimeOptions {
 
 class ControllerNode {
  public:
-  /// `lcm`, `controller` must outlive the node. period_s > 0 (1 / control_rate).
-  ControllerNode(lcm::LCM& lcm, Controller& controller, const OperatorCommand& command, double period_s);
+  /// `lcm`, `controller` must outlive the node. period_s > 0 (1 / control_rate). `time_mode` is the mode
+  /// the caller starts (startLockstep / startRealtime); the statistics report by it.
+  ControllerNode(lcm::LCM& lcm, Controller& controller, const OperatorCommand& command, double period_s,
+                 TimeMode time_mode);
   ~ControllerNode();
   ControllerNode(const ControllerNode&) = delete;
   ControllerNode& operator=(const ControllerNode&) = delete;

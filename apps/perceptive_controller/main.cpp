@@ -2,8 +2,8 @@
 // perceptive::Controller, over LCM. See apps/common/controller_node.hpp for the two time modes and
 // `perceptive_controller --help` for the options.
 //
-// Exit status: 0 after a clean stop (SIGINT/SIGTERM), 2 on a usage error, 3 if the configuration, the
-// model or LCM cannot be loaded/started.
+// Exit status: 0 after a clean stop (SIGINT/SIGTERM) or --help, 2 on a usage error, 3 if the
+// configuration, the model or LCM cannot be loaded/started.
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
@@ -21,8 +22,9 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "app_util.hpp"
+#include "cli.hpp"
 #include "controller_node.hpp"
-#include "json.hpp"
+#include "json_file.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/config/controller_config.hpp"
 #include "perceptive/config/foothold_config.hpp"
@@ -40,107 +42,61 @@ using namespace perceptive::app;
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
 
-constexpr const char* kUsage = R"(usage: perceptive_controller [options]
-  --lockstep | --realtime     time mode (default --lockstep): lockstep answers each state as it
-                              arrives; realtime ticks a dedicated thread at the control rate
-  --mode blind|perceptive     pipeline mode (default perceptive). trot: blind uses flat-ground friction
-                              cones and foothold heights from the stance-foot plane; perceptive equals
-                              blind until the elevation map exists (issue #10)
-  --controller stand|trot     controller (default trot): trot = LocomotionController (schedule,
-                              footholds eq. 12, ZMP plan, swing, WBC, impedance eq. 15)
-  --impedance on|off          joint impedance on top of the WBC (default: config; no effect on 'stand')
-  --velocity VX[,VY,WZ]       operator command [m/s, m/s, rad/s] (default 0)
-  --stand-ramp S              stand controller: duration of the ramp to the standing pose (default 1.5)
-  --config-dir DIR            configuration directory (default <repo>/config)
-  --repo DIR                  repository root (default: found from the executable or the cwd)
-  --stats FILE                write the loop statistics as JSON at exit
-  --lcm-url URL               LCM URL (default $LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)
-  --cpu N                     realtime: pin the loop thread to CPU N
-  --no-fifo                   realtime: do not request SCHED_FIFO
-  --ready-fd N                write one byte to file descriptor N once subscribed, then close it
-  --help
-)";
-
-int usageError(const std::string& msg) {
-  std::cerr << "perceptive_controller: " << msg << "\n" << kUsage;
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool lockstep = true;
-  std::string mode = "perceptive";
+  std::string pipeline = "perceptive";
   std::string controller_kind = "trot";
-  bool impedance = true;
-  bool impedance_given = false;
-  OperatorCommand command;
+  std::string impedance_arg;  // "" = the configuration's
+  std::vector<double> velocity = {0.0};
   double stand_ramp_s = 1.5;
   std::string config_dir, repo, stats_path;
   std::string lcm_url = defaultLcmUrl();
   int cpu = -1;
-  bool fifo = true;
+  bool no_fifo = false;
   int ready_fd = -1;
 
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= args.size()) return false;
-      out = args[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--lockstep") {
-      lockstep = true;
-    } else if (a == "--realtime") {
-      lockstep = false;
-    } else if (a == "--mode") {
-      if (!value(v) || (v != "blind" && v != "perceptive")) return usageError("--mode expects blind or perceptive");
-      mode = v;
-    } else if (a == "--controller") {
-      if (!value(v) || (v != "stand" && v != "trot")) return usageError("--controller expects stand or trot");
-      controller_kind = v;
-    } else if (a == "--impedance") {
-      if (!value(v) || (v != "on" && v != "off")) return usageError("--impedance expects on or off");
-      impedance = v == "on";
-      impedance_given = true;
-    } else if (a == "--velocity") {
-      if (!value(v)) return usageError("--velocity expects VX[,VY,WZ]");
-      const auto xs = parseNumberList(v, 1, 3);
-      if (!xs) return usageError("--velocity expects VX[,VY,WZ] (1 to 3 numbers), got '" + v + "'");
-      command.vx_mps = (*xs)[0];
-      command.vy_mps = xs->size() > 1 ? (*xs)[1] : 0.0;
-      command.wz_radps = xs->size() > 2 ? (*xs)[2] : 0.0;
-    } else if (a == "--stand-ramp") {
-      const auto x = value(v) ? parseNumber(v) : std::nullopt;
-      if (!x || *x <= 0.0) return usageError("--stand-ramp expects a duration > 0 [s]");
-      stand_ramp_s = *x;
-    } else if (a == "--config-dir") {
-      if (!value(config_dir)) return usageError("--config-dir expects a directory");
-    } else if (a == "--repo") {
-      if (!value(repo)) return usageError("--repo expects a directory");
-    } else if (a == "--stats") {
-      if (!value(stats_path)) return usageError("--stats expects a file");
-    } else if (a == "--lcm-url") {
-      if (!value(lcm_url)) return usageError("--lcm-url expects a URL");
-    } else if (a == "--cpu") {
-      const auto n = value(v) ? parseInteger(v) : std::nullopt;
-      if (!n || *n < 0 || *n >= CPU_SETSIZE) return usageError("--cpu expects a CPU index");
-      cpu = static_cast<int>(*n);
-    } else if (a == "--no-fifo") {
-      fifo = false;
-    } else if (a == "--ready-fd") {
-      const auto n = value(v) ? parseInteger(v) : std::nullopt;
-      if (!n || *n < 0) return usageError("--ready-fd expects a file descriptor");
-      ready_fd = static_cast<int>(*n);
-    } else {
-      return usageError("unknown option '" + a + "'");
-    }
-  }
+  CLI::App app("perceptive_controller: the 400 Hz control loop between the simulator (or robot) and a "
+               "perceptive::Controller, over LCM (ROBOT_STATE in, JOINT_COMMAND out).",
+               "perceptive_controller");
+  app.option_defaults()->always_capture_default();
+  auto* lockstep_flag = app.add_flag("--lockstep", "time mode (the default): answer each state as it arrives");
+  auto* realtime_flag = app.add_flag("--realtime", "time mode: tick a dedicated thread at the control rate");
+  lockstep_flag->excludes(realtime_flag);
+  app.add_option("--controller", pipeline,
+                 "pipeline. trot: blind uses flat-ground friction cones and foothold heights from the "
+                 "stance-foot plane; perceptive equals blind until the elevation map exists (issue #10)")
+      ->check(CLI::IsMember({"perceptive", "blind"}));
+  app.add_option("--controller-kind", controller_kind,
+                 "controller: trot = LocomotionController (schedule, footholds eq. 12, ZMP plan, swing, WBC, "
+                 "impedance eq. 15); stand = StandController")
+      ->check(CLI::IsMember({"trot", "stand"}));
+  app.add_option("--impedance", impedance_arg, "joint impedance on top of the WBC (no effect on 'stand')")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->default_str("config");
+  cli::addNumberList(app, "--velocity", velocity, 1, 3, "VX[,VY,WZ]", "operator command [m/s, m/s, rad/s]")
+      ->default_str("0");
+  app.add_option("--stand-ramp", stand_ramp_s, "stand controller: duration of the ramp to the standing pose [s]")
+      ->check(cli::positive());
+  app.add_option("--config-dir", config_dir, "configuration directory")->default_str("<repo>/config");
+  app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
+  app.add_option("--stats", stats_path, "write the loop statistics as JSON at exit")->default_str("none");
+  app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
+  app.add_option("--cpu", cpu, "realtime: pin the loop thread to this CPU (-1: no pinning)")
+      ->check(CLI::Range(-1, CPU_SETSIZE - 1));
+  app.add_flag("--no-fifo", no_fifo, "realtime: do not request SCHED_FIFO");
+  app.add_option("--ready-fd", ready_fd, "write one byte to this file descriptor once subscribed, then close it "
+                                         "(-1: none)")
+      ->check(CLI::Range(-1, std::numeric_limits<int>::max()));
+  if (const auto rc = cli::parse(app, argc, argv)) return *rc;
+  const bool lockstep = realtime_flag->count() == 0;
+  const bool fifo = !no_fifo;
+  OperatorCommand command;
+  command.vx_mps = velocity[0];
+  command.vy_mps = velocity.size() > 1 ? velocity[1] : 0.0;
+  command.wz_radps = velocity.size() > 2 ? velocity[2] : 0.0;
+  bool impedance = impedance_arg != "off";
+  const bool impedance_given = !impedance_arg.empty();
 
   if (repo.empty()) repo = defaultRepoRoot();
   if (config_dir.empty()) {
@@ -176,7 +132,7 @@ int main(int argc, char** argv) {
       lp.planning = lockstep ? PlanningMode::kSynchronous : PlanningMode::kExternal;
       // Perceptive mode equals blind until the elevation map (#8) and its terrain normals exist: no
       // terrain is passed, so the friction cones stay along world z either way.
-      lp.terrain_normals = mode == "perceptive";
+      lp.terrain_normals = pipeline == "perceptive";
       auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, nullptr, lp);
       locomotion = loco.get();
       controller = std::move(loco);
@@ -198,7 +154,7 @@ int main(int argc, char** argv) {
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 
-  ControllerNode node(lcm, *controller, command, period_s);
+  ControllerNode node(lcm, *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
   std::string scheduling = "lockstep (event driven in the LCM thread)";
   if (lockstep) {
     node.startLockstep();
@@ -253,12 +209,11 @@ int main(int argc, char** argv) {
             << node.statesReceived() << " states received)\n"
             << stats.summaryText();
   if (!stats_path.empty()) {
-    Json j = stats.toJson();
-    j["time_mode"] = lockstep ? "lockstep" : "realtime";
-    j["mode"] = mode;
-    j["controller"] = controller_kind;
+    Json j = stats.toJson();  // starts with "time_mode"
+    j["controller"] = pipeline;
+    j["controller_kind"] = controller_kind;
     j["impedance"] = impedance ? "on" : "off";
-    j["velocity_command"] = Json::numbers({command.vx_mps, command.vy_mps, command.wz_radps});
+    j["velocity_command"] = Json::array({command.vx_mps, command.vy_mps, command.wz_radps});
     j["control_rate_hz"] = 1.0 / period_s;
     j["states_received"] = node.statesReceived();
     j["decode_errors"] = node.decodeErrors();
@@ -287,19 +242,19 @@ int main(int argc, char** argv) {
       l["late_touchdowns"] = c.late_touchdowns;
       l["late_touchdown_timeouts"] = c.late_touchdown_timeouts;
       const Eigen::Vector3d td = c.sum_touchdown_error / (c.touchdowns > 0 ? static_cast<double>(c.touchdowns) : 1.0);
-      l["mean_touchdown_error_m"] = Json::numbers({td.x(), td.y(), td.z()});
+      l["mean_touchdown_error_m"] = Json::array({td.x(), td.y(), td.z()});
       l["invalid_states"] = c.invalid_states;
       l["ik_unreachable"] = c.ik_unreachable;
       const double n = c.walking_ticks > 0 ? static_cast<double>(c.walking_ticks) : 1.0;
       const Eigen::Vector3d meas = c.sum_measured_twist / n, cmd = c.sum_commanded_twist / n,
                             err = c.sum_abs_twist_error / n;
-      l["mean_measured_twist"] = Json::numbers({meas.x(), meas.y(), meas.z()});
-      l["mean_commanded_twist"] = Json::numbers({cmd.x(), cmd.y(), cmd.z()});
+      l["mean_measured_twist"] = Json::array({meas.x(), meas.y(), meas.z()});
+      l["mean_commanded_twist"] = Json::array({cmd.x(), cmd.y(), cmd.z()});
       const Eigen::Vector3d ref = c.sum_reference_velocity / n;
-      l["mean_reference_velocity"] = Json::numbers({ref.x(), ref.y()});
+      l["mean_reference_velocity"] = Json::array({ref.x(), ref.y()});
       l["mean_reference_lead_m"] = c.sum_reference_lead_m / n;
-      l["mean_abs_twist_error"] = Json::numbers({err.x(), err.y(), err.z()});
-      l["mean_twist_error"] = Json::numbers({meas.x() - cmd.x(), meas.y() - cmd.y(), meas.z() - cmd.z()});
+      l["mean_abs_twist_error"] = Json::array({err.x(), err.y(), err.z()});
+      l["mean_twist_error"] = Json::array({meas.x() - cmd.x(), meas.y() - cmd.y(), meas.z() - cmd.z()});
       j["locomotion"] = l;
     }
     j["sched_fifo"] = node.realtimeFifo();

@@ -8,7 +8,8 @@
 # Expectations: walking trials end by time ("timeout") or at the goal; slope/blocks reach the goal; the
 # stand and turning-in-place trials make no progress toward a goal by design, so they run with the
 # simulator's stuck detection off (--stuck-window 0) and must end by time; real time: no overruns (the
-# controller thread pinned to CPU 1). The camera is off: the blind trot does not use it.
+# controller thread pinned to CPU 1; lockstep has no deadline, so its reports carry no overruns).
+# Names: --controller perceptive|blind is the pipeline, --controller-kind trot|stand the controller. The camera is off: the blind trot does not use it.
 set -u
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="${1:-}"
@@ -54,13 +55,16 @@ try:
     r = json.load(open(path))
 except Exception as e:
     print(f"{name:<24} no report ({e})"); sys.exit(1)
-cs = r.get("controller_stats", {}); l = cs.get("locomotion", {})
+cs = r.get("controller_stats") or {}; l = cs.get("locomotion") or {}
 m = l.get("mean_measured_twist", [0, 0, 0]); e = l.get("mean_abs_twist_error", [0, 0, 0])
-tick = r.get("control_tick_us", {})
-ok = r["outcome"] in expect and (r.get("mode") != "realtime" or r.get("overruns", 1) == 0)
-print(f"{name:<24} {r['outcome']:<8} {r['failure_reason'][:28]:<28} {r['distance_m']:7.2f} "
+tick = r.get("control_tick_us") or {}
+realtime = r.get("time_mode") == "realtime"
+# Real time: overruns must be 0. Lockstep has no deadline (no overruns): "-" in that column.
+ok = r["outcome"] in expect and (not realtime or r.get("overruns") == 0)
+ovr = f"{r['overruns']:5d}" if realtime and r.get("overruns") is not None else f"{'-':>5}"
+print(f"{name:<24} {r['outcome']:<8} {r['failure_reason'][:28]:<28} {r['distance_m'] or 0:7.2f} "
       f"{m[0]:6.3f},{m[1]:6.3f},{m[2]:6.3f} {e[0]:6.3f},{e[1]:6.3f},{e[2]:6.3f} "
-      f"{tick.get('p99', 0):9.1f} {tick.get('max', 0):9.1f} {r.get('overruns', -1):5d} {'yes' if ok else 'NO'}")
+      f"{tick.get('p99', 0):9.1f} {tick.get('max', 0):9.1f} {ovr} {'yes' if ok else 'NO'}")
 sys.exit(0 if ok else 1)
 PY
 done

@@ -4,8 +4,9 @@
 //   run_trial --scenario flat --duration 10 --report /tmp/r.json
 //
 // Exit status: 0 when the trial ran (whatever its outcome: see "success" / "failure_reason" in the
-// report); 2 usage error; 3 the private network namespace could not be created; 4 the trial could not
-// run (an executable is missing, the controller did not come up, the simulator wrote no summary).
+// report) or after --help; 2 usage error; 3 the private network namespace could not be created; 4 the
+// trial could not run (an executable is missing, the controller did not come up, the simulator wrote no
+// summary). `run_trial --help` lists every option with its default.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -26,7 +27,8 @@
 #include <vector>
 
 #include "app_util.hpp"
-#include "json.hpp"
+#include "cli.hpp"
+#include "json_file.hpp"
 #include "netns.hpp"
 #include "perceptive/config/scenario_config.hpp"
 
@@ -40,31 +42,9 @@ constexpr const char* kTrialLcmUrl = "udpm://239.255.76.67:7667?ttl=0";
 std::atomic<bool> g_interrupted{false};
 void onSignal(int) { g_interrupted.store(true); }
 
-constexpr const char* kUsage = R"(usage: run_trial (--scenario NAME | --scene FILE --start x,y,z,yaw --goal x,y) [options]
-  --scenario NAME                 scenario of --scenarios-file (default <repo>/config/scenarios.yaml)
-  --scene FILE --start x,y,z,yaw  an MJCF scene and start pose (with --goal)
-  --goal x,y                      goal (overrides the scenario's)
-  --controller perceptive|blind   pipeline mode of the controller (default perceptive)
-  --controller-kind stand|trot    controller: trot (default, the blind/perceptive trot) or stand
-  --stand-only                    same as --controller-kind stand
-  --impedance on|off              joint impedance (default on)
-  --velocity VX[,VY,WZ]           operator command (default: the scenario's command, else 0)
-  --duration S                    simulated time (default: the scenario's)
-  --seed N                        random seed of the simulator (default 0)
-  --realtime                      real-time mode (default: lockstep, deterministic for a seed)
-  --report FILE                   write the JSON report there (it is always printed to stdout)
-  --sim-arg ARG                   extra argument for sim_anymal (repeatable, e.g. --sim-arg --camera
-                                  --sim-arg off)
-  --controller-arg ARG            extra argument for perceptive_controller (repeatable)
-  --sim-exe PATH, --controller-exe PATH   executables (default: siblings in the build tree)
-  --repo DIR                      repository root (default: found from the executable or the cwd)
-  --scenarios-file FILE           scenario file
-  --wall-timeout S                kill the simulator after S wall seconds (default: derived from duration)
-  --keep-temp                     keep the temporary directory with the raw summary/stats/logs
-)";
-
+// A usage error found after parsing (it needs the repository or the scenario file).
 int usageError(const std::string& msg) {
-  std::cerr << "run_trial: " << msg << "\n" << kUsage;
+  std::cerr << "run_trial: " << msg << "\nRun with --help for more information.\n";
   return 2;
 }
 
@@ -130,103 +110,73 @@ int stopChild(pid_t pid, double grace_s) {
   return status;
 }
 
-Json percentilesOr(const Json* stats, const char* key) {
-  if (stats != nullptr) {
-    if (const Json* v = stats->find(key)) return *v;
-  }
-  Json zero = Json::object();
-  zero["p50"] = 0.0;
-  if (std::string(key) == "control_tick_us") zero["p99"] = 0.0;
-  zero["max"] = 0.0;
-  return zero;
+// `key` of the controller statistics, null when the statistics or the figure are missing.
+Json statsFigure(const Json& stats, const char* key) {
+  return stats.is_object() && stats.contains(key) ? stats.at(key) : Json(nullptr);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario, scene, repo, scenarios_file, report_path, sim_exe, controller_exe;
-  std::optional<std::vector<double>> start, goal, velocity;
-  std::optional<double> duration, wall_timeout;
-  std::string mode = "perceptive", kind = "trot", impedance = "on";
+  std::vector<double> start, goal, velocity;
+  double duration = 0.0, wall_timeout = 0.0;
+  std::string pipeline = "perceptive", kind = "trot", impedance = "on";
   long long seed = 0;
-  bool realtime = false, keep_temp = false;
+  bool keep_temp = false, stand_only = false;
   std::vector<std::string> sim_extra, controller_extra;
 
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= args.size()) return false;
-      out = args[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--scenario") {
-      if (!value(scenario)) return usageError("--scenario expects a name");
-    } else if (a == "--scene") {
-      if (!value(scene)) return usageError("--scene expects an MJCF file");
-    } else if (a == "--start") {
-      start = value(v) ? parseNumberList(v, 4, 4) : std::nullopt;
-      if (!start) return usageError("--start expects x,y,z,yaw");
-    } else if (a == "--goal") {
-      goal = value(v) ? parseNumberList(v, 2, 2) : std::nullopt;
-      if (!goal) return usageError("--goal expects x,y");
-    } else if (a == "--controller") {
-      if (!value(v) || (v != "perceptive" && v != "blind")) return usageError("--controller expects perceptive or blind");
-      mode = v;
-    } else if (a == "--controller-kind") {
-      if (!value(v) || (v != "stand" && v != "trot")) return usageError("--controller-kind expects stand or trot");
-      kind = v;
-    } else if (a == "--stand-only") {
-      kind = "stand";
-    } else if (a == "--impedance") {
-      if (!value(v) || (v != "on" && v != "off")) return usageError("--impedance expects on or off");
-      impedance = v;
-    } else if (a == "--velocity") {
-      velocity = value(v) ? parseNumberList(v, 1, 3) : std::nullopt;
-      if (!velocity) return usageError("--velocity expects VX[,VY,WZ]");
-      velocity->resize(3, 0.0);
-    } else if (a == "--duration") {
-      duration = value(v) ? parseNumber(v) : std::nullopt;
-      if (!duration || *duration <= 0.0) return usageError("--duration expects seconds > 0");
-    } else if (a == "--seed") {
-      const auto n = value(v) ? parseInteger(v) : std::nullopt;
-      if (!n || *n < 0) return usageError("--seed expects an integer >= 0");
-      seed = *n;
-    } else if (a == "--realtime") {
-      realtime = true;
-    } else if (a == "--lockstep") {
-      realtime = false;
-    } else if (a == "--report") {
-      if (!value(report_path)) return usageError("--report expects a file");
-    } else if (a == "--sim-arg") {
-      if (!value(v)) return usageError("--sim-arg expects an argument");
-      sim_extra.push_back(v);
-    } else if (a == "--controller-arg") {
-      if (!value(v)) return usageError("--controller-arg expects an argument");
-      controller_extra.push_back(v);
-    } else if (a == "--sim-exe") {
-      if (!value(sim_exe)) return usageError("--sim-exe expects a path");
-    } else if (a == "--controller-exe") {
-      if (!value(controller_exe)) return usageError("--controller-exe expects a path");
-    } else if (a == "--repo") {
-      if (!value(repo)) return usageError("--repo expects a directory");
-    } else if (a == "--scenarios-file") {
-      if (!value(scenarios_file)) return usageError("--scenarios-file expects a file");
-    } else if (a == "--wall-timeout") {
-      wall_timeout = value(v) ? parseNumber(v) : std::nullopt;
-      if (!wall_timeout || *wall_timeout <= 0.0) return usageError("--wall-timeout expects seconds > 0");
-    } else if (a == "--keep-temp") {
-      keep_temp = true;
-    } else {
-      return usageError("unknown option '" + a + "'");
-    }
-  }
-  if (scenario.empty() == scene.empty()) return usageError("give exactly one of --scenario and --scene");
-  if (!scene.empty() && (!start || !goal)) return usageError("--scene needs --start x,y,z,yaw and --goal x,y");
+  CLI::App app("run_trial: one trial, sim_anymal and perceptive_controller as LCM processes in a private "
+               "network namespace, and its JSON report (always printed on stdout).\n"
+               "  run_trial (--scenario NAME | --scene FILE --start x,y,z,yaw --goal x,y) [options]",
+               "run_trial");
+  app.option_defaults()->always_capture_default();
+  auto* scenario_opt = app.add_option("--scenario", scenario, "scenario of --scenarios-file")->default_str("none");
+  auto* scene_opt = app.add_option("--scene", scene, "an MJCF scene (with --start and --goal)")->default_str("none");
+  auto* start_opt = cli::addNumberList(app, "--start", start, 4, 4, "x,y,z,yaw", "start pose with --scene")
+                        ->default_str("the scenario's");
+  auto* goal_opt = cli::addNumberList(app, "--goal", goal, 2, 2, "x,y", "goal (overrides the scenario's)")
+                       ->default_str("the scenario's");
+  scenario_opt->excludes(scene_opt);
+  scene_opt->needs(start_opt)->needs(goal_opt);
+  app.add_option("--controller", pipeline, "pipeline of the controller")->check(CLI::IsMember({"perceptive", "blind"}));
+  app.add_option("--controller-kind", kind, "controller: trot (the blind/perceptive trot) or stand")
+      ->check(CLI::IsMember({"trot", "stand"}));
+  app.add_flag("--stand-only", stand_only, "same as --controller-kind stand");
+  app.add_option("--impedance", impedance, "joint impedance")->check(CLI::IsMember({"on", "off"}));
+  auto* velocity_opt = cli::addNumberList(app, "--velocity", velocity, 1, 3, "VX[,VY,WZ]",
+                                          "operator command [m/s, m/s, rad/s]")
+                           ->default_str("the scenario's command, else 0");
+  auto* duration_opt = app.add_option("--duration", duration, "simulated time [s]")
+                           ->check(cli::positive())
+                           ->default_str("the scenario's");
+  app.add_option("--seed", seed, "random seed of the simulator")->check(cli::atLeast(0));
+  auto* lockstep_flag = app.add_flag("--lockstep", "time mode (the default; deterministic for a seed)");
+  auto* realtime_flag = app.add_flag("--realtime", "time mode: both processes against the wall clock");
+  lockstep_flag->excludes(realtime_flag);
+  app.add_option("--report", report_path, "also write the JSON report to this file")->default_str("none");
+  app.add_option("--sim-arg", sim_extra, "extra argument for sim_anymal (repeatable, e.g. --sim-arg --camera "
+                                         "--sim-arg off)")
+      ->default_str("none");
+  app.add_option("--controller-arg", controller_extra, "extra argument for perceptive_controller (repeatable)")
+      ->default_str("none");
+  app.add_option("--sim-exe", sim_exe, "simulator executable")->default_str("sibling in the build tree");
+  app.add_option("--controller-exe", controller_exe, "controller executable")->default_str("sibling in the build tree");
+  app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
+  app.add_option("--scenarios-file", scenarios_file, "scenario file")->default_str("<repo>/config/scenarios.yaml");
+  auto* wall_timeout_opt = app.add_option("--wall-timeout", wall_timeout, "kill the simulator after this many wall "
+                                                                          "seconds")
+                               ->check(cli::positive())
+                               ->default_str("lockstep 30 x duration + 60, realtime duration + 30");
+  app.add_flag("--keep-temp", keep_temp, "keep the temporary directory with the raw summary/stats/logs");
+  const auto checks = [&] {
+    if (scenario.empty() && scene.empty()) throw CLI::ValidationError("give one of --scenario and --scene");
+  };
+  if (const auto rc = cli::parse(app, argc, argv, checks)) return *rc;
+  const bool realtime = realtime_flag->count() > 0;
+  if (stand_only) kind = "stand";
+  const bool have_goal = goal_opt->count() > 0;
+  const bool have_duration = duration_opt->count() > 0;
 
   if (repo.empty()) repo = defaultRepoRoot();
   if (repo.empty()) return usageError("cannot find the repository root; pass --repo DIR");
@@ -264,8 +214,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (velocity) command = *velocity;
-  const double sim_duration = duration ? *duration : scenario_duration;
+  if (velocity_opt->count() > 0) {
+    command = velocity;
+    command.resize(3, 0.0);
+  }
+  const double sim_duration = have_duration ? duration : scenario_duration;
 
   if (sim_exe.empty()) sim_exe = findSibling("sim_anymal");
   if (controller_exe.empty()) controller_exe = findSibling("perceptive_controller");
@@ -313,8 +266,8 @@ int main(int argc, char** argv) {
     return 4;
   }
   fcntl(ready[1], F_SETFD, 0);  // the controller inherits the write end
-  std::vector<std::string> cargs = {controller_exe, realtime ? "--realtime" : "--lockstep", "--mode", mode,
-                                    "--controller", kind, "--impedance", impedance, "--velocity", vel,
+  std::vector<std::string> cargs = {controller_exe, realtime ? "--realtime" : "--lockstep", "--controller", pipeline,
+                                    "--controller-kind", kind, "--impedance", impedance, "--velocity", vel,
                                     "--stats", stats_path, "--lcm-url", kTrialLcmUrl, "--repo", repo,
                                     "--ready-fd", std::to_string(ready[1])};
   cargs.insert(cargs.end(), controller_extra.begin(), controller_extra.end());
@@ -340,24 +293,25 @@ int main(int argc, char** argv) {
     sargs.insert(sargs.end(), {"--scenario", scenario});
   } else {
     char s[160];
-    std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", (*start)[0], (*start)[1], (*start)[2], (*start)[3]);
+    std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", start[0], start[1], start[2], start[3]);
     sargs.insert(sargs.end(), {"--scene", scene, "--start", s});
   }
-  if (goal) {
+  if (have_goal) {
     char g[96];
-    std::snprintf(g, sizeof g, "%.17g,%.17g", (*goal)[0], (*goal)[1]);
+    std::snprintf(g, sizeof g, "%.17g,%.17g", goal[0], goal[1]);
     sargs.insert(sargs.end(), {"--goal", g});
   }
-  if (duration) {
+  if (have_duration) {
     char d[48];
-    std::snprintf(d, sizeof d, "%.17g", *duration);
+    std::snprintf(d, sizeof d, "%.17g", duration);
     sargs.insert(sargs.end(), {"--duration", d});
   }
   sargs.insert(sargs.end(), sim_extra.begin(), sim_extra.end());
   const pid_t sim_pid = spawn(sargs);
 
   // Wall-time guard: generous in lockstep (slower than real time on a loaded machine), tight in real time.
-  const double guard_s = wall_timeout ? *wall_timeout : (realtime ? sim_duration + 30.0 : 30.0 * sim_duration + 60.0);
+  const double guard_s =
+      wall_timeout_opt->count() > 0 ? wall_timeout : (realtime ? sim_duration + 30.0 : 30.0 * sim_duration + 60.0);
   std::optional<int> sim_status = waitFor(sim_pid, guard_s);
   std::string runner_failure;
   if (!sim_status) {
@@ -367,8 +321,8 @@ int main(int argc, char** argv) {
   const int controller_status = stopChild(controller_pid, 5.0);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  Json sim = Json();
-  Json controller_stats = Json();
+  Json sim;               // null unless the simulator wrote its summary
+  Json controller_stats;  // null unless the controller wrote its statistics
   std::string read_error;
   try {
     sim = readJsonFile(summary_path);
@@ -380,42 +334,51 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "run_trial: controller stats: " << e.what() << "\n";
   }
-  const Json* cs = controller_stats.isObject() ? &controller_stats : nullptr;
-  const auto simNumber = [&](const char* key) {
-    const Json* v = sim.find(key);
-    return v != nullptr && v->isNumber() ? v->asNumber() : 0.0;
+  if (!sim.is_object()) sim = nullptr;
+  if (!controller_stats.is_object()) controller_stats = nullptr;
+  // A figure of the simulator's summary; null when the summary or the figure is missing.
+  const auto simFigure = [&](const char* key) { return sim.is_object() && sim.contains(key) ? sim.at(key) : Json(); };
+  const auto simString = [&](const char* key) -> std::optional<std::string> {
+    if (sim.is_object() && sim.contains(key) && sim.at(key).is_string()) return sim.at(key).get<std::string>();
+    return std::nullopt;
   };
 
   Json report = Json::object();
-  const bool have_sim = sim.isObject() && runner_failure.empty();
-  const Json* success = sim.find("success");
-  report["success"] = have_sim && success != nullptr && success->isBool() && success->asBool();
+  const bool have_sim = sim.is_object() && runner_failure.empty();
+  report["success"] = have_sim && sim.contains("success") && sim.at("success").is_boolean() &&
+                      sim.at("success").get<bool>();
   std::string failure;
   if (!runner_failure.empty()) {
     failure = runner_failure;
-  } else if (!sim.isObject()) {
+  } else if (!sim.is_object()) {
     failure = "sim_failed: " + describeStatus(*sim_status) + (read_error.empty() ? "" : " (" + read_error + ")");
-  } else if (const Json* fr = sim.find("failure_reason"); fr != nullptr && fr->isString()) {
-    failure = fr->asString();
+  } else if (const auto fr = simString("failure_reason")) {
+    failure = *fr;
   }
   report["failure_reason"] = failure;
-  const Json* outcome = sim.find("outcome");
-  report["outcome"] = outcome != nullptr && outcome->isString() ? outcome->asString() : std::string("none");
-  report["distance_m"] = simNumber("distance_m");
-  report["duration_s"] = simNumber("duration_s");
-  report["mean_velocity_mps"] = simNumber("mean_velocity_mps");
-  report["control_tick_us"] = percentilesOr(cs, "control_tick_us");
-  report["foothold_search_us"] = percentilesOr(cs, "foothold_search_us");
-  report["map_update_ms"] = percentilesOr(cs, "map_update_ms");
-  const Json* overruns = cs != nullptr ? cs->find("overruns") : nullptr;
-  report["overruns"] = overruns != nullptr && overruns->isNumber() ? overruns->asNumber() : 0.0;
-  report["controller"] = mode;
+  report["outcome"] = simString("outcome").value_or("none");
+  report["distance_m"] = simFigure("distance_m");
+  report["duration_s"] = simFigure("duration_s");
+  // Over the walking phase (from the first foot lift-off after all four feet were down), null if the
+  // robot never walked; the overall figure includes the drop and the stand-up.
+  report["mean_velocity_mps"] = simFigure("mean_velocity_mps");
+  report["mean_velocity_overall_mps"] = simFigure("mean_velocity_overall_mps");
+  report["walk_start_s"] = simFigure("walk_start_s");
+  report["time_mode"] = realtime ? "realtime" : "lockstep";
+  report["control_tick_us"] = statsFigure(controller_stats, "control_tick_us");
+  report["ticks_over_period"] = statsFigure(controller_stats, "ticks_over_period");
+  if (realtime) {  // lockstep has no deadline, so no overruns
+    report["overruns"] = statsFigure(controller_stats, "overruns");
+    report["late_starts"] = statsFigure(controller_stats, "late_starts");
+  }
+  report["foothold_search_us"] = statsFigure(controller_stats, "foothold_search_us");
+  report["map_update_ms"] = statsFigure(controller_stats, "map_update_ms");
+  report["controller"] = pipeline;
   report["controller_kind"] = kind;
   report["impedance"] = impedance;
   report["scenario"] = scenario.empty() ? scene : scenario;
-  report["seed"] = static_cast<std::int64_t>(seed);
-  report["velocity_command"] = Json::numbers(command);
-  report["mode"] = realtime ? "realtime" : "lockstep";
+  report["seed"] = seed;
+  report["velocity_command"] = command;
   report["wall_time_s"] = wall_s;
   report["sim_exit"] = describeStatus(*sim_status);
   report["controller_exit"] = describeStatus(controller_status);
@@ -440,6 +403,6 @@ int main(int argc, char** argv) {
   } else {
     std::cerr << "run_trial: raw outputs kept in " << tmp << "\n";
   }
-  if (!sim.isObject() || runner_failure == "interrupted") rc = 4;  // the trial did not run to its end
+  if (!sim.is_object() || runner_failure == "interrupted") rc = 4;  // the trial did not run to its end
   return rc;
 }

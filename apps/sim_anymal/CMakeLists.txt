@@ -2,7 +2,7 @@
 #
 #   sim_anymal_core  static library: scene composition (scene.hpp), depth camera (depth_camera.hpp),
 #                    fall/goal/stuck monitor (trial_monitor.hpp), simulation core with actuator law and
-#                    watchdog (sim_core.hpp), lockstep / real-time LCM runners and summary (sim_runner.hpp).
+#                    watchdog (sim_core.hpp), lockstep / real-time LCM runners and summary JSON (sim_runner.hpp).
 #                    Tests link it (test/apps/sim_*_test.cpp).
 #   sim_anymal       the executable (main.cpp: command line only).
 find_package(Threads REQUIRED)
@@ -16,7 +16,7 @@ add_library(sim_anymal_core STATIC
 target_include_directories(sim_anymal_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sim_anymal_core
   PUBLIC perceptive::perceptive perceptive_dep::mujoco perceptive_lcm_msgs perceptive_dep::lcm
-         Threads::Threads)
+         perceptive_app_headers Threads::Threads)
 target_compile_features(sim_anymal_core PUBLIC cxx_std_17)
 set_target_properties(sim_anymal_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -2,10 +2,9 @@
 //
 //   sim_anymal --scenario flat [--scenarios-file config/scenarios.yaml]
 //   sim_anymal --scene terrain.xml --start x,y,z,yaw --goal x,y
-// Options: --goal x,y --duration S --seed N --timestep S --control-rate HZ --drift-z MPS
-//   --push T0,DUR,FX,FY,FZ (repeatable) --camera on|off --camera-width W --camera-height H
-//   --lockstep | --realtime --lockstep-timeout S --watchdog-ms MS --summary FILE --lcm-url URL --repo DIR
-// Exit status: 0 on success (goal reached), 1 on a trial failure, 2 on a usage / configuration error.
+// `sim_anymal --help` lists every option with its default.
+// Exit status: 0 on success (goal reached) or after --help, 1 on a trial failure, 2 on a usage /
+// configuration error.
 #include <unistd.h>
 
 #include <atomic>
@@ -13,14 +12,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iostream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "cli.hpp"
+#include "json_file.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/config/scenario_config.hpp"
 #include "scene.hpp"
@@ -28,6 +26,7 @@
 #include "sim_runner.hpp"
 
 namespace fs = std::filesystem;
+namespace cli = perceptive::app::cli;
 using namespace perceptive;
 using namespace perceptive::sim;
 
@@ -42,36 +41,6 @@ void onMujocoError(const char* msg) {
   std::fprintf(stderr, "sim_anymal: MuJoCo error: %s\n", msg);
   std::exit(2);
 }
-
-[[noreturn]] void usage(const std::string& why) {
-  std::cerr << "sim_anymal: " << why << "\n"
-            << "usage: sim_anymal (--scenario NAME [--scenarios-file FILE] | --scene FILE --start x,y,z,yaw)\n"
-            << "  [--goal x,y] [--duration S] [--seed N] [--timestep S] [--control-rate HZ] [--drift-z MPS]\n"
-            << "  [--stuck-window S]  (stuck = < 0.1 m progress toward the goal in S seconds; 0 = off)\n"
-            << "  [--push T0,DUR,FX,FY,FZ]... [--camera on|off] [--camera-width W] [--camera-height H]\n"
-            << "  [--lockstep | --realtime] [--lockstep-timeout S] [--watchdog-ms MS] [--summary FILE]\n"
-            << "  [--lcm-url URL] [--repo DIR]\n";
-  std::exit(2);
-}
-
-std::vector<double> numbers(const std::string& option, const std::string& text, std::size_t n) {
-  std::vector<double> out;
-  std::stringstream s(text);
-  std::string item;
-  while (std::getline(s, item, ',')) {
-    try {
-      std::size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (const std::exception&) {
-      usage(option + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
-    }
-  }
-  if (out.size() != n) usage(option + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
-  return out;
-}
-
-double number(const std::string& option, const std::string& text) { return numbers(option, text, 1)[0]; }
 
 bool isRepo(const fs::path& dir) {
   return fs::exists(dir / "models/anymal_c/anymal_c.xml") && fs::exists(dir / "config/scenarios.yaml");
@@ -94,51 +63,69 @@ std::string findRepo() {
 int main(int argc, char** argv) {
   std::string scenario_name, scenarios_file, scene_file, summary_file, repo;
   std::string lcm_url = std::getenv("LCM_DEFAULT_URL") ? std::getenv("LCM_DEFAULT_URL") : "udpm://239.255.76.67:7667?ttl=0";
-  bool have_start = false, have_goal = false, have_duration = false;
   std::vector<double> start_v, goal_v;
+  std::vector<std::string> pushes;
   double duration = 0.0;
+  std::string camera = "on";
   RunConfig run;
   SimCoreConfig core_config;
+  double watchdog_ms = 1e3 * core_config.watchdog_timeout_s;
 
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + ": missing value");
-      return argv[++i];
-    };
-    if (a == "--scenario") scenario_name = value();
-    else if (a == "--scenarios-file") scenarios_file = value();
-    else if (a == "--scene") scene_file = value();
-    else if (a == "--start") { start_v = numbers(a, value(), 4); have_start = true; }
-    else if (a == "--goal") { goal_v = numbers(a, value(), 2); have_goal = true; }
-    else if (a == "--duration") { duration = number(a, value()); have_duration = true; }
-    else if (a == "--seed") run.camera.seed = static_cast<std::uint64_t>(number(a, value()));
-    else if (a == "--timestep") core_config.timestep_s = number(a, value());
-    else if (a == "--control-rate") core_config.control_rate_hz = number(a, value());
-    else if (a == "--drift-z") core_config.drift_z_mps = number(a, value());
-    else if (a == "--push") {
-      const std::vector<double> p = numbers(a, value(), 5);
-      core_config.pushes.push_back(ForcePush{p[0], p[1], Eigen::Vector3d(p[2], p[3], p[4])});
-    } else if (a == "--camera") {
-      const std::string v = value();
-      if (v != "on" && v != "off") usage("--camera: expected on or off, got '" + v + "'");
-      run.camera_enabled = v == "on";
-    } else if (a == "--camera-width") run.camera.width = static_cast<int>(number(a, value()));
-    else if (a == "--camera-height") run.camera.height = static_cast<int>(number(a, value()));
-    else if (a == "--lockstep") run.lockstep = true;
-    else if (a == "--realtime") run.lockstep = false;
-    else if (a == "--lockstep-timeout") run.lockstep_timeout_s = number(a, value());
-    else if (a == "--watchdog-ms") core_config.watchdog_timeout_s = 1e-3 * number(a, value());
-    else if (a == "--stuck-window") run.monitor.stuck_window_s = number(a, value());
-    else if (a == "--summary") summary_file = value();
-    else if (a == "--lcm-url") lcm_url = value();
-    else if (a == "--repo") repo = value();
-    else if (a == "--help" || a == "-h") usage("help");
-    else usage("unknown option '" + a + "'");
+  CLI::App app("sim_anymal: MuJoCo simulation of ANYmal C speaking LCM (ROBOT_STATE, IMU, POINT_CLOUD out; "
+               "JOINT_COMMAND in).\n"
+               "  sim_anymal (--scenario NAME [--scenarios-file FILE] | --scene FILE --start x,y,z,yaw --goal x,y) "
+               "[options]",
+               "sim_anymal");
+  app.option_defaults()->always_capture_default();
+  auto* scenario_opt = app.add_option("--scenario", scenario_name, "scenario of --scenarios-file")->default_str("none");
+  app.add_option("--scenarios-file", scenarios_file, "scenario file")->default_str("<repo>/config/scenarios.yaml");
+  auto* scene_opt = app.add_option("--scene", scene_file, "an MJCF terrain file (with --start and --goal)")
+                        ->default_str("none");
+  auto* start_opt = cli::addNumberList(app, "--start", start_v, 4, 4, "x,y,z,yaw", "start pose")
+                        ->default_str("the scenario's");
+  auto* goal_opt = cli::addNumberList(app, "--goal", goal_v, 2, 2, "x,y", "goal")->default_str("the scenario's");
+  scenario_opt->excludes(scene_opt);
+  scene_opt->needs(start_opt)->needs(goal_opt);
+  auto* duration_opt = app.add_option("--duration", duration, "simulated time limit [s]")
+                           ->check(cli::positive())
+                           ->default_str("the scenario's, else 30");
+  app.add_option("--seed", run.camera.seed, "random seed (camera noise)")->check(cli::atLeast(0));
+  app.add_option("--timestep", core_config.timestep_s, "physics step [s]; must divide the control period")
+      ->check(cli::positive());
+  app.add_option("--control-rate", core_config.control_rate_hz, "state / command rate [Hz]")->check(cli::positive());
+  app.add_option("--drift-z", core_config.drift_z_mps, "odometry drift of the published base z [m/s]");
+  app.add_option("--stuck-window", run.monitor.stuck_window_s,
+                 "stuck = < 0.1 m progress toward the goal in this many seconds; 0 = off")
+      ->check(cli::atLeast(0.0));
+  app.add_option("--push", pushes, "force on the base: start [s], duration [s], force [N] (repeatable)")
+      ->type_name("T0,DUR,FX,FY,FZ")
+      ->check(cli::numberList(5, 5, "T0,DUR,FX,FY,FZ"))
+      ->default_str("none");
+  app.add_option("--camera", camera, "simulated depth camera")->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--camera-width", run.camera.width, "depth image width [px]")->check(CLI::Range(1, 100000));
+  app.add_option("--camera-height", run.camera.height, "depth image height [px]")->check(CLI::Range(1, 100000));
+  auto* lockstep_flag = app.add_flag("--lockstep", "time mode (the default): wait for the answer to every state");
+  auto* realtime_flag = app.add_flag("--realtime", "time mode: step against the wall clock, watchdog on");
+  lockstep_flag->excludes(realtime_flag);
+  app.add_option("--lockstep-timeout", run.lockstep_timeout_s, "lockstep: wall-clock wait for one answer [s]")
+      ->check(cli::positive());
+  app.add_option("--watchdog-ms", watchdog_ms, "realtime: maximum command age [ms]")->check(cli::positive());
+  app.add_option("--summary", summary_file, "write the run summary as JSON there")->default_str("none");
+  app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
+  app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
+  const auto checks = [&] {
+    if (scenario_name.empty() && scene_file.empty()) throw CLI::ValidationError("give one of --scenario and --scene");
+  };
+  if (const auto rc = cli::parse(app, argc, argv, checks)) return *rc;
+  const bool have_start = start_opt->count() > 0, have_goal = goal_opt->count() > 0;
+  const bool have_duration = duration_opt->count() > 0;
+  run.lockstep = realtime_flag->count() == 0;
+  run.camera_enabled = camera == "on";
+  core_config.watchdog_timeout_s = 1e-3 * watchdog_ms;
+  for (const std::string& p : pushes) {
+    const std::vector<double> v = *cli::toNumberList(p, 5, 5);
+    core_config.pushes.push_back(ForcePush{v[0], v[1], Eigen::Vector3d(v[2], v[3], v[4])});
   }
-  if (scenario_name.empty() == scene_file.empty()) usage("expected exactly one of --scenario and --scene");
-  if (!scene_file.empty() && !have_start) usage("--scene needs --start x,y,z,yaw");
-  if (!scene_file.empty() && !have_goal) usage("--scene needs --goal x,y");
   if (repo.empty()) repo = findRepo();
   if (scenarios_file.empty()) scenarios_file = (fs::path(repo) / "config/scenarios.yaml").string();
 
@@ -190,11 +177,12 @@ int main(int argc, char** argv) {
                  core.controlPeriod(), run.camera_enabled ? "on" : "off", run.camera.width, run.camera.height,
                  lcm_url.c_str());
     const RunSummary summary = runSimulation(core, lcm, run, &g_stop);
-    const std::string json = summaryJson(summary);
     if (!summary_file.empty()) {
-      std::ofstream out(summary_file);
-      out << json;
-      if (!out) throw ConfigError("--summary '" + summary_file + "': cannot write the file");
+      try {
+        app::writeJsonFile(summary_file, summaryJson(summary));
+      } catch (const std::exception& e) {
+        throw ConfigError(std::string("--summary: ") + e.what());
+      }
     }
     std::fprintf(stderr, "sim_anymal: %s%s%s after %.3f s simulated (%.3f s wall)%s%s\n", outcomeName(summary.outcome),
                  summary.failure_reason.empty() ? "" : ": ", summary.failure_reason.c_str(), summary.sim_time_s,

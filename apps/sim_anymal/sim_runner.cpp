@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <array>
 #include <cstdio>
 #include <mutex>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -116,34 +116,6 @@ void addNs(timespec& t, std::int64_t ns) {
   }
 }
 
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
-std::string num(double x) {
-  if (!std::isfinite(x)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", x);
-  return buf;
-}
-
 }  // namespace
 
 void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
@@ -177,6 +149,7 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   lcm::Subscription* sub = lcm.subscribe(ch::JOINT_COMMAND, &CommandInbox::onCommand, &inbox);
 
   RunSummary summary;
+  summary.lockstep = config.lockstep;
   std::unique_ptr<CameraWorker> worker;
   if (camera && !config.lockstep) {
     worker = std::make_unique<CameraWorker>(core.model(), *camera, lcm, core.config().drift_z_mps);
@@ -192,9 +165,20 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   clock_gettime(CLOCK_MONOTONIC, &deadline);
   const std::int64_t period_ns = std::llround(core.controlPeriod() * 1e9);
   bool interrupted = false;
+  bool all_feet_down_seen = false;
 
   for (;;) {
     const std::int64_t k = core.tick();
+    if (!summary.walk_start_s) {  // the walking phase starts at the first lift-off after all four were down
+      const std::array<bool, 4> feet = core.footContacts();
+      const bool all_down = feet[0] && feet[1] && feet[2] && feet[3];
+      if (all_down) {
+        all_feet_down_seen = true;
+      } else if (all_feet_down_seen) {
+        summary.walk_start_s = core.time();
+        summary.walk_start_xy = core.basePosition().head<2>();
+      }
+    }
     const int contact_geom = core.bodyContactGeom();
     const char* contact_name = contact_geom >= 0 ? mj_id2name(&core.model(), mjOBJ_GEOM, contact_geom) : nullptr;
     if (contact_geom >= 0 && contact_name == nullptr) contact_name = "unnamed";
@@ -280,7 +264,11 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   summary.sim_time_s = core.time();
   summary.final_base = core.basePosition();
   summary.distance_m = (summary.final_base.head<2>() - config.start.p_WB.head<2>()).norm();
-  summary.mean_velocity_mps = summary.sim_time_s > 0.0 ? summary.distance_m / summary.sim_time_s : 0.0;
+  summary.mean_velocity_overall_mps = summary.sim_time_s > 0.0 ? summary.distance_m / summary.sim_time_s : 0.0;
+  if (summary.walk_start_s && summary.sim_time_s > *summary.walk_start_s) {
+    summary.mean_velocity_mps = (summary.final_base.head<2>() - summary.walk_start_xy).norm() /
+                                (summary.sim_time_s - *summary.walk_start_s);
+  }
   summary.start = config.start;
   summary.goal = config.monitor.goal_xy;
   summary.watchdog_trips = core.watchdogTrips();
@@ -291,31 +279,33 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   return summary;
 }
 
-std::string summaryJson(const RunSummary& s) {
-  std::ostringstream o;
-  o << "{\n"
-    << "  \"success\": " << (s.outcome == Outcome::kGoal ? "true" : "false") << ",\n"
-    << "  \"outcome\": " << jsonString(outcomeName(s.outcome)) << ",\n"
-    << "  \"failure_reason\": " << jsonString(s.failure_reason) << ",\n"
-    << "  \"sim_time_s\": " << num(s.sim_time_s) << ",\n"
-    << "  \"distance_m\": " << num(s.distance_m) << ",\n"
-    << "  \"duration_s\": " << num(s.sim_time_s) << ",\n"
-    << "  \"mean_velocity_mps\": " << num(s.mean_velocity_mps) << ",\n"
-    << "  \"start\": [" << num(s.start.p_WB.x()) << ", " << num(s.start.p_WB.y()) << ", " << num(s.start.p_WB.z())
-    << ", " << num(s.start.yaw) << "],\n"
-    << "  \"goal\": [" << num(s.goal.x()) << ", " << num(s.goal.y()) << "],\n"
-    << "  \"final_base\": [" << num(s.final_base.x()) << ", " << num(s.final_base.y()) << ", "
-    << num(s.final_base.z()) << "],\n"
-    << "  \"watchdog_trips\": " << s.watchdog_trips << ",\n"
-    << "  \"wall_time_s\": " << num(s.wall_time_s) << ",\n"
-    << "  \"camera_frames\": " << s.camera_frames << ",\n"
-    << "  \"camera_frames_skipped\": " << s.camera_frames_skipped << ",\n"
-    << "  \"realtime_overruns\": " << s.realtime_overruns << ",\n"
-    << "  \"ticks\": " << s.ticks << ",\n"
-    << "  \"mujoco_warnings\": " << s.mujoco_warnings << ",\n"
-    << "  \"mujoco_warning_text\": " << jsonString(s.mujoco_warning_text) << "\n"
-    << "}\n";
-  return o.str();
+app::Json summaryJson(const RunSummary& s) {
+  using app::Json;
+  const auto optional = [](const std::optional<double>& x) { return x ? Json(*x) : Json(nullptr); };
+  Json j = Json::object();
+  j["success"] = s.outcome == Outcome::kGoal;
+  j["outcome"] = outcomeName(s.outcome);
+  j["failure_reason"] = s.failure_reason;
+  j["time_mode"] = s.lockstep ? "lockstep" : "realtime";
+  j["sim_time_s"] = s.sim_time_s;
+  j["distance_m"] = s.distance_m;
+  j["duration_s"] = s.sim_time_s;
+  j["mean_velocity_mps"] = optional(s.mean_velocity_mps);
+  j["mean_velocity_overall_mps"] = s.mean_velocity_overall_mps;
+  j["walk_start_s"] = optional(s.walk_start_s);
+  j["walk_start_base"] = s.walk_start_s ? Json::array({s.walk_start_xy.x(), s.walk_start_xy.y()}) : Json(nullptr);
+  j["start"] = Json::array({s.start.p_WB.x(), s.start.p_WB.y(), s.start.p_WB.z(), s.start.yaw});
+  j["goal"] = Json::array({s.goal.x(), s.goal.y()});
+  j["final_base"] = Json::array({s.final_base.x(), s.final_base.y(), s.final_base.z()});
+  j["watchdog_trips"] = s.watchdog_trips;
+  j["wall_time_s"] = s.wall_time_s;
+  j["camera_frames"] = s.camera_frames;
+  j["camera_frames_skipped"] = s.camera_frames_skipped;
+  j["realtime_overruns"] = s.lockstep ? Json(nullptr) : Json(s.realtime_overruns);  // lockstep: no deadline
+  j["ticks"] = s.ticks;
+  j["mujoco_warnings"] = s.mujoco_warnings;
+  j["mujoco_warning_text"] = s.mujoco_warning_text;
+  return j;
 }
 
 }  // namespace perceptive::sim

@@ -17,12 +17,14 @@
 /// published base position (the sim plays the state estimator for both).
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <lcm/lcm-cpp.hpp>
 #include <perceptive_lcm/point_cloud_t.hpp>
 
 #include "depth_camera.hpp"
+#include "json_file.hpp"
 #include "sim_core.hpp"
 #include "trial_monitor.hpp"
 
@@ -39,12 +41,22 @@ struct RunConfig {
 };
 
 /// What the run did (written as JSON by summaryJson).
+///
+/// Walking phase: it starts at the first tick at which a foot is off the ground after a tick at which all
+/// four feet were in contact at once (the robot is dropped at the start; the stand-up keeps all four feet
+/// down). Its mean velocity excludes the drop and the stand-up.
 struct RunSummary {
+  bool lockstep = true;             ///< time mode of the run
   Outcome outcome = Outcome::kRunning;
   std::string failure_reason;
   double sim_time_s = 0.0;
   double distance_m = 0.0;          ///< straight-line xy distance of the base from its start [m]
-  double mean_velocity_mps = 0.0;   ///< distance_m / sim_time_s
+  double mean_velocity_overall_mps = 0.0;  ///< distance_m / sim_time_s (includes drop and stand-up)
+  std::optional<double> walk_start_s;      ///< start of the walking phase [s]; none if it never walked
+  Eigen::Vector2d walk_start_xy = Eigen::Vector2d::Zero();  ///< base xy (ground truth) then [m]
+  /// xy distance from walk_start_xy to the final base / (sim_time_s − walk_start_s) [m/s]; none if the
+  /// robot never walked (or started on the last tick).
+  std::optional<double> mean_velocity_mps;
   StartPose start;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
   Eigen::Vector3d final_base = Eigen::Vector3d::Zero();  ///< ground truth (no drift)
@@ -70,10 +82,11 @@ void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z
 RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
                          const std::atomic<bool>* stop = nullptr);
 
-/// The summary JSON of the protocol: {"success", "outcome", "failure_reason", "sim_time_s", "distance_m",
-/// "duration_s", "mean_velocity_mps", "start", "goal", "final_base", "watchdog_trips", "wall_time_s",
-/// "camera_frames"} plus "camera_frames_skipped", "realtime_overruns", "ticks", "mujoco_warnings",
-/// "mujoco_warning_text".
-std::string summaryJson(const RunSummary& summary);
+/// The summary JSON of the protocol: {"success", "outcome", "failure_reason", "time_mode", "sim_time_s",
+/// "distance_m", "duration_s", "mean_velocity_mps" (walking phase; null if the robot never walked),
+/// "mean_velocity_overall_mps", "walk_start_s" (null if none), "walk_start_base" ([x, y] or null), "start",
+/// "goal", "final_base", "watchdog_trips", "wall_time_s", "camera_frames"} plus "camera_frames_skipped",
+/// "realtime_overruns" (null in lockstep: no deadline), "ticks", "mujoco_warnings", "mujoco_warning_text".
+app::Json summaryJson(const RunSummary& summary);
 
 }  // namespace perceptive::sim

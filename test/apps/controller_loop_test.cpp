@@ -1,15 +1,20 @@
 // Tests of the perceptive_controller loop (apps/common): latency statistics, the control tick (decode →
 // Controller::update → encode → publish), the lockstep LCM node on an in-process memq:// LCM (never the
-// network), the lock-free state hand-off, and the JSON writer/reader the stats go through.
+// network), the lock-free state hand-off, and the JSON files the stats go through (nlohmann-json).
 #include <perceptive_lcm/joint_command_t.hpp>
 #include <perceptive_lcm/robot_state_t.hpp>
 
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
@@ -20,7 +25,7 @@
 #include "channels.hpp"
 #include "control_tick.hpp"
 #include "controller_node.hpp"
-#include "json.hpp"
+#include "json_file.hpp"
 #include "latency_stats.hpp"
 #include "lcm_convert.hpp"
 #include "perceptive/config/robot_config.hpp"
@@ -37,6 +42,7 @@ using perceptive::app::ControlTick;
 using perceptive::app::Json;
 using perceptive::app::LatencyHistogram;
 using perceptive::app::LoopStats;
+using perceptive::app::TimeMode;
 namespace msgs = perceptive_lcm;
 
 const std::string kRoot = PERCEPTIVE_SOURCE_DIR;
@@ -89,8 +95,8 @@ TEST(LatencyHistogramTest, TenthMicrosecondGridAndOverflow) {
   EXPECT_EQ(h.percentile(99.0), 0.0);
 }
 
-TEST(LoopStatsTest, OverrunsCountSlowTicksAndLateStarts) {
-  LoopStats s;
+TEST(LoopStatsTest, RealtimeOverrunsCountSlowTicksAndLateStarts) {
+  LoopStats s(TimeMode::kRealtime);
   const double period = 2500.0;
   s.recordTick(100.0, 0.0, period);   // fine
   s.recordTick(2600.0, 0.0, period);  // too slow
@@ -100,24 +106,50 @@ TEST(LoopStatsTest, OverrunsCountSlowTicksAndLateStarts) {
   EXPECT_EQ(s.ticks(), 5u);
   EXPECT_EQ(s.overruns(), 3u);
   EXPECT_EQ(s.lateStarts(), 2u);
+  EXPECT_EQ(s.ticksOverPeriod(), 2u);
   EXPECT_EQ(s.tickHistogram().max(), 3000.0);
   s.recordStatus(ControlStatus::kOk);
   s.recordStatus(ControlStatus::kInvalidState);
   s.recordStatus(ControlStatus::kInvalidState);
   const Json j = Json::parse(s.toJson().dump());
-  EXPECT_EQ(j.at("ticks").asNumber(), 5.0);
-  EXPECT_EQ(j.at("overruns").asNumber(), 3.0);
-  EXPECT_EQ(j.at("control_tick_us").at("max").asNumber(), 3000.0);
-  EXPECT_EQ(j.at("control_tick_us").at("p50").asNumber(), 2500.0);
-  EXPECT_EQ(j.at("controller_status_counts").at("invalid_state").asNumber(), 2.0);
-  EXPECT_EQ(j.at("controller_status_counts").at("ok").asNumber(), 1.0);
-  EXPECT_EQ(j.at("foothold_search_us").at("max").asNumber(), 0.0);
-  EXPECT_EQ(j.at("map_update_ms").at("p50").asNumber(), 0.0);
-  const auto& stages = j.at("stages_us").members();
+  EXPECT_EQ(j.at("time_mode"), "realtime");
+  EXPECT_EQ(j.at("ticks"), 5);
+  EXPECT_EQ(j.at("overruns"), 3);
+  EXPECT_EQ(j.at("late_starts"), 2);
+  EXPECT_EQ(j.at("ticks_over_period"), 2);
+  EXPECT_EQ(j.at("control_tick_us").at("max").get<double>(), 3000.0);
+  EXPECT_EQ(j.at("control_tick_us").at("p50").get<double>(), 2500.0);
+  EXPECT_EQ(j.at("controller_status_counts").at("invalid_state"), 2);
+  EXPECT_EQ(j.at("controller_status_counts").at("ok"), 1);
+  // No foothold search and no mapper run yet: their figures are null, not 0.
+  EXPECT_TRUE(j.at("foothold_search_us").is_null());
+  EXPECT_TRUE(j.at("map_update_ms").is_null());
+  const Json& stages = j.at("stages_us");
   ASSERT_EQ(stages.size(), 3u);
-  EXPECT_EQ(stages[0].first, "decode");
-  EXPECT_EQ(stages[1].first, "update");
-  EXPECT_EQ(stages[2].first, "encode_publish");
+  EXPECT_EQ(stages.begin().key(), "decode");
+  EXPECT_EQ(std::next(stages.begin()).key(), "update");
+  EXPECT_EQ(std::next(stages.begin(), 2).key(), "encode_publish");
+  EXPECT_NE(s.summaryText().find("overruns 3 (late starts 2)"), std::string::npos) << s.summaryText();
+}
+
+// Lockstep has no deadline: no overruns or late starts are reported, only the controller's own
+// compute+publish time against the period.
+TEST(LoopStatsTest, LockstepReportsTicksOverPeriodInsteadOfOverruns) {
+  LoopStats s(TimeMode::kLockstep);
+  const double period = 2500.0;
+  s.recordTick(100.0, 0.0, period);
+  s.recordTick(2600.0, 0.0, period);
+  s.recordTick(2500.0, 0.0, period);
+  const Json j = Json::parse(s.toJson().dump());
+  EXPECT_EQ(j.at("time_mode"), "lockstep");
+  EXPECT_EQ(j.at("ticks_over_period"), 1);
+  EXPECT_FALSE(j.contains("overruns"));
+  EXPECT_FALSE(j.contains("late_starts"));
+  EXPECT_EQ(j.at("control_tick_us").at("max").get<double>(), 2600.0);
+  EXPECT_TRUE(j.at("foothold_search_us").is_null());
+  const std::string text = s.summaryText();
+  EXPECT_NE(text.find("ticks over period 1"), std::string::npos) << text;
+  EXPECT_EQ(text.find("overruns "), std::string::npos) << text;
 }
 
 // A fake clock: each reading advances by 1.5 µs, so every timed stage lasts exactly 1.5 µs.
@@ -155,7 +187,7 @@ struct CollectSink final : perceptive::app::CommandSink {
 };
 
 TEST(LoopStatsTest, StageTimerHookRecordsControllerSubStages) {
-  LoopStats stats(fakeNow);
+  LoopStats stats(TimeMode::kLockstep, fakeNow);
   TimedEcho controller;
   ControlTick tick(controller, stats, fakeNow);
   CollectSink sink;
@@ -233,7 +265,7 @@ TEST(ControlTickTest, DecodeEncodeRoundTripTheProtocolFields) {
 
 TEST(ControlTickTest, NonFiniteStateIsAnsweredWithDamping) {
   StandStack stack;
-  LoopStats stats;
+  LoopStats stats(TimeMode::kLockstep);
   ControlTick tick(stack.controller, stats);
   CollectSink sink;
   tick.run(fakeState(0, 0.0), sink);
@@ -255,7 +287,7 @@ TEST(ControlTickTest, NonFiniteStateIsAnsweredWithDamping) {
 
 TEST(ControlTickTest, TickDoesNotAllocateAfterWarmUp) {
   StandStack stack;
-  LoopStats stats;
+  LoopStats stats(TimeMode::kLockstep);
   ControlTick tick(stack.controller, stats);
   CollectSink sink;
   msgs::robot_state_t s = fakeState(0, 0.0);
@@ -287,7 +319,7 @@ TEST(ControllerNodeTest, LockstepAnswersEveryStateWithItsSeq) {
   ASSERT_TRUE(lcm.good());
   StandStack stack;
   perceptive::OperatorCommand cmd;
-  perceptive::app::ControllerNode node(lcm, stack.controller, cmd, 0.0025);
+  perceptive::app::ControllerNode node(lcm, stack.controller, cmd, 0.0025, TimeMode::kLockstep);
   node.startLockstep();
 
   struct Recorder {
@@ -326,6 +358,7 @@ TEST(ControllerNodeTest, LockstepAnswersEveryStateWithItsSeq) {
   EXPECT_EQ(node.stats().statusCount(ControlStatus::kOk), seqs.size());
   EXPECT_EQ(node.tick().resets(), 1u);
   EXPECT_GT(node.stats().tickHistogram().max(), 0.0);
+  EXPECT_EQ(node.stats().toJson().at("time_mode"), "lockstep");
 }
 
 // Real-time node: ticks on its own thread at 400 Hz from the latest state; commands answer the
@@ -334,7 +367,8 @@ TEST(ControllerNodeTest, RealtimeTicksOnTheLatestState) {
   lcm::LCM lcm("memq://");
   ASSERT_TRUE(lcm.good());
   StandStack stack;
-  perceptive::app::ControllerNode node(lcm, stack.controller, perceptive::OperatorCommand{}, 0.0025);
+  perceptive::app::ControllerNode node(lcm, stack.controller, perceptive::OperatorCommand{}, 0.0025,
+                                      TimeMode::kRealtime);
   perceptive::app::RealtimeOptions ro;
   ro.fifo_priority = 0;
   const std::string sched = node.startRealtime(ro);
@@ -362,6 +396,8 @@ TEST(ControllerNodeTest, RealtimeTicksOnTheLatestState) {
   EXPECT_TRUE(std::is_sorted(answered.begin(), answered.end()));
   EXPECT_EQ(node.statesReceived(), 20u);
   EXPECT_GT(node.stats().ticks(), 0u);
+  EXPECT_EQ(node.stats().toJson().at("time_mode"), "realtime");
+  EXPECT_TRUE(node.stats().toJson().contains("overruns"));
 }
 
 // --- TripleBuffer --------------------------------------------------------------------------------------
@@ -406,56 +442,56 @@ TEST(TripleBufferTest, ConsumerSeesLatestCompleteValueAcrossThreads) {
   EXPECT_EQ(tb.read().a, n);
 }
 
-// --- JSON -----------------------------------------------------------------------------------------------
+// --- JSON files (nlohmann-json) -------------------------------------------------------------------------
 
-TEST(JsonTest, WritesAndReadsBack) {
+TEST(JsonFileTest, WritesAndReadsBackInOrderWithNonFiniteAsNull) {
   Json j = Json::object();
   j["success"] = true;
   j["failure_reason"] = "";
   j["distance_m"] = 0.1;
   j["ticks"] = std::uint64_t{1200};
-  j["start"] = Json::numbers({0.0, -1.5, 0.56, 3.141592653589793});
+  j["start"] = Json::array({0.0, -1.5, 0.56, 3.141592653589793});
   j["nested"]["text"] = "quote \" backslash \\ tab \t newline \n é";
-  j["nested"]["nothing"] = Json();
+  j["nested"]["nothing"] = nullptr;
   j["nan"] = std::numeric_limits<double>::quiet_NaN();
-  for (int indent : {-1, 2}) {
-    const Json r = Json::parse(j.dump(indent));
-    EXPECT_TRUE(r.at("success").asBool());
-    EXPECT_EQ(r.at("failure_reason").asString(), "");
-    EXPECT_EQ(r.at("distance_m").asNumber(), 0.1);  // shortest round-trip form
-    EXPECT_EQ(r.at("ticks").asNumber(), 1200.0);
-    ASSERT_EQ(r.at("start").items().size(), 4u);
-    EXPECT_EQ(r.at("start").items()[3].asNumber(), 3.141592653589793);
-    EXPECT_EQ(r.at("nested").at("text").asString(), "quote \" backslash \\ tab \t newline \n é");
-    EXPECT_TRUE(r.at("nested").at("nothing").isNull());
-    EXPECT_TRUE(r.at("nan").isNull());
-    EXPECT_EQ(r.members().front().first, "success");  // insertion order kept
-  }
-  EXPECT_EQ(j.at("ticks").dump(), "1200");
-  EXPECT_EQ(Json::numbers({1, 2.5}).dump(), "[1, 2.5]");
+  j["inf"] = -std::numeric_limits<double>::infinity();
+  const std::string path = "/tmp/controller_loop_test_" + std::to_string(getpid()) + ".json";
+  perceptive::app::writeJsonFile(path, j);
+  const Json r = perceptive::app::readJsonFile(path);
+  std::remove(path.c_str());
+  EXPECT_TRUE(r.at("success").get<bool>());
+  EXPECT_EQ(r.at("failure_reason"), "");
+  EXPECT_EQ(r.at("distance_m").get<double>(), 0.1);  // shortest round-trip form
+  EXPECT_EQ(r.at("ticks"), 1200);
+  ASSERT_EQ(r.at("start").size(), 4u);
+  EXPECT_EQ(r.at("start")[3].get<double>(), 3.141592653589793);
+  EXPECT_EQ(r.at("nested").at("text"), "quote \" backslash \\ tab \t newline \n é");
+  EXPECT_TRUE(r.at("nested").at("nothing").is_null());
+  // Non-finite numbers are written as null.
+  EXPECT_TRUE(r.at("nan").is_null());
+  EXPECT_TRUE(r.at("inf").is_null());
+  EXPECT_NE(j.dump(-1).find(R"("nan":null,"inf":null)"), std::string::npos) << j.dump(-1);
+  EXPECT_EQ(r.begin().key(), "success");  // insertion order kept
+  EXPECT_EQ(r.dump(), j.dump());
 }
 
-TEST(JsonTest, ParsesStandardTextAndRejectsMalformed) {
-  const Json r = Json::parse(R"( {"a": [1, -2.5e3, true, false, null, "\u00e9\ud83d\ude00"], "b": {}} )");
-  EXPECT_EQ(r.at("a").items()[1].asNumber(), -2500.0);
-  EXPECT_EQ(r.at("a").items()[5].asString(), "\xc3\xa9\xf0\x9f\x98\x80");
-  EXPECT_TRUE(r.at("b").members().empty());
-  const auto error = [](const std::string& text) {
+TEST(JsonFileTest, ErrorsNameTheFile) {
+  const auto error = [](const std::string& path) {
     try {
-      Json::parse(text);
-    } catch (const perceptive::app::JsonError& e) {
+      perceptive::app::readJsonFile(path);
+    } catch (const std::runtime_error& e) {
       return std::string(e.what());
     }
     return std::string("no error");
   };
-  EXPECT_EQ(error("{\"a\": 1,}"), "JSON: at byte 8: expected a string key, got '}'");
-  EXPECT_EQ(error("[1 2]"), "JSON: at byte 3: expected ',' or ']', got '2'");
-  EXPECT_EQ(error("01"), "JSON: at byte 1: expected end of input, got '1'");
-  EXPECT_EQ(error("\"abc"), "JSON: at byte 4: expected '\"', got end of input");
-  EXPECT_EQ(error("nul"), "JSON: at byte 0: expected a value, got 'n'");
-  EXPECT_EQ(error("{\"k\": 1, \"k\": 2}"), "JSON: at byte 14: expected unique keys (duplicate 'k'), got '2'");
-  EXPECT_THROW(r.at("missing"), perceptive::app::JsonError);
-  EXPECT_THROW(r.at("a").asNumber(), perceptive::app::JsonError);
+  EXPECT_EQ(error("/nonexistent/stats.json"), "/nonexistent/stats.json: cannot open the file");
+  const std::string path = "/tmp/controller_loop_test_bad_" + std::to_string(getpid()) + ".json";
+  std::ofstream(path) << "{\"a\": 1,}";
+  const std::string e = error(path);
+  std::remove(path.c_str());
+  EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << e;
+  EXPECT_NE(e.find("parse error"), std::string::npos) << e;
+  EXPECT_THROW(perceptive::app::writeJsonFile("/nonexistent/dir/x.json", Json::object()), std::runtime_error);
 }
 
 }  // namespace

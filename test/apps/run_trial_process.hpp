@@ -1,6 +1,7 @@
 #pragma once
 // Runs the built run_trial executable as a child process for the integration tests: stdout (the JSON
-// report) and stderr (the children's logs) captured separately, exit status decoded.
+// report, parsed with nlohmann-json by the tests: json_file.hpp) and stderr (the children's logs)
+// captured separately, exit status decoded. runCommand runs any command that starts no LCM (e.g. --help).
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -44,6 +45,20 @@ inline TrialResult runTrial(const std::string& args) {
   }
   std::remove(err_path.c_str());
   rmdir(dir);
+  return r;
+}
+
+/// `command` through the shell, stdout and stderr captured together in `out`. Only for commands that
+/// start no LCM process (multi-process trials go through runTrial: private network namespace).
+inline TrialResult runCommand(const std::string& command) {
+  TrialResult r;
+  FILE* p = popen((command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
 

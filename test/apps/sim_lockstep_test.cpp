@@ -140,11 +140,20 @@ TEST(SimLockstep, PdResponderHoldsStandingHeightForTwoSeconds) {
     EXPECT_GT(r.responder.cloud_sizes[i], 50000) << i;  // 424 x 240 on flat ground
   }
   EXPECT_EQ(s.mujoco_warnings, 0) << s.mujoco_warning_text;
-  const std::string json = summaryJson(s);
-  EXPECT_NE(json.find("\"success\": false"), std::string::npos);
-  EXPECT_NE(json.find("\"outcome\": \"timeout\""), std::string::npos);
-  EXPECT_NE(json.find("\"camera_frames\": 12"), std::string::npos);
-  EXPECT_NE(json.find("\"start\": [0, 0, 0.54060965, 0]"), std::string::npos) << json;
+  // The robot starts standing with all four feet down and never lifts one: no walking phase.
+  EXPECT_FALSE(s.walk_start_s.has_value());
+  EXPECT_FALSE(s.mean_velocity_mps.has_value());
+  EXPECT_NEAR(s.mean_velocity_overall_mps, s.distance_m / 2.0, 1e-12);
+  const app::Json json = app::Json::parse(summaryJson(s).dump(2));  // through text, as run_trial reads it
+  EXPECT_EQ(json.at("success"), false);
+  EXPECT_EQ(json.at("outcome"), "timeout");
+  EXPECT_EQ(json.at("time_mode"), "lockstep");
+  EXPECT_EQ(json.at("camera_frames"), 12);
+  EXPECT_EQ(json.at("start"), app::Json::array({0.0, 0.0, kStandingZ, 0.0})) << json.dump();
+  EXPECT_TRUE(json.at("mean_velocity_mps").is_null());
+  EXPECT_TRUE(json.at("walk_start_s").is_null());
+  EXPECT_TRUE(json.at("realtime_overruns").is_null());  // lockstep: no deadline
+  EXPECT_EQ(json.at("mean_velocity_overall_mps").get<double>(), s.mean_velocity_overall_mps);
   std::printf("[ info ] lockstep stand 2 s: base z in [%.4f, %.4f] (standing %.4f), wall %.2f s\n", z_min, z_max,
               kStandingZ, s.wall_time_s);
 
@@ -162,7 +171,7 @@ TEST(SimLockstep, NoControllerEndsWithControllerTimeout) {
   EXPECT_EQ(r.summary.failure_reason, "controller_timeout");
   EXPECT_EQ(r.summary.ticks, 0);
   EXPECT_GE(r.summary.wall_time_s, 0.05);
-  EXPECT_NE(summaryJson(r.summary).find("\"outcome\": \"controller_timeout\""), std::string::npos);
+  EXPECT_EQ(summaryJson(r.summary).at("outcome"), "controller_timeout");
 }
 
 // The robot's joints are only damped (MODE_DAMPING answers): it sinks onto a bump under the front of its

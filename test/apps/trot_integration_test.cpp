@@ -1,6 +1,6 @@
 // Integration test of the trot (issue #7's CI trial): run_trial starts the simulator and the controller
-// (--controller trot, LocomotionController) as LCM processes inside its private network namespace,
-// lockstep, blind mode, flat ground, 0.3 m/s forward for 10 s of simulated time. Label "integration";
+// (--controller-kind trot, LocomotionController) as LCM processes inside its private network namespace,
+// lockstep, blind pipeline (--controller blind), flat ground, 0.3 m/s forward for 10 s of simulated time. Label "integration";
 // skipped when the binaries are not built in this build tree. The full 60 s campaign is
 // apps/run_trial/campaign_issue7.sh (by hand).
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <string>
 
-#include "json.hpp"
+#include "json_file.hpp"
 #include "run_trial_process.hpp"
 
 namespace {
@@ -35,39 +35,65 @@ TEST(TrotIntegrationTest, BlindFlatTrotAt03MpsWalksTenSecondsWithoutFalling) {
   const Json rep = Json::parse(r.out);
   const Json& sim = rep.at("sim");
   // Ten seconds without a fall: the 5 m goal is out of reach in 10 s, so the trial ends by time.
-  EXPECT_EQ(sim.at("outcome").asString(), "timeout") << r.err;
-  EXPECT_EQ(rep.at("failure_reason").asString(), "timeout");
-  EXPECT_EQ(sim.at("watchdog_trips").asNumber(), 0.0);
-  const auto& base = sim.at("final_base").items();
+  EXPECT_EQ(sim.at("outcome").get<std::string>(), "timeout") << r.err;
+  EXPECT_EQ(rep.at("failure_reason").get<std::string>(), "timeout");
+  EXPECT_EQ(sim.at("watchdog_trips").get<double>(), 0.0);
+  const Json& base = sim.at("final_base");
   ASSERT_EQ(base.size(), 3u);
-  EXPECT_NEAR(base[2].asNumber(), 0.52, 0.02);   // walking height (config torso.nominal_height_m)
-  EXPECT_NEAR(base[1].asNumber(), 0.0, 0.1);     // kept its heading
+  EXPECT_NEAR(base[2].get<double>(), 0.52, 0.02);   // walking height (config torso.nominal_height_m)
+  EXPECT_NEAR(base[1].get<double>(), 0.0, 0.1);     // kept its heading
   // 1 s stand-up, 0.5 s settle, then 8.5 s at 0.3 m/s: 2.55 m at perfect tracking.
-  EXPECT_GT(base[0].asNumber(), 2.0);
-  EXPECT_LT(base[0].asNumber(), 2.8);
+  EXPECT_GT(base[0].get<double>(), 2.0);
+  EXPECT_LT(base[0].get<double>(), 2.8);
+
+  // Mean velocity over the walking phase (from the first foot lift-off after the stand-up), within 10 %
+  // of the command, and above the overall figure, which includes the drop and the stand-up.
+  ASSERT_TRUE(rep.at("walk_start_s").is_number()) << rep.dump(2);
+  const double walk_start = rep.at("walk_start_s").get<double>();
+  EXPECT_GT(walk_start, 1.0);  // after the 1 s stand-up ramp
+  EXPECT_LT(walk_start, 2.0);
+  const double v_walk = rep.at("mean_velocity_mps").get<double>();
+  const double v_overall = rep.at("mean_velocity_overall_mps").get<double>();
+  EXPECT_NEAR(v_walk, 0.3, 0.03);
+  EXPECT_GT(v_walk, v_overall);
+  EXPECT_NEAR(v_overall, rep.at("distance_m").get<double>() / 10.0, 1e-9);
+  EXPECT_EQ(sim.at("mean_velocity_mps"), rep.at("mean_velocity_mps"));
+  EXPECT_EQ(sim.at("walk_start_s"), rep.at("walk_start_s"));
+  std::printf("[ info ] trot 0.3 m/s: walking from %.4f s, mean velocity %.4f m/s walking, %.4f m/s overall\n",
+              walk_start, v_walk, v_overall);
+
+  // Lockstep: no deadline, so no overruns in the report; the compute time against the period instead.
+  EXPECT_EQ(rep.at("time_mode").get<std::string>(), "lockstep");
+  EXPECT_FALSE(rep.contains("overruns"));
+  EXPECT_FALSE(rep.contains("late_starts"));
+  EXPECT_TRUE(rep.at("ticks_over_period").is_number());
+  EXPECT_TRUE(rep.at("foothold_search_us").is_null());
+  EXPECT_TRUE(rep.at("map_update_ms").is_null());
 
   const Json& cs = rep.at("controller_stats");
-  EXPECT_EQ(cs.at("controller").asString(), "trot");
-  EXPECT_EQ(cs.at("mode").asString(), "blind");
-  EXPECT_EQ(cs.at("controller_status_counts").at("ok").asNumber(), cs.at("ticks").asNumber());
+  EXPECT_EQ(cs.at("controller_kind").get<std::string>(), "trot");
+  EXPECT_EQ(cs.at("controller").get<std::string>(), "blind");
+  EXPECT_EQ(cs.at("time_mode").get<std::string>(), "lockstep");
+  EXPECT_FALSE(cs.contains("mode"));
+  EXPECT_EQ(cs.at("controller_status_counts").at("ok").get<double>(), cs.at("ticks").get<double>());
   const Json& l = cs.at("locomotion");
   // Velocity tracking over the walking ticks (measured base twist in the control frame).
-  const auto& meas = l.at("mean_measured_twist").items();
-  EXPECT_NEAR(meas[0].asNumber(), 0.3, 0.05);
-  EXPECT_NEAR(meas[1].asNumber(), 0.0, 0.02);
-  EXPECT_NEAR(meas[2].asNumber(), 0.0, 0.02);
-  EXPECT_EQ(l.at("wbc_failures").asNumber(), 0.0);
-  EXPECT_EQ(l.at("invalid_states").asNumber(), 0.0);
+  const Json& meas = l.at("mean_measured_twist");
+  EXPECT_NEAR(meas[0].get<double>(), 0.3, 0.05);
+  EXPECT_NEAR(meas[1].get<double>(), 0.0, 0.02);
+  EXPECT_NEAR(meas[2].get<double>(), 0.0, 0.02);
+  EXPECT_EQ(l.at("wbc_failures").get<double>(), 0.0);
+  EXPECT_EQ(l.at("invalid_states").get<double>(), 0.0);
   // Every 8th tick plans (50 Hz); nearly all plans are accepted and the tick uses them.
-  EXPECT_GT(l.at("plans_solved").asNumber(), 0.95 * l.at("plan_requests").asNumber());
-  EXPECT_GT(l.at("plan_ticks").asNumber(), 0.95 * (l.at("ticks").asNumber() - l.at("stand_up_ticks").asNumber()));
+  EXPECT_GT(l.at("plans_solved").get<double>(), 0.95 * l.at("plan_requests").get<double>());
+  EXPECT_GT(l.at("plan_ticks").get<double>(), 0.95 * (l.at("ticks").get<double>() - l.at("stand_up_ticks").get<double>()));
   // About 8.5 s / 0.8 s × 4 touch-downs, each within 1 cm of its swing target horizontally.
-  EXPECT_GT(l.at("touchdowns").asNumber(), 36.0);
-  const auto& td = l.at("mean_touchdown_error_m").items();
-  EXPECT_LT(std::hypot(td[0].asNumber(), td[1].asNumber()), 0.01);
+  EXPECT_GT(l.at("touchdowns").get<double>(), 36.0);
+  const Json& td = l.at("mean_touchdown_error_m");
+  EXPECT_LT(std::hypot(td[0].get<double>(), td[1].get<double>()), 0.01);
   // The six sub-stages are timed into the stats.
   for (const char* s : {"schedule", "footholds", "plan", "swing", "wbc", "impedance"}) {
-    EXPECT_GT(cs.at("stages_us").at(s).at("p50").asNumber(), 0.0) << s;
+    EXPECT_GT(cs.at("stages_us").at(s).at("p50").get<double>(), 0.0) << s;
   }
 }
 
@@ -80,13 +106,13 @@ TEST(TrotIntegrationTest, BlindFlatTrotReachesAGoalAndTheReportSaysSuccess) {
       "--seed 2 --sim-arg --camera --sim-arg off");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json rep = Json::parse(r.out);
-  EXPECT_TRUE(rep.at("success").asBool()) << r.out;
-  EXPECT_EQ(rep.at("outcome").asString(), "goal");
-  EXPECT_EQ(rep.at("failure_reason").asString(), "");
+  EXPECT_TRUE(rep.at("success").get<bool>()) << r.out;
+  EXPECT_EQ(rep.at("outcome").get<std::string>(), "goal");
+  EXPECT_EQ(rep.at("failure_reason").get<std::string>(), "");
   // 1.5 s of stand-up and settling, then 1.2 m (goal radius 0.3 m) at about 0.3 m/s: ~5.5 s.
-  EXPECT_GT(rep.at("duration_s").asNumber(), 4.5);
-  EXPECT_LT(rep.at("duration_s").asNumber(), 7.0);
-  EXPECT_NEAR(rep.at("distance_m").asNumber(), 1.2, 0.1);
+  EXPECT_GT(rep.at("duration_s").get<double>(), 4.5);
+  EXPECT_LT(rep.at("duration_s").get<double>(), 7.0);
+  EXPECT_NEAR(rep.at("distance_m").get<double>(), 1.2, 0.1);
 }
 
 }  // namespace
