@@ -420,7 +420,8 @@ TEST(TripleBufferTest, ConsumerSeesLatestCompleteValueAcrossThreads) {
   std::atomic<bool> done{false};
   const std::int64_t n = 200000;
   std::thread producer([&] {
-    for (std::int64_t i = 1; i <= n; ++i) {
+    // From 7 on: the consumer may read the 6 above before the first value of this thread arrives.
+    for (std::int64_t i = 7; i <= n; ++i) {
       tb.writeSlot() = {i, i};
       tb.publish();
     }
