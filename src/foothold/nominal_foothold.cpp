@@ -4,7 +4,6 @@
 #include <sstream>
 
 #include "perceptive/common/errors.hpp"
-#include "perceptive/planning/terrain_plane.hpp"
 
 namespace perceptive {
 

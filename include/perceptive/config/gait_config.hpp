@@ -1,12 +1,28 @@
 #pragma once
 /// \file
-/// Loader of the periodic gaits in config/gaits.yaml into perceptive::GaitPattern (gait/gait_pattern.hpp).
+/// Periodic gait description perceptive::GaitPattern (plain data) and its loader from config/gaits.yaml.
+///
+/// GaitPattern is defined here, in the config stage, because the loader fills it and config lies beneath
+/// gait in the stage order (docs/architecture.md): config may not include gait. The gait stage consumes it
+/// through gait/gait_pattern.hpp, which includes this header.
+#include <array>
 #include <string>
 #include <vector>
 
-#include "perceptive/gait/gait_pattern.hpp"
+#include "perceptive/common/legs.hpp"
 
 namespace perceptive {
+
+/// One periodic gait (immutable data), consumed by the contact schedule (paper Sec. V-A). Phase runs over
+/// [0, 1) once per cycle; leg i lifts off at phase `liftoff_phase[i]` and swings for
+/// `swing_fraction[i] * cycle_s` seconds, then stands until its next lift-off. A leg with
+/// swing_fraction 0 never swings (standing).
+struct GaitPattern {
+  std::string name;                               ///< e.g. "trot"
+  double cycle_s = 0.8;                           ///< stride period [s], > 0
+  std::array<double, kNumLegs> liftoff_phase{};   ///< per leg (LF, RF, LH, RH), each in [0, 1)
+  std::array<double, kNumLegs> swing_fraction{};  ///< per leg, each in [0, 1)
+};
 
 /// Loads a gait file of the layout
 /// ```

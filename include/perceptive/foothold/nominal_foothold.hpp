@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 
 #include "perceptive/config/controller_config.hpp"
+#include "perceptive/foothold/default_foot_vector.hpp"  // eq. (3)
 #include "perceptive/map/terrain.hpp"
 
 namespace perceptive {

@@ -1,6 +1,8 @@
 #pragma once
 /// \file
 /// Local terrain plane, control frame C and default foot vector (paper Sec. IV-A, eq. (3), Sec. V-C).
+/// defaultFootVector() itself is defined in foothold/default_foot_vector.hpp (foothold lies beneath
+/// planning and uses it) and provided here through that include.
 ///
 /// The plane z = a x + b y + c (world frame W) is fitted by least squares through foot positions:
 ///  - for the control frame C and the default footholds: the current foot of each grounded leg and the
@@ -15,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "perceptive/common/legs.hpp"
+#include "perceptive/foothold/default_foot_vector.hpp"  // defaultFootVector, eq. (3)
 
 namespace perceptive {
 
@@ -50,15 +53,6 @@ PlaneFitStatus fitTerrainPlane(const Eigen::Ref<const Eigen::Matrix3Xd>& p_W, Te
 /// sin(yaw), a cos(yaw) + b sin(yaw)) lies in the plane with yaw exactly `yaw_rad`, z_C =
 /// plane.normal(), y_C = z_C x x_C. A proper rotation for every finite plane.
 Eigen::Matrix3d controlFrameRotation(const TerrainPlane& plane, double yaw_rad);
-
-/// Default vector from the limb thigh (HFE centre) to the default foot location, eq. (3):
-/// p_thigh->foot = -l_nom * (kappa * e_z + (1 - kappa) * n_plane), in W [m].
-/// \param l_nom_m nominal leg extension [m]; \param kappa in [0, 1] (kappa < 1 leans back uphill);
-/// \param n_plane_W unit plane normal (dim 3). Not normalised afterwards, exactly as eq. (3).
-inline Eigen::Vector3d defaultFootVector(double l_nom_m, double kappa,
-                                         const Eigen::Vector3d& n_plane_W) {
-  return -l_nom_m * (kappa * Eigen::Vector3d::UnitZ() + (1.0 - kappa) * n_plane_W);  // eq. (3)
-}
 
 /// Keeps the per-leg stance foot positions the plane of Sec. IV-A is fitted through and holds the
 /// two planes (control/default-foothold plane and torso-orientation plane). Mutable data only;
