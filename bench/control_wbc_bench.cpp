@@ -47,7 +47,7 @@ struct Setup {
   perceptive::ControllerConfig controller = perceptive::loadControllerConfig(kRoot + "/config/controller.yaml");
   perceptive::RobotModel model = perceptive::RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf, [this] {
     perceptive::RobotModelOptions o;
-    o.armature = robot.armature_kgm2[0];
+    o.armature = perceptive::JointArmature::fromPerType(robot.armature_kgm2);
     return o;
   }());
   std::vector<WbcInput> ticks4, ticks2;

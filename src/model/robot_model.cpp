@@ -274,7 +274,7 @@ void crbaFromInertias(const RobotModel& model, RobotData& d) {
       M(6 + i, col) = Mij;
       M(col, 6 + i) = Mij;
     }
-    M(col, col) += model.options().armature;
+    M(col, col) += model.options().armature[j];
   }
   const double inv_m = 1.0 / C.m;
   d.com_W.noalias() = d.p_WB + R * (C.h * inv_m);
@@ -483,7 +483,7 @@ const Vector18d& rnea(const RobotModel& model, RobotData& data, const Eigen::Ref
   const Vector18d a_fixed = a;
   accelerations(data, v, &a_fixed, A);
   rneaBackward(data, A, gravityOffset(model, data), data.tau);
-  for (std::size_t j = 0; j < kNumJoints; ++j) data.tau[6 + j] += model.options().armature * a[6 + j];
+  for (std::size_t j = 0; j < kNumJoints; ++j) data.tau[6 + j] += model.options().armature[j] * a[6 + j];
   return data.tau;
 }
 

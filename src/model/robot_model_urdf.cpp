@@ -78,8 +78,12 @@ RobotModel RobotModelBuilder::build(const std::string& xml, const std::string& s
                                     const RobotModelOptions& options) {
   auto fail = [&src](const std::string& what) -> ModelError { return ModelError(src + ": " + what); };
 
-  if (!(options.armature >= 0.0) || !std::isfinite(options.armature)) {
-    throw fail("option armature must be finite and >= 0, got " + std::to_string(options.armature));
+  for (std::size_t j = 0; j < kNumJoints; ++j) {
+    const double a = options.armature[j];
+    if (!(a >= 0.0) || !std::isfinite(a)) {
+      throw fail("option armature of joint " + expectedJointName(j) + " must be finite and >= 0, got " +
+                 std::to_string(a));
+    }
   }
   if (!options.gravity.allFinite()) throw fail("option gravity must be finite, got " + fmt(options.gravity));
 

@@ -192,7 +192,7 @@ std::unique_ptr<MjReference> loadReference(const std::string& urdf_text, const R
     const int id = mj_name2id(m, mjOBJ_JOINT, model.jointName(j).c_str());
     ref->qadr[j] = m->jnt_qposadr[id];
     ref->dadr[j] = m->jnt_dofadr[id];
-    m->dof_armature[ref->dadr[j]] = model.options().armature;
+    m->dof_armature[ref->dadr[j]] = model.options().armature[j];
   }
   for (std::size_t l = 0; l < kNumLegs; ++l) {
     ref->foot[l] = mj_name2id(m, mjOBJ_BODY, (std::string(kLegNames[l]) + "_FOOT").c_str());
@@ -298,7 +298,9 @@ TEST_P(RobotModelMujocoTest, ModelLayoutMatches) {
 
 TEST_P(RobotModelMujocoTest, DynamicsKinematicsAndJacobiansMatch) {
   RobotModelOptions opt;
-  opt.armature = 0.01;
+  // A different armature on every joint, so M is compared with MuJoCo's per-dof armature joint by joint
+  // (loadReference sets dof_armature from the joint's name).
+  for (std::size_t j = 0; j < kNumJoints; ++j) opt.armature[j] = 0.01 + 0.001 * static_cast<double>(j);
   opt.gravity = Vector3d(0.2, -0.3, -9.81);  // not axis-aligned, to exercise the base rotation
   const std::string text = urdfText();
   const RobotModel model = RobotModel::fromUrdfString(text, GetParam(), opt);

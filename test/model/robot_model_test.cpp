@@ -283,8 +283,39 @@ TEST(RobotModelErrors, BadOptions) {
     RobotModel::fromUrdfString(test::makeTestUrdf(), "opts.urdf", opt);
     FAIL() << "expected ModelError";
   } catch (const ModelError& e) {
-    EXPECT_NE(std::string(e.what()).find("opts.urdf: option armature must be finite and >= 0"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("opts.urdf: option armature of joint LF_HAA must be finite and >= 0"),
+              std::string::npos)
+        << e.what();
   }
+  // One bad entry among valid ones: the error names that joint.
+  for (const double bad : {-1e-6, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    RobotModelOptions one;
+    one.armature = JointArmature::fromPerType({0.01, 0.02, 0.03});
+    one.armature[jointIndex(Leg::RH, 1)] = bad;
+    try {
+      RobotModel::fromUrdfString(test::makeTestUrdf(), "opts.urdf", one);
+      FAIL() << "expected ModelError for " << bad;
+    } catch (const ModelError& e) {
+      EXPECT_NE(std::string(e.what()).find("opts.urdf: option armature of joint RH_HFE must be finite and >= 0"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(JointArmature, PerTypeScalarAndPerJointConstruction) {
+  const JointArmature per_type = JointArmature::fromPerType({0.01, 0.02, 0.03});
+  for (Leg leg : {Leg::LF, Leg::RF, Leg::LH, Leg::RH}) {
+    EXPECT_EQ(per_type[jointIndex(leg, 0)], 0.01);
+    EXPECT_EQ(per_type[jointIndex(leg, 1)], 0.02);
+    EXPECT_EQ(per_type[jointIndex(leg, 2)], 0.03);
+  }
+  const JointArmature scalar = 0.05;  // the former scalar option: the same on every joint
+  for (std::size_t j = 0; j < kNumJoints; ++j) EXPECT_EQ(scalar[j], 0.05);
+  std::array<double, kNumJoints> values{};
+  for (std::size_t j = 0; j < kNumJoints; ++j) values[j] = 0.1 * static_cast<double>(j);
+  EXPECT_EQ(JointArmature(values).kgm2, values);
+  EXPECT_EQ(JointArmature().kgm2, (std::array<double, kNumJoints>{}));
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -451,6 +482,44 @@ TEST_F(RobotModelTest, MassMatrixIsSymmetricPositiveDefiniteWithArmature) {
     EXPECT_LT((diff.diagonal().tail<12>().array() - 0.01).abs().maxCoeff(), 1e-15);
     diff.diagonal().tail<12>().setZero();
     EXPECT_LT(diff.cwiseAbs().maxCoeff(), 1e-15);
+  }
+}
+
+// Distinct armatures per joint: M and the RNEA torque differ from the armature-free model exactly by each
+// joint's own armature on its own diagonal entry M(6 + j, 6 + j) (times a_j), nowhere else.
+TEST_F(RobotModelTest, PerJointArmatureLandsOnItsOwnDiagonalEntry) {
+  RobotModelOptions opt;
+  std::array<double, kNumJoints> expected{};
+  for (std::size_t j = 0; j < kNumJoints; ++j) expected[j] = 0.001 * static_cast<double>(j + 1);
+  opt.armature = expected;
+  // and as RobotConfig gives it: one value per type, spread over the legs in jointIndex order
+  RobotModelOptions per_type;
+  per_type.armature = JointArmature::fromPerType({0.004, 0.02, 0.1});
+  const RobotModel with_arm = RobotModel::fromUrdfString(test::makeTestUrdf(), "a.urdf", opt);
+  const RobotModel with_type = RobotModel::fromUrdfString(test::makeTestUrdf(), "a.urdf", per_type);
+  RobotData d(model), da(with_arm), dt(with_type);
+  Sampler s;
+  for (int trial = 0; trial < 20; ++trial) {
+    const Vector19d q = s.q();
+    const Vector18d v = s.v();
+    const Vector18d a = s.v(5.0);
+    const Matrix18d M = crba(model, d, q);
+    Matrix18d M_expected = M;
+    Vector18d tau_expected = rnea(model, d, q, v, a);
+    Matrix18d M_type_expected = M;
+    for (std::size_t j = 0; j < kNumJoints; ++j) {
+      M_expected(6 + j, 6 + j) += expected[j];
+      tau_expected[6 + j] += expected[j] * a[6 + j];
+    }
+    for (Leg leg : {Leg::LF, Leg::RF, Leg::LH, Leg::RH}) {
+      M_type_expected(6 + jointIndex(leg, 0), 6 + jointIndex(leg, 0)) += 0.004;  // HAA
+      M_type_expected(6 + jointIndex(leg, 1), 6 + jointIndex(leg, 1)) += 0.02;   // HFE
+      M_type_expected(6 + jointIndex(leg, 2), 6 + jointIndex(leg, 2)) += 0.1;    // KFE
+    }
+    EXPECT_LT((crba(with_arm, da, q) - M_expected).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((crba(with_type, dt, q) - M_type_expected).cwiseAbs().maxCoeff(), 1e-15);
+    EXPECT_LT((rnea(with_arm, da, q, v, a) - tau_expected).cwiseAbs().maxCoeff(),
+              1e-12 * tau_expected.cwiseAbs().maxCoeff());
   }
 }
 

@@ -21,7 +21,7 @@
 /// ## Dynamics
 ///   M(q) v̇ + h(q, v) = τ,   h = C(q, v) v + g(q),   τ ∈ R^18 (base force in world, base moment in base
 ///   frame, 12 joint torques) — the generalized forces dual to v, i.e. MuJoCo's qfrc_* layout.
-/// M includes `RobotModelOptions::armature` on the 12 joint diagonal entries (MuJoCo's dof_armature).
+/// M includes `RobotModelOptions::armature[j]` on joint j's diagonal entry (MuJoCo's dof_armature).
 ///
 /// ## Bodies
 /// Body 0 is the base; body 1 + 3·leg + k (k = 0 HIP, 1 THIGH, 2 SHANK) is the body moved by joint
@@ -62,11 +62,41 @@ constexpr std::size_t bodyIndex(Leg leg, std::size_t k) { return 1 + kJointsPerL
 /// Joint index (0..11) of joint k (0 HAA, 1 HFE, 2 KFE) of a leg; velocity index is 6 + this.
 constexpr std::size_t jointIndex(Leg leg, std::size_t k) { return kJointsPerLeg * index(leg) + k; }
 
+/// Reflected rotor inertia of each joint [kg·m²] (MuJoCo's dof_armature), entry jointIndex(leg, k) for
+/// legs LF, RF, LH, RH × k = 0 HAA, 1 HFE, 2 KFE (the q/v joint order). The robot config gives one value
+/// per joint type (RobotConfig::armature_kgm2, HAA/HFE/KFE); fromPerType() spreads it over the four legs.
+///
+/// Converts implicitly from one double (the same armature on every joint) so that code written when the
+/// option was a single scalar, `options.armature = 0.01`, keeps its meaning.
+struct JointArmature {
+  std::array<double, kNumJoints> kgm2{};  ///< per joint [kg·m²], each >= 0 and finite
+
+  constexpr JointArmature() = default;
+  /// Every joint `every_joint_kgm2` [kg·m²].
+  constexpr JointArmature(double every_joint_kgm2) {  // NOLINT(google-explicit-constructor): see above
+    for (double& a : kgm2) a = every_joint_kgm2;
+  }
+  /// One value per joint, in jointIndex() order.
+  constexpr JointArmature(const std::array<double, kNumJoints>& per_joint_kgm2)  // NOLINT: as above
+      : kgm2(per_joint_kgm2) {}
+  /// Per joint type (HAA, HFE, KFE), the same on every leg, e.g. RobotConfig::armature_kgm2.
+  static constexpr JointArmature fromPerType(const std::array<double, kJointsPerLeg>& haa_hfe_kfe_kgm2) {
+    JointArmature a;
+    for (std::size_t j = 0; j < kNumJoints; ++j) a.kgm2[j] = haa_hfe_kfe_kgm2[j % kJointsPerLeg];
+    return a;
+  }
+  /// Armature of joint `joint` (0..11) [kg·m²]. Precondition: joint < kNumJoints.
+  constexpr double operator[](std::size_t joint) const { return kgm2[joint]; }
+  constexpr double& operator[](std::size_t joint) { return kgm2[joint]; }
+};
+
 /// Options of RobotModel, fixed at construction.
 struct RobotModelOptions {
-  /// Reflected rotor inertia [kg·m²] added to each of the 12 joint diagonal entries of M
-  /// (MuJoCo's dof_armature; the simulator's MJCF uses 0.01). Must be >= 0.
-  double armature = 0.0;
+  /// Reflected rotor inertia [kg·m²] added to each joint's own diagonal entry M(6 + j, 6 + j)
+  /// (MuJoCo's dof_armature; the simulator's MJCF uses 0.01 on every joint). Each must be >= 0 and
+  /// finite. Set per type from the robot config with
+  /// `options.armature = JointArmature::fromPerType(robot_config.armature_kgm2)`.
+  JointArmature armature;
   /// Gravity acceleration in the world frame [m/s²].
   Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
 };
@@ -99,7 +129,7 @@ class RobotModel {
   /// between are allowed and lumped); joint axes +x, +y, +y and unrotated joint origins (both after
   /// composing preceding fixed joints); a link <LEG>_FOOT rigidly attached to the shank; every link mass
   /// >= 0 and positive-definite inertia for every link with mass > 0; every moving body mass > 0;
-  /// options.armature >= 0 and finite gravity.
+  /// every options.armature[j] finite and >= 0 (the error names the joint) and finite gravity.
   /// \throws ModelError naming `source_name`, the element and what was expected vs found.
   static RobotModel fromUrdfString(const std::string& urdf_xml, const std::string& source_name,
                                    const RobotModelOptions& options = {});
