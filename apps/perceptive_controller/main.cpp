@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     period_s = 1.0 / ccfg.control_rate_hz;
     const std::string urdf = (!robot.urdf.empty() && robot.urdf[0] == '/') ? robot.urdf : repo + "/" + robot.urdf;
     RobotModelOptions mopt;
-    mopt.armature = robot.armature_kgm2[0];
+    mopt.armature = JointArmature::fromPerType(robot.armature_kgm2);  // one per joint, as configured
     const RobotModel model = RobotModel::fromUrdfFile(urdf, mopt);
     if (controller_kind == "stand") {
       StandControllerParams sp;

@@ -26,7 +26,7 @@ std::unique_ptr<LocomotionController> makeController(RobotState& stand) {
   const RobotConfig robot = loadRobotConfig(kRoot + "/config/robot.yaml");
   const ControllerConfig config = loadControllerConfig(kRoot + "/config/controller.yaml");
   RobotModelOptions o;
-  o.armature = robot.armature_kgm2[0];
+  o.armature = JointArmature::fromPerType(robot.armature_kgm2);
   const RobotModel model = RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf, o);
   stand.p_WB = Eigen::Vector3d(0.0, 0.0, robot.nominal_base_height_m);
   stand.q_j = robot.q_j_stand;

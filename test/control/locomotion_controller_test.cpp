@@ -34,7 +34,7 @@ struct Fixture {
   FootholdConfig foothold = loadFootholdConfig(kRoot + "/config/foothold.yaml");
   RobotModel model = RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf, [this] {
     RobotModelOptions o;
-    o.armature = robot.armature_kgm2[0];
+    o.armature = JointArmature::fromPerType(robot.armature_kgm2);
     return o;
   }());
 };

@@ -44,7 +44,7 @@ struct Fixture {
   RobotConfig robot = perceptive::loadRobotConfig(kRoot + "/config/robot.yaml");
   RobotModel model = RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf, [this] {
     RobotModelOptions o;
-    o.armature = robot.armature_kgm2[0];
+    o.armature = perceptive::JointArmature::fromPerType(robot.armature_kgm2);
     return o;
   }());
 };

@@ -53,7 +53,7 @@ struct Fixture {
   perceptive::ControllerConfig controller = perceptive::loadControllerConfig(kRoot + "/config/controller.yaml");
   RobotModel model = RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf, [this] {
     RobotModelOptions o;
-    o.armature = robot.armature_kgm2[0];
+    o.armature = perceptive::JointArmature::fromPerType(robot.armature_kgm2);
     return o;
   }());
   WbcParams params() const { return perceptive::makeWbcParams(controller, robot); }
