@@ -50,8 +50,9 @@ zmp:
   path_weight: 1.0
   max_iterations: 100
   max_wall_time_s: 0.02      # real-time deadline of one solve (the app's planner thread enforces it)
-  lockstep_latency_ticks: 2  # lockstep: a plan requested at tick k is usable from tick k + 2 (measured
-                             # real-time latency, docs/results.md); at most locomotion.plan_every_n_ticks
+  lockstep_latency_ticks: 3  # lockstep: a plan requested at tick k is usable from tick k + 3: the real-time
+                             # planner thread's measured latency (mean 2.56 ticks, median 2-3, max 8 over
+                             # 4350 plans; docs/results.md); at most locomotion.plan_every_n_ticks
 
 # The locomotion controller (perceptive::LocomotionController): start-up, plan hand-off, command
 # smoothing, touch-down handling, swing shaping, safe state.

@@ -1,4 +1,4 @@
-// Integration test of the trot (issue #7's CI trial): run_trial starts the simulator and the controller
+// Integration tests of the trot (issue #7 CI trial; issue #10 lockstep determinism): run_trial starts the simulator and the controller
 // (--controller-kind trot, LocomotionController) as LCM processes inside its private network namespace,
 // lockstep, blind pipeline (--controller blind), flat ground, 0.3 m/s forward for 10 s of simulated time. Label "integration";
 // skipped when the binaries are not built in this build tree. The full 60 s campaign is
@@ -113,6 +113,60 @@ TEST(TrotIntegrationTest, BlindFlatTrotReachesAGoalAndTheReportSaysSuccess) {
   EXPECT_GT(rep.at("duration_s").get<double>(), 4.5);
   EXPECT_LT(rep.at("duration_s").get<double>(), 7.0);
   EXPECT_NEAR(rep.at("distance_m").get<double>(), 1.2, 0.1);
+}
+
+// Removes every figure that measures wall-clock time (it differs between any two runs), recursively.
+void dropWallClockFigures(Json& j) {
+  if (!j.is_object()) return;
+  for (auto it = j.begin(); it != j.end();) {
+    const std::string& k = it.key();
+    const bool wall = k == "wall_time_s" || k == "ticks_over_period" || k == "scheduling" ||
+                      (k.size() > 3 && (k.compare(k.size() - 3, 3, "_us") == 0 || k.compare(k.size() - 3, 3, "_ms") == 0));
+    if (wall) {
+      it = j.erase(it);
+    } else {
+      dropWallClockFigures(it.value());
+      ++it;
+    }
+  }
+}
+
+// First path at which two JSON values differ ("" if equal), for the failure message.
+std::string firstDifference(const Json& a, const Json& b, const std::string& path = "") {
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (!b.contains(it.key())) return path + "/" + it.key() + " (missing in the second)";
+      const std::string d = firstDifference(it.value(), b.at(it.key()), path + "/" + it.key());
+      if (!d.empty()) return d;
+    }
+    return a.size() == b.size() ? "" : path + " (extra keys in the second)";
+  }
+  return a == b ? "" : path + ": " + a.dump() + " vs " + b.dump();
+}
+
+// Lockstep is deterministic for a seed with the planner in the loop (the plan of tick k usable at tick
+// k + L, solved between ticks): two trials on the blocks scene, camera on (its noise is seeded), give the
+// same report up to the wall-clock figures: same distance to the last bit, same plan and touch-down counts.
+TEST(TrotIntegrationTest, TwoLockstepTrialsWithTheSameSeedGiveIdenticalReports) {
+  if (!haveBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+  const std::string args =
+      "--scenario blocks --controller perceptive --controller-kind trot --velocity 0.3 --duration 6 --seed 7";
+  Json rep[2];
+  for (int run = 0; run < 2; ++run) {
+    const Result r = runTrial(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    rep[run] = Json::parse(r.out);
+    dropWallClockFigures(rep[run]);
+  }
+  EXPECT_EQ(firstDifference(rep[0], rep[1]), "");
+  // Not vacuous: the trial walked, planned with the modelled latency and the camera ran.
+  EXPECT_GT(rep[0].at("distance_m").get<double>(), 1.0);
+  const Json& loco = rep[0].at("controller_stats").at("locomotion");
+  EXPECT_GT(loco.at("plans_solved").get<double>(), 50.0);
+  EXPECT_EQ(rep[0].at("controller_stats").at("planner").at("kind").get<std::string>(), "lockstep");
+  EXPECT_EQ(loco.at("plan_latency_ticks").at("max").get<double>(),
+            rep[0].at("controller_stats").at("planner").at("latency_ticks").get<double>());
+  EXPECT_GT(rep[0].at("sim").at("camera_frames").get<double>(), 30.0);
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_EQ(c.zmp.path_weight, 1.0);
   EXPECT_EQ(c.zmp.max_iterations, 100);
   EXPECT_EQ(c.zmp.max_wall_time_s, 0.02);
-  EXPECT_EQ(c.zmp.lockstep_latency_ticks, 2);
+  EXPECT_EQ(c.zmp.lockstep_latency_ticks, 3);
   const LocomotionConfig& l = c.locomotion;
   EXPECT_EQ(l.gait, "trot");
   EXPECT_EQ(l.stand_up_duration_s, 1.0);
@@ -101,7 +101,7 @@ TEST(ControllerConfig, LocomotionFlagOfWrongType) {
 }
 
 TEST(ControllerConfig, LockstepLatencyLongerThanTheRequestPeriod) {
-  const std::string p = mutatedConfig("controller.yaml", "  lockstep_latency_ticks: 2 ", "  lockstep_latency_ticks: 9 ");
+  const std::string p = mutatedConfig("controller.yaml", "  lockstep_latency_ticks: 3 ", "  lockstep_latency_ticks: 9 ");
   EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
             p + ": key 'zmp.lockstep_latency_ticks': expected at most locomotion.plan_every_n_ticks (8), got 9");
 }

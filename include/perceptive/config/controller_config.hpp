@@ -71,7 +71,7 @@ struct ZmpConfig {
   double max_wall_time_s = 0.02;
   /// Lockstep: the plan requested at tick k becomes usable at tick k + lockstep_latency_ticks [ticks],
   /// in [1, locomotion.plan_every_n_ticks]: models the real-time planner's latency (docs/results.md).
-  std::int64_t lockstep_latency_ticks = 2;
+  std::int64_t lockstep_latency_ticks = 3;
 };
 
 /// The locomotion controller's own parameters (section `locomotion`; LocomotionController, control/).
