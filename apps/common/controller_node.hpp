@@ -3,7 +3,9 @@
 /// The perceptive_controller's LCM node: subscribes ROBOT_STATE and answers with JOINT_COMMAND, in one
 /// of the protocol's two time modes.
 ///  * Lockstep: event driven — each received state runs one tick in the LCM handler and publishes the
-///    command at once (state_seq = that state's seq). Overrun = compute+publish longer than a period.
+///    command at once (state_seq = that state's seq). No deadline, so no overruns: the stats count the
+///    ticks whose compute+publish exceeded a period (ticks_over_period). A LockstepPlanner, if given,
+///    solves the ZMP plan between ticks (before and after each tick, untimed).
 ///  * Real time: a dedicated thread ticks at 1/period with absolute-time sleeps (clock_nanosleep,
 ///    TIMER_ABSTIME, CLOCK_MONOTONIC) on the latest state handed over lock-free by the LCM thread; it
 ///    never blocks on LCM. SCHED_FIFO and CPU pinning when permitted. Overrun = compute+publish longer

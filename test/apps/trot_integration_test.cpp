@@ -2,7 +2,7 @@
 // (--controller-kind trot, LocomotionController) as LCM processes inside its private network namespace,
 // lockstep, blind pipeline (--controller blind), flat ground, 0.3 m/s forward for 10 s of simulated time. Label "integration";
 // skipped when the binaries are not built in this build tree. The full 60 s campaign is
-// apps/run_trial/campaign_issue7.sh (by hand).
+// apps/run_trial/campaign_trot.sh (by hand).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
