@@ -188,8 +188,11 @@ std::array<bool, 4> SimCore::footContacts() const {
   return contact;
 }
 
-int SimCore::bodyContactGeom() const {
+int SimCore::bodyContactGeom() const { return bodyContact().robot_geom; }
+
+SimCore::BodyContact SimCore::bodyContact() const {
   const SceneIndex& ix = scene_.index;
+  BodyContact out;
   for (int c = 0; c < d_->ncon; ++c) {
     const int g1 = d_->contact[c].geom1;
     const int g2 = d_->contact[c].geom2;
@@ -197,9 +200,22 @@ int SimCore::bodyContactGeom() const {
     const bool r2 = ix.is_robot_geom[g2] != 0;
     if (r1 == r2) continue;
     const int robot_geom = r1 ? g1 : g2;
-    if (std::find(ix.foot_geom.begin(), ix.foot_geom.end(), robot_geom) == ix.foot_geom.end()) return robot_geom;
+    if (std::find(ix.foot_geom.begin(), ix.foot_geom.end(), robot_geom) == ix.foot_geom.end()) {
+      out.robot_geom = robot_geom;
+      out.other_geom = r1 ? g2 : g1;
+      out.p_W = Eigen::Map<const Eigen::Vector3d>(d_->contact[c].pos);
+      return out;
+    }
   }
-  return -1;
+  return out;
+}
+
+std::array<Eigen::Vector3d, 4> SimCore::footPositions() const {
+  std::array<Eigen::Vector3d, 4> p{};
+  for (std::size_t i = 0; i < 4 && i < scene_.index.foot_geom.size(); ++i) {
+    p[i] = Eigen::Map<const Eigen::Vector3d>(d_->geom_xpos + 3 * scene_.index.foot_geom[i]);
+  }
+  return p;
 }
 
 double SimCore::heightAboveTerrain() const { return baseHeightAboveTerrain(*scene_.model, scene_.index, *d_); }

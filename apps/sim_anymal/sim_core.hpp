@@ -93,6 +93,16 @@ class SimCore {
   std::array<bool, 4> footContacts() const;
   /// A robot geom other than the foot spheres touching a non-robot geom, or -1.
   int bodyContactGeom() const;
+  /// The first robot–terrain contact of a non-foot robot geom (robot_geom < 0: none): the other geom and
+  /// the contact point in W [m].
+  struct BodyContact {
+    int robot_geom = -1;
+    int other_geom = -1;
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+  };
+  BodyContact bodyContact() const;
+  /// Positions of the four foot geoms in W [m], legs in the order LF, RF, LH, RH.
+  std::array<Eigen::Vector3d, 4> footPositions() const;
   /// Height of the base origin above the terrain below it [m] (baseHeightAboveTerrain).
   double heightAboveTerrain() const;
   /// Ground-truth base position (no drift) [m] and orientation.

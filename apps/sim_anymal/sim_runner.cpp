@@ -179,11 +179,19 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
         summary.walk_start_xy = core.basePosition().head<2>();
       }
     }
-    const int contact_geom = core.bodyContactGeom();
-    const char* contact_name = contact_geom >= 0 ? mj_id2name(&core.model(), mjOBJ_GEOM, contact_geom) : nullptr;
-    if (contact_geom >= 0 && contact_name == nullptr) contact_name = "unnamed";
+    const SimCore::BodyContact contact = core.bodyContact();
+    const auto geomName = [&](int g) {
+      const char* n = g >= 0 ? mj_id2name(&core.model(), mjOBJ_GEOM, g) : nullptr;
+      return n != nullptr ? n : "unnamed";
+    };
+    const char* contact_name = contact.robot_geom >= 0 ? geomName(contact.robot_geom) : nullptr;
     if (monitor.update(k, core.basePosition(), core.baseRotation(), core.heightAboveTerrain(), contact_name) !=
         Outcome::kRunning) {
+      if (contact.robot_geom >= 0 && monitor.outcome() == Outcome::kFall) {
+        summary.failure_contact = RunSummary::FailureContact{geomName(contact.robot_geom),
+                                                             geomName(contact.other_geom), contact.p_W,
+                                                             core.footPositions()};
+      }
       break;
     }
     if (stop != nullptr && stop->load()) {
@@ -305,6 +313,17 @@ app::Json summaryJson(const RunSummary& s) {
   j["ticks"] = s.ticks;
   j["mujoco_warnings"] = s.mujoco_warnings;
   j["mujoco_warning_text"] = s.mujoco_warning_text;
+  if (s.failure_contact) {
+    const auto& c = *s.failure_contact;
+    Json feet = Json::array();
+    for (const auto& p : c.p_W_feet) feet.push_back(Json::array({p.x(), p.y(), p.z()}));
+    j["failure_contact"] = {{"robot_geom", c.robot_geom},
+                            {"other_geom", c.other_geom},
+                            {"p_W", Json::array({c.p_W.x(), c.p_W.y(), c.p_W.z()})},
+                            {"p_W_feet", feet}};
+  } else {
+    j["failure_contact"] = nullptr;
+  }
   return j;
 }
 

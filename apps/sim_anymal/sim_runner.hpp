@@ -17,6 +17,7 @@
 /// published base position (the sim plays the state estimator for both).
 #include <atomic>
 #include <cstdint>
+#include <array>
 #include <optional>
 #include <string>
 
@@ -68,6 +69,13 @@ struct RunSummary {
   std::int64_t ticks = 0;
   int mujoco_warnings = 0;
   std::string mujoco_warning_text;  ///< e.g. "mjWARN_CONTACTFULL x3"; "" if none
+  /// A fall by body contact: what touched what, where, and where the feet were then (W [m]).
+  struct FailureContact {
+    std::string robot_geom, other_geom;
+    Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+    std::array<Eigen::Vector3d, 4> p_W_feet{};
+  };
+  std::optional<FailureContact> failure_contact;
 };
 
 /// Converts a depth frame to the message: utime, p_WS (+ drift_z_m on z), quat_WS, points.

@@ -184,9 +184,15 @@ class ZmpNlp : public Ipopt::TNLP {
       const double dt = T_[k] / static_cast<double>(N - 1);
       for (std::size_t s = firstSample(k); rows.count > 0 && s < N; ++s) {
         const double t = t0 + dt * static_cast<double>(s);
+        const double relax = boundaryRelax(k, s, N);
         for (std::size_t i = 0; i < rows.count; ++i) {
           const ZmpRow& z = rows.row[i];
-          keys_.push_back({RowType::kZmp, static_cast<std::uint8_t>(i), t, z.n, z.c, z.lo, z.hi});
+          // Polygon rows: flat mode n . p_zmp <= hi, terrain mode offset c (see boundaryRelax).
+          if (params_.terrain_following) {
+            keys_.push_back({RowType::kZmp, static_cast<std::uint8_t>(i), t, z.n, z.c + relax, z.lo, z.hi});
+          } else {
+            keys_.push_back({RowType::kZmp, static_cast<std::uint8_t>(i), t, z.n, z.c, z.lo, z.hi + relax});
+          }
         }
         if (params_.terrain_following) keys_.push_back({RowType::kLoad, 0, t});
       }
@@ -369,6 +375,19 @@ class ZmpNlp : public Ipopt::TNLP {
   // The current state (phase 0, tau = 0) fixes the ZMP there: no row for it (validate() checks it).
   static std::size_t firstSample(std::size_t k) { return k == 0 ? 1 : 0; }
 
+  // At the instant a two-foot segment phase meets a polygon phase (a foot touches down onto, or lifts
+  // off from, a trot diagonal), the ZMP is one point that must lie in both regions. When the segment is
+  // an edge of the polygon (two feet of a three-foot triangle: eq. (14) delayed one leg of a trot pair,
+  // Fig. 4), the polygon shrunk by the margin misses the segment's band and no plan would exist. At that
+  // sample the polygon's rows hold without the margin: band ∩ unshrunk hull, the inner half of the band.
+  // Returns how far the rows of phase k at sample s (of N) are relaxed [m].
+  double boundaryRelax(std::size_t k, std::size_t s, std::size_t N) const {
+    if (regions_[k].kind != SupportRegion::Kind::kPolygon) return 0.0;
+    const bool after_segment = s == 0 && k > 0 && regions_[k - 1].kind == SupportRegion::Kind::kSegment;
+    const bool before_segment = s + 1 == N && k + 1 < P_ && regions_[k + 1].kind == SupportRegion::Kind::kSegment;
+    return after_segment || before_segment ? params_.margin_m : 0.0;
+  }
+
   // First column of the lower-triangle row r (local to a phase) in the Hessian structure.
   int hessFirstColumn(int r) const { return params_.terrain_following || r < kCoeffs ? 0 : kCoeffs; }
 
@@ -455,7 +474,7 @@ class ZmpNlp : public Ipopt::TNLP {
             const TerrainRow t = terrainRow(k, z.n, b);
             const double P = t.p.dot(c), Q = t.q.dot(c);
             const double D = req_->gravity_mps2 + t.d.dot(c), Nn = t.n0 + t.nn.dot(c);
-            const double bi = z.c;
+            const double bi = z.c + boundaryRelax(k, s, N);
             if (g != nullptr) g[row] = (P * D - Nn * Q - bi * D) * inv_g;
             grad = (t.p * D + t.d * P - t.nn * Q - t.q * Nn - bi * t.d) * inv_g;
           }

@@ -115,6 +115,17 @@ TEST(RunTrialIntegrationTest, FallIsReportedWithExitZero) {
   const std::string reason = rep.at("failure_reason").get<std::string>();
   EXPECT_TRUE(reason == "orientation" || reason == "base_height" || reason.rfind("body_contact:", 0) == 0) << reason;
   EXPECT_EQ(reason, rep.at("sim").at("failure_reason").get<std::string>());
+  // A body-contact fall names both geoms and where they touched, with the feet at that instant.
+  const Json& fc = rep.at("sim").at("failure_contact");
+  if (reason.rfind("body_contact:", 0) == 0) {
+    ASSERT_TRUE(fc.is_object());
+    EXPECT_EQ("body_contact:" + fc.at("robot_geom").get<std::string>(), reason);
+    EXPECT_FALSE(fc.at("other_geom").get<std::string>().empty());
+    EXPECT_EQ(fc.at("p_W_feet").size(), 4u);
+    EXPECT_LT(std::abs(fc.at("p_W").at(2).get<double>()), 0.6);  // on or near the ground
+  } else {
+    EXPECT_TRUE(fc.is_null());
+  }
   EXPECT_GT(rep.at("duration_s").get<double>(), 1.0);  // not before the push
   EXPECT_LT(rep.at("duration_s").get<double>(), 3.0);
   // The controller answered every state up to the fall.

@@ -223,6 +223,14 @@ TEST(SimLockstep, BodyContactWithTerrainEndsTheRunAsFall) {
   const int g = core.bodyContactGeom();
   ASSERT_GE(g, 0);
   EXPECT_EQ(s.failure_reason, std::string("body_contact:") + mj_id2name(&core.model(), mjOBJ_GEOM, g));
+  // The summary says what touched what and where: the base's front face on the bump's top (z = 0.4), in
+  // the bump's footprint; and where the feet were (on the floor).
+  ASSERT_TRUE(s.failure_contact.has_value());
+  EXPECT_EQ("body_contact:" + s.failure_contact->robot_geom, s.failure_reason);
+  EXPECT_EQ(s.failure_contact->other_geom, "bump");
+  EXPECT_NEAR(s.failure_contact->p_W.z(), 0.4, 0.01);
+  EXPECT_LE(std::abs(s.failure_contact->p_W.x() - 0.47), 0.08 + 1e-3);
+  for (const Eigen::Vector3d& foot : s.failure_contact->p_W_feet) EXPECT_LT(foot.z(), 0.1);
   EXPECT_EQ(s.camera_frames, 0);
   std::printf("[ info ] damped robot: %s (%s) at t = %.4f s\n", outcomeName(s.outcome), s.failure_reason.c_str(),
               s.sim_time_s);

@@ -269,6 +269,52 @@ TEST(ZmpPlanner, TrotZmpInsideSupportOnDenseGrid) {
 }
 
 // A sweep over speeds and gait timings (two cycles each): every plan solves and keeps its ZMP in
+// Eq. (14) delays one leg of a trot pair (Fig. 4), so the contact schedule has short three-foot phases
+// next to the two-foot diagonals: LH touches down 7 ms before RF, and later LF lifts off 7 ms before RH.
+// Each triangle has the diagonal as an edge; the triangle shrunk by the margin misses the diagonal's band,
+// so the instant the two meet can only hold the band (the ZMP is continuous). Such a request was
+// reported infeasible on blocks; it must solve, with the ZMP on the band, in the unshrunk triangles and
+// inside the margin of the four-foot polygons on a dense grid.
+TEST(ZmpPlanner, ShortThreeFootPhasesBesideTrotDiagonalsAreFeasible) {
+  TrotScenario s;
+  s.cycles = 2;
+  s.two_leg_s = 0.36;
+  s.four_leg_s = 0.04;
+  const ZmpPlanRequest trot = makeTrot(s);
+  ASSERT_EQ(trot.phases.size(), 7u);  // A, 4, B, 4, A, 4, B
+  ZmpPlanRequest r = trot;
+  r.phases.clear();
+  const double d = 0.007;
+  // A (LF+RH), then LH lands early: [LF, LH, RH] for 7 ms, then all four.
+  SupportPhase a = trot.phases[0];
+  a.duration_s -= d;
+  SupportPhase touch = trot.phases[1];
+  touch.duration_s = d;
+  touch.in_contact = {true, false, true, true};
+  // The four-foot phase, then LF lifts off early: [RF, LH, RH] for 7 ms, then B (RF+LH).
+  SupportPhase four = trot.phases[1];
+  four.duration_s -= d;
+  SupportPhase lift = trot.phases[1];
+  lift.duration_s = d;
+  lift.in_contact = {false, true, true, true};
+  r.phases = {a, touch, four, lift, trot.phases[2], trot.phases[3], trot.phases[4]};
+  ZmpPlannerParams params;
+  params.line_tolerance_m = 0.01;  // config/controller.yaml: a band narrower than the margin (0.02)
+  ZmpPlanner planner(params);
+  ASSERT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);
+  const DenseCheck dense = checkDense(planner.plan(), r, 1000);
+  EXPECT_LE(dense.max_band_distance, params.line_tolerance_m + 0.5e-3);
+  EXPECT_LE(dense.max_cap_excess, -params.margin_m + 0.5e-3);
+  // Polygons (the triangles included): inside the feet's hull; the triangles meet the band at their
+  // shared edge, so inside the hull but not necessarily inside the margin.
+  EXPECT_LE(dense.max_polygon_excess, 0.5e-3);
+  // The same trot without the delays still keeps every polygon inside the margin.
+  ASSERT_EQ(planner.solve(trot), ZmpPlanStatus::kSolved);
+  EXPECT_LE(checkDense(planner.plan(), trot, 1000).max_polygon_excess, -params.margin_m + 0.5e-3);
+  std::printf("three-foot transitions: iterations %d, band %.5f m, polygon %.5f m\n", planner.info().iterations,
+              dense.max_band_distance, dense.max_polygon_excess);
+}
+
 // the support regions on the dense grid.
 TEST(ZmpPlanner, TrotSweepKeepsTheZmpInside) {
   ZmpPlannerParams params;
