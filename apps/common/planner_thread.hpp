@@ -26,7 +26,7 @@ class PlannerThread {
  public:
   /// Starts the planner and watchdog threads. `controller` must outlive this object. deadline_s > 0.
   /// poll_s: how long the planner sleeps when there is no new request (it bounds the hand-off latency).
-  PlannerThread(LocomotionController& controller, double deadline_s, double poll_s = 250e-6);
+  PlannerThread(LocomotionController& controller, double deadline_s, double poll_s = 1e-3);
   ~PlannerThread();
   PlannerThread(const PlannerThread&) = delete;
   PlannerThread& operator=(const PlannerThread&) = delete;

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
   std::string config_dir, repo, stats_path;
   std::string lcm_url = defaultLcmUrl();
   int cpu = -1;
+  double planner_poll_us = 1000.0;
   bool no_fifo = false;
   int ready_fd = -1;
 
@@ -84,6 +85,9 @@ int main(int argc, char** argv) {
   app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
   app.add_option("--stats", stats_path, "write the loop statistics as JSON at exit")->default_str("none");
   app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
+  app.add_option("--planner-poll-us", planner_poll_us,
+                 "realtime: the planner thread checks for a new plan request this often [us]")
+      ->check(CLI::Range(10.0, 20000.0));
   app.add_option("--cpu", cpu, "realtime: pin the loop thread to this CPU (-1: no pinning)")
       ->check(CLI::Range(-1, CPU_SETSIZE - 1));
   app.add_flag("--no-fifo", no_fifo, "realtime: do not request SCHED_FIFO");
@@ -185,7 +189,9 @@ int main(int argc, char** argv) {
   // Lockstep: LockstepPlanner solves them between ticks, usable zmp.lockstep_latency_ticks after the
   // request (the measured real-time latency), so a trial is deterministic for a seed.
   std::unique_ptr<PlannerThread> planner;
-  if (locomotion != nullptr && !lockstep) planner = std::make_unique<PlannerThread>(*locomotion, plan_deadline_s);
+  if (locomotion != nullptr && !lockstep) {
+    planner = std::make_unique<PlannerThread>(*locomotion, plan_deadline_s, 1e-6 * planner_poll_us);
+  }
   if (ready_fd >= 0) {
     const char byte = 'R';
     if (write(ready_fd, &byte, 1) != 1) {

@@ -1,6 +1,7 @@
-// Integration tests of the trot (issue #7 CI trial; issue #10 lockstep determinism): run_trial starts the simulator and the controller
-// (--controller-kind trot, LocomotionController) as LCM processes inside its private network namespace,
-// lockstep, blind pipeline (--controller blind), flat ground, 0.3 m/s forward for 10 s of simulated time. Label "integration";
+// Integration tests of the trot: run_trial starts the simulator and the controller (--controller-kind
+// trot, LocomotionController) as LCM processes inside its private network namespace, lockstep. Issue #7's
+// CI trial: blind pipeline (--controller blind), flat ground, 0.3 m/s forward for 10 s of simulated time;
+// issue #10: two lockstep trials with the same seed give identical reports. Label "integration";
 // skipped when the binaries are not built in this build tree. The full 60 s campaign is
 // apps/run_trial/campaign_trot.sh (by hand).
 #include <gtest/gtest.h>
