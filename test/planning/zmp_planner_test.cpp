@@ -271,10 +271,11 @@ TEST(ZmpPlanner, TrotZmpInsideSupportOnDenseGrid) {
 // A sweep over speeds and gait timings (two cycles each): every plan solves and keeps its ZMP in
 // Eq. (14) delays one leg of a trot pair (Fig. 4), so the contact schedule has short three-foot phases
 // next to the two-foot diagonals: LH touches down 7 ms before RF, and later LF lifts off 7 ms before RH.
-// Each triangle has the diagonal as an edge; the triangle shrunk by the margin misses the diagonal's band,
-// so the instant the two meet can only hold the band (the ZMP is continuous). Such a request was
-// reported infeasible on blocks; it must solve, with the ZMP on the band, in the unshrunk triangles and
-// inside the margin of the four-foot polygons on a dense grid.
+// Each triangle has the diagonal as an edge; the triangle shrunk by the margin misses the diagonal's band
+// (config: band 1 cm, margin 2 cm), and the ZMP is continuous, so at the instant the two meet only the
+// band ∩ the unshrunk triangle can hold. Such requests were infeasible on blocks; this one must solve, with
+// the ZMP in the band, inside the unshrunk triangles and inside the margin of the four-foot polygons on a
+// dense grid (with the relaxation switched off it is reported kInfeasible).
 TEST(ZmpPlanner, ShortThreeFootPhasesBesideTrotDiagonalsAreFeasible) {
   TrotScenario s;
   s.cycles = 2;
