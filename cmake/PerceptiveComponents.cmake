@@ -30,7 +30,7 @@ set(PERCEPTIVE_STAGE_USES_model common)
 set(PERCEPTIVE_STAGE_PUBLIC_DEPS_model eigen)
 set(PERCEPTIVE_STAGE_PRIVATE_DEPS_model urdfdom)    # robot_model_urdf.cpp
 
-set(PERCEPTIVE_STAGE_USES_map common)                # common: LatestValue (terrain_source.hpp)
+set(PERCEPTIVE_STAGE_USES_map common config)         # LatestValue (terrain_source.hpp); GridConfig (grid_map.hpp)
 set(PERCEPTIVE_STAGE_PUBLIC_DEPS_map eigen)
 set(PERCEPTIVE_STAGE_PRIVATE_DEPS_map "")           # + opencv with the elevation grid map (#8)
 

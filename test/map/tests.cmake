@@ -1,1 +1,2 @@
 perceptive_add_test(map/analytic_terrain_test.cpp)
+perceptive_add_test(map/grid_map_test.cpp)
