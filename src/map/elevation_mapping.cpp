@@ -1,0 +1,159 @@
+#include "perceptive/map/elevation_mapping.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace perceptive {
+
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+}
+
+ElevationMapping::ElevationMapping(const MappingConfig& config, const Eigen::Vector2d& center_W)
+    : config_(config), map_(config.grid, {kElevation, kVariance}, center_W) {
+  elevation_ = map_.layerIndex(kElevation);
+  variance_ = map_.layerIndex(kVariance);
+  const std::size_t n = static_cast<std::size_t>(map_.sizeX()) * static_cast<std::size_t>(map_.sizeY());
+  scan_h_.assign(n, kNaN);
+  scan_var_.assign(n, kNaN);
+  scan_cells_.reserve(n);
+  drift_diff_.reserve(n);
+}
+
+double ElevationMapping::pointSigma(double depth_m) const noexcept {
+  const SensorConfig& s = config_.sensor;
+  const double e = depth_m - s.quad_offset_m;
+  return s.sigma_const_m + s.sigma_quad_per_m * e * e;
+}
+
+ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcept {
+  ElevationUpdateStats st;
+  st.points = in.num_points;
+  float* h = map_.data(elevation_);
+  float* var = map_.data(variance_);
+  const std::size_t n_cells = scan_h_.size();
+  const HeightVarianceConfig& vc = config_.variance;
+  const auto vmin = static_cast<float>(vc.min_m2), vmax = static_cast<float>(vc.max_m2);
+  const double gate = vc.mahalanobis_threshold;
+
+  // 1. Process noise since the last update.
+  const double dt = have_last_ && std::isfinite(in.t_s) ? std::max(0.0, in.t_s - t_last_) : 0.0;
+  if (std::isfinite(in.t_s)) {
+    t_last_ = in.t_s;
+    have_last_ = true;
+  }
+  const auto q = static_cast<float>(vc.process_noise_m2_per_s * dt);
+  for (std::size_t c = 0; c < n_cells; ++c) {
+    if (std::isnan(h[c])) continue;
+    var[c] += q;
+    if (!(var[c] <= vmax)) {
+      h[c] = var[c] = kNaN;
+      ++st.cells_expired;
+    }
+  }
+
+  // 2.-3. Points into the per-cell scan.
+  if (!in.p_WS.allFinite() || !in.q_WS.coeffs().allFinite() || (in.points_S == nullptr && in.num_points > 0)) {
+    st.rejected_invalid = in.num_points;
+    return st;
+  }
+  const Eigen::Matrix3d R = in.q_WS.normalized().toRotationMatrix();
+  const double r_body2 = config_.sensor.foot_rejection_radius_m * config_.sensor.foot_rejection_radius_m;
+  const double dmin2 = config_.sensor.min_range_m * config_.sensor.min_range_m;
+  const double dmax2 = config_.sensor.max_range_m * config_.sensor.max_range_m;
+  scan_cells_.clear();
+  for (std::size_t k = 0; k < in.num_points; ++k) {
+    const Eigen::Vector3d p_S(in.points_S[3 * k], in.points_S[3 * k + 1], in.points_S[3 * k + 2]);
+    if (!p_S.allFinite()) {
+      ++st.rejected_invalid;
+      continue;
+    }
+    const double d2 = p_S.squaredNorm();
+    if (d2 < dmin2 || d2 > dmax2) {
+      ++st.rejected_range;
+      continue;
+    }
+    const Eigen::Vector3d p_W = in.p_WS + R * p_S;
+    bool on_body = false;
+    for (std::size_t b = 0; b < in.num_body && !on_body; ++b) on_body = (p_W - in.p_W_body[b]).squaredNorm() < r_body2;
+    if (on_body) {
+      ++st.rejected_body;
+      continue;
+    }
+    GridIndex i;
+    if (!map_.index(p_W.head<2>(), i)) {
+      ++st.off_map;
+      continue;
+    }
+    ++st.used;
+    const int c = map_.storageIndex(i);
+    const double sigma = pointSigma(std::max(0.0, p_S.z()));
+    const auto z = static_cast<float>(p_W.z());
+    const auto v = static_cast<float>(std::max(vc.min_m2, sigma * sigma));
+    float& sh = scan_h_[static_cast<std::size_t>(c)];
+    float& sv = scan_var_[static_cast<std::size_t>(c)];
+    if (std::isnan(sh)) {
+      sh = z;
+      sv = v;
+      scan_cells_.push_back(c);  // within the reserved capacity (one entry per cell)
+      continue;
+    }
+    const double m = (z - sh) / std::sqrt(static_cast<double>(sv) + v);
+    if (m > gate) {
+      sh = z;  // higher: the cell's top
+      sv = v;
+    } else if (m >= -gate) {
+      sh = (sv * z + v * sh) / (sv + v);
+      sv = sv * v / (sv + v);
+    }
+  }
+
+  // 4. Drift compensation: median of scan − map over the cells known in both.
+  drift_diff_.clear();
+  for (const int c : scan_cells_) {
+    if (!std::isnan(h[c])) drift_diff_.push_back(scan_h_[static_cast<std::size_t>(c)] - h[c]);
+  }
+  st.drift_cells = drift_diff_.size();
+  if (!drift_diff_.empty()) {
+    const auto mid = drift_diff_.begin() + static_cast<std::ptrdiff_t>(drift_diff_.size() / 2);
+    std::nth_element(drift_diff_.begin(), mid, drift_diff_.end());
+    st.drift_offset_m = *mid;
+    if (config_.drift_compensation.enabled) {
+      st.drift_correction_m = config_.drift_compensation.gain * st.drift_offset_m;
+      const auto shift = static_cast<float>(st.drift_correction_m);
+      for (std::size_t c = 0; c < n_cells; ++c) {
+        if (!std::isnan(h[c])) h[c] += shift;
+      }
+    }
+  }
+
+  // 5. Fusion into the map.
+  for (const int ci : scan_cells_) {
+    const auto c = static_cast<std::size_t>(ci);
+    const float z = scan_h_[c], v = scan_var_[c];
+    scan_h_[c] = scan_var_[c] = kNaN;  // ready for the next scan
+    if (std::isnan(h[c])) {
+      h[c] = z;
+      var[c] = std::clamp(v, vmin, vmax);
+      ++st.cells_new;
+      continue;
+    }
+    const double m = (z - h[c]) / std::sqrt(static_cast<double>(var[c]) + v);
+    if (m > gate) {
+      h[c] = z;
+      var[c] = std::clamp(v, vmin, vmax);
+      ++st.cells_replaced;
+    } else if (m < -gate) {
+      ++st.cells_kept;
+    } else {
+      const float vm = var[c];
+      h[c] = (v * h[c] + vm * z) / (vm + v);
+      var[c] = std::clamp(vm * v / (vm + v), vmin, vmax);
+      ++st.cells_fused;
+    }
+  }
+  return st;
+}
+
+}  // namespace perceptive

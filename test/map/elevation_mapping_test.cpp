@@ -1,0 +1,248 @@
+// Tests of ElevationMapping (src/map/elevation_mapping.cpp) on synthetic clouds from a sensor 1 m above
+// the ground looking straight down (points on an analytic terrain, height noise of the configured sensor
+// model): flat ground, a 0.17 m step, point rejection (non-finite, range, robot feet), the paper's drift
+// compensation against a constant z drift of the sensor pose, a new obstacle, and no allocation.
+#include "perceptive/map/elevation_mapping.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "alloc_counter.hpp"
+
+namespace {
+
+using namespace perceptive;
+
+MappingConfig config() { return loadMappingConfig(std::string(PERCEPTIVE_SOURCE_DIR) + "/config/mapping.yaml"); }
+
+// Sensor 1 m above (cx, cy, 0), optical axis (S z) pointing down (W -z), S x along W x.
+struct Sensor {
+  Eigen::Vector3d p_WS;
+  Eigen::Quaterniond q_WS;
+};
+Sensor downward(const Eigen::Vector2d& c, double height = 1.0) {
+  return {Eigen::Vector3d(c.x(), c.y(), height), Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))};
+}
+
+// n points on z = terrain(x, y) uniformly over [lo, hi]^2, in S, with height noise of the sensor model.
+std::vector<float> cloud(const Sensor& s, const std::function<double(double, double)>& terrain, const Eigen::Vector2d& lo,
+                         const Eigen::Vector2d& hi, int n, const ElevationMapping& m, std::mt19937& rng,
+                         double z_bias = 0.0) {
+  std::uniform_real_distribution<double> ux(lo.x(), hi.x()), uy(lo.y(), hi.y());
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<float> pts;
+  const Eigen::Matrix3d R_SW = s.q_WS.toRotationMatrix().transpose();
+  for (int k = 0; k < n; ++k) {
+    const double x = ux(rng), y = uy(rng);
+    Eigen::Vector3d p_W(x, y, terrain(x, y));
+    const double depth = (R_SW * (p_W - s.p_WS)).z();
+    p_W.z() += m.pointSigma(depth) * gauss(rng) + z_bias;
+    const Eigen::Vector3d p_S = R_SW * (p_W - s.p_WS);
+    pts.insert(pts.end(), {static_cast<float>(p_S.x()), static_cast<float>(p_S.y()), static_cast<float>(p_S.z())});
+  }
+  return pts;
+}
+
+ElevationUpdateStats integrate(ElevationMapping& m, const Sensor& s, const std::vector<float>& pts, double t,
+                               const std::vector<Eigen::Vector3d>& body = {}) {
+  PointCloudInput in;
+  in.t_s = t;
+  in.p_WS = s.p_WS;
+  in.q_WS = s.q_WS;
+  in.points_S = pts.data();
+  in.num_points = pts.size() / 3;
+  in.p_W_body = body.data();
+  in.num_body = body.size();
+  return m.update(in);
+}
+
+// 95th percentile of |map − truth| over the known cells whose whole square lies on one side of x_edge
+// (all cells if x_edge is NaN); also the fraction of cells known.
+struct MapError {
+  double p95 = 0.0;
+  double known = 0.0;
+};
+MapError mapError(const ElevationMapping& m, const std::function<double(double, double)>& truth, double x_edge = NAN) {
+  const GridMap& g = m.map();
+  const int e = g.layerIndex(ElevationMapping::kElevation);
+  std::vector<double> err;
+  int known = 0, all = 0;
+  for (int iy = 0; iy < g.sizeY(); ++iy) {
+    for (int ix = 0; ix < g.sizeX(); ++ix) {
+      const Eigen::Vector2d p = g.position({ix, iy});
+      if (std::isfinite(x_edge) && std::abs(p.x() - x_edge) < 0.5 * g.resolution() + 1e-9) continue;
+      ++all;
+      const float h = g.at(e, {ix, iy});
+      if (std::isnan(h)) continue;
+      ++known;
+      err.push_back(std::abs(h - truth(p.x(), p.y())));
+    }
+  }
+  MapError out;
+  out.known = static_cast<double>(known) / all;
+  if (!err.empty()) {
+    std::sort(err.begin(), err.end());
+    out.p95 = err[static_cast<std::size_t>(0.95 * (err.size() - 1))];
+  }
+  return out;
+}
+
+// The configured process noise (1e-4 m²/s, 1.7e-5 m² per scan at 6 Hz) dominates one scan's variance
+// (~3e-7 m² for ~9 points of σ ≈ 1.7 mm per cell), so the map follows the latest scan: its error stays at
+// the level of one scan's, it does not keep averaging down.
+TEST(ElevationMappingTest, FlatGroundIsMappedToItsHeightWithinTheSensorNoise) {
+  ElevationMapping m(config());
+  std::mt19937 rng(1);
+  const auto flat = [](double, double) { return 0.1; };
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+  const ElevationUpdateStats first = integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng), 0.0);
+  EXPECT_EQ(first.used, 20000u);
+  const MapError e1 = mapError(m, flat);
+  EXPECT_EQ(static_cast<double>(first.cells_new), std::round(e1.known * m.map().sizeX() * m.map().sizeY()));
+  EXPECT_EQ(first.cells_fused + first.cells_replaced + first.cells_kept, 0u);  // an empty map only gains cells
+  EXPECT_GT(e1.known, 0.99);
+  EXPECT_LT(e1.p95, 3.0 * m.pointSigma(0.9) / std::sqrt(3.0));  // ~9 points per cell
+  for (int k = 1; k <= 4; ++k) integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng), k / 6.0);
+  const MapError e5 = mapError(m, flat);
+  EXPECT_LT(e5.p95, 3.0 * m.pointSigma(0.9) / std::sqrt(3.0));
+  EXPECT_LT(e5.p95, 0.002);
+  const int v = m.map().layerIndex("variance");
+  for (int iy = 0; iy < m.map().sizeY(); ++iy) {
+    for (int ix = 0; ix < m.map().sizeX(); ++ix) {
+      const float var = m.map().at(v, {ix, iy});
+      if (std::isnan(var)) continue;
+      ASSERT_GE(var, static_cast<float>(m.config().variance.min_m2));
+      ASSERT_LE(var, 1e-5f);  // a just-seen cell is far from max_m2
+    }
+  }
+  std::printf("flat: p95 %.2f mm after 1 scan, %.2f mm after 5\n", 1e3 * e1.p95, 1e3 * e5.p95);
+}
+
+TEST(ElevationMappingTest, StepHeightsAreRightOnBothSidesAndEdgeCellsTakeTheTop) {
+  ElevationMapping m(config(), Eigen::Vector2d(0.5, 0.0));
+  const double edge = m.map().corner().x() + 20 * m.map().resolution() + 0.01;  // inside column 20
+  const auto step = [edge](double x, double) { return x < edge ? 0.0 : 0.17; };
+  std::mt19937 rng(2);
+  const Sensor s = downward(Eigen::Vector2d(0.5, 0.0), 1.2);
+  const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+  for (int k = 0; k < 3; ++k) integrate(m, s, cloud(s, step, lo, hi, 30000, m, rng), k / 6.0);
+  const MapError e = mapError(m, step, edge);
+  EXPECT_GT(e.known, 0.99);
+  EXPECT_LT(e.p95, 0.003);
+  // The column holding the edge: its cells saw both levels and keep the higher one.
+  const int el = m.map().layerIndex("elevation");
+  int top = 0;
+  for (int iy = 0; iy < m.map().sizeY(); ++iy) top += std::abs(m.map().at(el, {20, iy}) - 0.17f) < 0.01f ? 1 : 0;
+  EXPECT_GT(top, m.map().sizeY() - 3);
+}
+
+TEST(ElevationMappingTest, InvalidOutOfRangeAndFootPointsAreRejected) {
+  ElevationMapping m(config());
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  // In S (z = depth): 2 non-finite, 1 too close (0.1 m), 1 too far (5 m), 3 near a foot at (0.3, 0.2, 0.03)
+  // in W (S: x = 0.3, y = -0.2, z = 0.97), 2 valid ones elsewhere, 1 off the map.
+  std::vector<float> pts = {nan, 0.f, 1.f,   0.f, inf, 1.f,   0.f, 0.f, 0.1f,  0.f, 0.f, 5.f,
+                            0.3f, -0.2f, 0.97f, 0.32f, -0.21f, 0.96f, 0.29f, -0.19f, 0.99f,
+                            -0.3f, 0.1f, 1.0f, 0.1f, 0.3f, 1.0f,  2.0f, 0.0f, 1.0f};
+  const std::vector<Eigen::Vector3d> feet = {Eigen::Vector3d(0.3, 0.2, 0.03), Eigen::Vector3d(-0.3, -0.5, 0.0)};
+  const ElevationUpdateStats st = integrate(m, s, pts, 0.0, feet);
+  EXPECT_EQ(st.points, 10u);
+  EXPECT_EQ(st.rejected_invalid, 2u);
+  EXPECT_EQ(st.rejected_range, 2u);
+  EXPECT_EQ(st.rejected_body, 3u);
+  EXPECT_EQ(st.off_map, 1u);
+  EXPECT_EQ(st.used, 2u);
+  EXPECT_EQ(st.cells_new, 2u);
+  EXPECT_FALSE(m.map().isValid(Eigen::Vector2d(0.3, 0.2)));  // the foot is not mapped
+  EXPECT_TRUE(m.map().isValid(Eigen::Vector2d(-0.3, -0.1)));
+  EXPECT_NEAR(m.map().height(Eigen::Vector2d(-0.3, -0.1)), 0.0, 1e-6);
+  // A bad pose rejects the whole cloud.
+  PointCloudInput bad;
+  bad.p_WS = Eigen::Vector3d(std::nan(""), 0, 1);
+  bad.points_S = pts.data();
+  bad.num_points = pts.size() / 3;
+  EXPECT_EQ(m.update(bad).rejected_invalid, 10u);
+}
+
+TEST(ElevationMappingTest, ConstantZDriftOfTheSensorPoseIsRemovedWithinAFewScans) {
+  // The map is built with the true pose, then the pose estimate drifts 2 cm down (every measured height
+  // 2 cm lower). Without compensation the lower scans are gated out (kept: the map might hide an occluded
+  // part) and the map disagrees with the latest scan; with it the map follows the scan.
+  std::mt19937 rng(4);
+  const auto flat = [](double, double) { return 0.0; };
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  for (const bool enabled : {true, false}) {
+    MappingConfig c = config();
+    c.drift_compensation.enabled = enabled;
+    ElevationMapping m(c);
+    const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+    for (int k = 0; k < 3; ++k) integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng), k / 6.0);
+    std::vector<double> residual;
+    for (int k = 0; k < 12; ++k) {
+      const ElevationUpdateStats st = integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng, -0.02), (3 + k) / 6.0);
+      EXPECT_GT(st.drift_cells, 1000u);
+      // The map's offset from the drifted frame, over the known cells (the truth there is -0.02).
+      residual.push_back(mapError(m, [](double, double) { return -0.02; }).p95);
+    }
+    // Without compensation the map catches up only once the process noise has widened the gate (the
+    // unseen-but-kept cells' variance grows each scan); with it, within 3 scans (0.5 s at 6 Hz).
+    if (enabled) {
+      EXPECT_LT(residual[2], 0.005) << "3 scans";
+      EXPECT_LT(residual.back(), 0.002) << "12 scans";
+    } else {
+      EXPECT_GT(residual[2], 0.015) << "3 scans";
+    }
+    std::printf("drift compensation %s: map vs scan p95 after 1/3/6/12 scans %.1f %.1f %.1f %.1f mm\n",
+                enabled ? "on " : "off", 1e3 * residual[0], 1e3 * residual[2], 1e3 * residual[5], 1e3 * residual[11]);
+  }
+}
+
+TEST(ElevationMappingTest, ANewObstacleReplacesTheGroundAndUnseenCellsExpire) {
+  ElevationMapping m(config());
+  std::mt19937 rng(6);
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+  const auto flat = [](double, double) { return 0.0; };
+  const auto box = [](double x, double y) { return std::abs(x - 0.2) < 0.1 && std::abs(y) < 0.1 ? 0.12 : 0.0; };
+  integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng), 0.0);
+  const ElevationUpdateStats st = integrate(m, s, cloud(s, box, lo, hi, 20000, m, rng), 1.0 / 6.0);
+  EXPECT_GT(st.cells_replaced, 25u);  // the box covers ~33 cells
+  EXPECT_NEAR(m.map().height(Eigen::Vector2d(0.2, 0.0)), 0.12, 0.005);
+  EXPECT_NEAR(m.map().height(Eigen::Vector2d(-0.4, 0.0)), 0.0, 0.005);
+  // Unseen for long enough, the variance passes max_m2 and the cells become unknown.
+  const double t_expire = m.config().variance.max_m2 / m.config().variance.process_noise_m2_per_s;
+  const std::vector<float> none;
+  const ElevationUpdateStats later = integrate(m, s, none, 1.0 + t_expire);
+  EXPECT_EQ(later.cells_expired, static_cast<std::size_t>(m.map().sizeX() * m.map().sizeY()));
+  EXPECT_FALSE(m.map().isValid(Eigen::Vector2d(0.2, 0.0)));
+}
+
+TEST(ElevationMappingTest, UpdateDoesNotAllocateAfterConstruction) {
+  ElevationMapping m(config());
+  std::mt19937 rng(8);
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const Eigen::Vector2d lo = m.map().corner() - Eigen::Vector2d(0.3, 0.3),
+                        hi = m.map().corner() + Eigen::Vector2d(m.map().lengthX() + 0.3, m.map().lengthY() + 0.3);
+  const auto wavy = [](double x, double y) { return 0.05 * std::sin(5 * x) * std::cos(3 * y); };
+  const std::vector<Eigen::Vector3d> feet = {Eigen::Vector3d(0.3, 0.2, 0.0)};
+  std::vector<std::vector<float>> clouds;
+  for (int k = 0; k < 5; ++k) clouds.push_back(cloud(s, wavy, lo, hi, 30000, m, rng, -0.002 * k));
+  std::size_t allocations = 0;
+  for (int k = 0; k < 5; ++k) {
+    perceptive::test::AllocationCounter counter;
+    integrate(m, s, clouds[static_cast<std::size_t>(k)], k / 6.0, feet);
+    m.recenter(Eigen::Vector2d(0.035 * k, 0.0));
+    allocations += counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
