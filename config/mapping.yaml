@@ -31,3 +31,12 @@ variance:
 drift_compensation:
   enabled: true
   gain: 0.2
+
+# Visibility cleanup: a cell standing more than clearance_m above a ray that passed through it is cleared
+# (moved or removed obstacles; the paper's loose bricks). Every ray_stride-th point casts a ray; the
+# skip_cells cells next to the point's own are not checked (grazing rays near the surface).
+visibility_cleanup:
+  enabled: true     # off: a moved obstacle stays until its cells expire
+  clearance_m: 0.03
+  ray_stride: 8
+  skip_cells: 2

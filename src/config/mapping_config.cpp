@@ -34,6 +34,12 @@ MappingConfig loadMappingConfig(const std::string& path) {
   c.drift_compensation.enabled = drift.booleanOr("enabled", c.drift_compensation.enabled);
   c.drift_compensation.gain = drift.number("gain", ValueRange::unitInterval());
 
+  const YamlSection vis = root.section("visibility_cleanup");
+  c.visibility_cleanup.enabled = vis.boolean("enabled");
+  c.visibility_cleanup.clearance_m = vis.number("clearance_m", ValueRange::nonNegative());
+  c.visibility_cleanup.ray_stride = vis.integer("ray_stride", ValueRange::atLeast(1));
+  c.visibility_cleanup.skip_cells = vis.integer("skip_cells", ValueRange::atLeast(0));
+
   file.checkNoUnknownKeys();
   return c;
 }

@@ -128,6 +128,39 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
     }
   }
 
+  // 4b. Visibility cleanup against the (drift-corrected) map, before the scan is fused: a cell crossed by
+  // the ray from the sensor to a point, whose height stands more than clearance_m above the ray there,
+  // cannot be there any more (the ray passed through it).
+  const VisibilityCleanupConfig& vis = config_.visibility_cleanup;
+  if (vis.enabled && !scan_cells_.empty()) {
+    const Eigen::Vector2d s_xy = in.p_WS.head<2>();
+    const double s_z = in.p_WS.z();
+    const auto stride = static_cast<std::size_t>(vis.ray_stride);
+    const double skip2 = std::pow((static_cast<double>(vis.skip_cells) + 0.5) * map_.resolution(), 2);
+    for (std::size_t k = 0; k < in.num_points; k += stride) {
+      const Eigen::Vector3d p_S(in.points_S[3 * k], in.points_S[3 * k + 1], in.points_S[3 * k + 2]);
+      if (!p_S.allFinite()) continue;
+      const double d2 = p_S.squaredNorm();
+      if (d2 < dmin2 || d2 > dmax2) continue;
+      const Eigen::Vector3d p_W = in.p_WS + R * p_S;
+      const Eigen::Vector2d dxy = p_W.head<2>() - s_xy;
+      const double L2 = dxy.squaredNorm();
+      if (L2 < 1e-12) continue;  // a vertical ray crosses only the point's own cell
+      map_.forEachOnLine(s_xy, p_W.head<2>(), [&](const GridIndex& i) {
+        const Eigen::Vector2d c = map_.position(i);
+        if ((c - p_W.head<2>()).squaredNorm() <= skip2) return;  // the point's cell and its neighbours
+        const int ci = map_.storageIndex(i);
+        if (std::isnan(h[ci])) return;
+        const double t = std::clamp((c - s_xy).dot(dxy) / L2, 0.0, 1.0);
+        const double z_ray = s_z + t * (p_W.z() - s_z);
+        if (h[ci] > z_ray + vis.clearance_m) {
+          h[ci] = var[ci] = kNaN;
+          ++st.cells_cleared;
+        }
+      });
+    }
+  }
+
   // 5. Fusion into the map.
   for (const int ci : scan_cells_) {
     const auto c = static_cast<std::size_t>(ci);

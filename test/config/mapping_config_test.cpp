@@ -31,6 +31,10 @@ TEST(MappingConfig, ShippedFileLoads) {
   EXPECT_EQ(c.variance.mahalanobis_threshold, 2.5);
   EXPECT_TRUE(c.drift_compensation.enabled);
   EXPECT_EQ(c.drift_compensation.gain, 0.2);
+  EXPECT_TRUE(c.visibility_cleanup.enabled);
+  EXPECT_EQ(c.visibility_cleanup.clearance_m, 0.03);
+  EXPECT_EQ(c.visibility_cleanup.ray_stride, 8);
+  EXPECT_EQ(c.visibility_cleanup.skip_cells, 2);
 }
 
 TEST(MappingConfig, DriftCompensationEnabledDefaultsToTrue) {
@@ -63,6 +67,12 @@ TEST(MappingConfig, MissingNestedKey) {
   const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n", "");
   EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
             p + ": key 'grid.resolution_m': missing (expected a number > 0)");
+}
+
+TEST(MappingConfig, VisibilityCleanupStrideMustBePositive) {
+  const std::string p = mutatedConfig("mapping.yaml", "  ray_stride: 8\n", "  ray_stride: 0\n");
+  EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
+            p + ": key 'visibility_cleanup.ray_stride': expected an integer >= 1, got 0");
 }
 
 }  // namespace

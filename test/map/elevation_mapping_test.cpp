@@ -225,6 +225,40 @@ TEST(ElevationMappingTest, ANewObstacleReplacesTheGroundAndUnseenCellsExpire) {
   EXPECT_FALSE(m.map().isValid(Eigen::Vector2d(0.2, 0.0)));
 }
 
+// The paper's loose bricks: a box that was mapped and then taken away. Seen from a sensor to its side,
+// the rays to the ground behind it pass through its old cells below their stored height: they are
+// cleared and then re-mapped from the ground points. Without the cleanup the box stays (the lower scan is
+// gated out of the taller cells).
+TEST(ElevationMappingTest, AnObstacleRemovedFromTheSceneDisappearsFromTheMap) {
+  for (const bool cleanup : {true, false}) {
+    MappingConfig c = config();
+    c.visibility_cleanup.enabled = cleanup;
+    ElevationMapping m(c);
+    std::mt19937 rng(12);
+    const Sensor side = downward(Eigen::Vector2d(-0.7, 0.0), 0.8);  // looking down from the map's -x edge
+    const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+    const auto box = [](double x, double y) { return std::abs(x - 0.1) < 0.1 && std::abs(y) < 0.1 ? 0.2 : 0.0; };
+    const auto flat = [](double, double) { return 0.0; };
+    const Sensor above = downward(Eigen::Vector2d(0.1, 0.0), 1.0);
+    for (int k = 0; k < 2; ++k) integrate(m, above, cloud(above, box, lo, hi, 20000, m, rng), k / 6.0);
+    ASSERT_NEAR(m.map().height(Eigen::Vector2d(0.1, 0.0)), 0.2, 0.005);
+    std::size_t cleared = 0;
+    for (int k = 0; k < 3; ++k) {
+      // Ground points beyond the box only (x > 0.25): every ray to them passes over the box's cells.
+      cleared += integrate(m, side, cloud(side, flat, Eigen::Vector2d(0.25, -0.1), Eigen::Vector2d(0.8, 0.1), 20000, m, rng),
+                           (2 + k) / 6.0).cells_cleared;
+    }
+    const double h = m.map().height(Eigen::Vector2d(0.1, 0.0));
+    if (cleanup) {
+      EXPECT_GT(cleared, 20u);
+      EXPECT_TRUE(std::isnan(h) || std::abs(h) < 0.01) << h;  // cleared (the ground there unseen from the side)
+      EXPECT_NEAR(m.map().height(Eigen::Vector2d(0.5, 0.0)), 0.0, 0.005);  // the ground behind it is kept
+    } else {
+      EXPECT_NEAR(h, 0.2, 0.005);
+    }
+  }
+}
+
 TEST(ElevationMappingTest, UpdateDoesNotAllocateAfterConstruction) {
   ElevationMapping m(config());
   std::mt19937 rng(8);

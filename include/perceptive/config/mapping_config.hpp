@@ -2,6 +2,7 @@
 /// \file
 /// Elevation mapping parameters (config/mapping.yaml), paper Sec. III and Sec. IV-B; the height filter
 /// follows Fankhauser et al. 2014 (the paper's ref. [10]).
+#include <cstdint>
 #include <string>
 
 namespace perceptive {
@@ -42,17 +43,27 @@ struct DriftCompensationConfig {
   double gain = 0.2;    ///< fraction of the mean scan/map height offset corrected per scan [-], in [0, 1]
 };
 
+/// Visibility cleanup: a map cell whose height lies above a ray that passed through it is cleared (moving
+/// obstacles, the paper's loose bricks).
+struct VisibilityCleanupConfig {
+  bool enabled = true;
+  double clearance_m = 0.03;  ///< the cell must stand this far above the ray [m], >= 0
+  std::int64_t ray_stride = 8;  ///< every ray_stride-th point casts a ray [-], >= 1
+  std::int64_t skip_cells = 2;  ///< cells next to the point's cell that are not checked [-], >= 0
+};
+
 /// Immutable elevation mapping parameters.
 struct MappingConfig {
   GridConfig grid;
   SensorConfig sensor;
   HeightVarianceConfig variance;
   DriftCompensationConfig drift_compensation;
+  VisibilityCleanupConfig visibility_cleanup;
 };
 
 /// Loads config/mapping.yaml (or a file of the same layout: sections grid, sensor, variance,
-/// drift_compensation whose keys mirror the fields above). Optional key: `drift_compensation.enabled`
-/// (default true). Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
+/// drift_compensation, visibility_cleanup whose keys mirror the fields above). Optional key:
+/// `drift_compensation.enabled` (default true). Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
 /// `variance.min_m2`.
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown.

@@ -3,7 +3,7 @@
 /// ElevationMapping: integrates depth point clouds into the robot-centric elevation map (paper Sec. III,
 /// after Fankhauser et al. 2014, the paper's [10]): a per-cell 1-D Kalman filter on the height with the
 /// sensor's noise model, and the paper's height drift compensation. (First part of issue #11: the
-/// visibility cleanup, the image filters, normals and the foothold-score layer of eq. (5) follow.)
+/// image filters, normals and the foothold-score layer of eq. (5) follow.)
 ///
 /// One update, for a cloud of points p_S in the sensor frame S with the sensor pose (p_WS, R_WS):
 ///  1. Process noise: every known cell's variance grows by process_noise · Δt; a cell whose variance
@@ -18,6 +18,9 @@
 ///  4. Drift compensation (Sec. III, footnote 1: only z drifts): the median over cells known in both of
 ///     (scan height − map height) is the map's offset from the latest scan; the map is shifted by
 ///     gain × that offset so that it agrees with the scan.
+///  4b. Visibility cleanup (visibility_cleanup section): every ray_stride-th point's ray from the sensor is
+///     walked over the map (supercover line); a known cell standing more than clearance_m above the ray
+///     at that cell is cleared, except the skip_cells cells around the point's own (grazing rays).
 ///  5. Fusion of the scan into the map, per cell: an unknown cell takes the scan; otherwise with the
 ///     Mahalanobis distance m = (z_scan − h) / sqrt(σ²_map + σ²_scan): m > threshold, the scan is higher
 ///     (a new obstacle): it replaces the cell; m < −threshold, the scan is lower (the cell may hide an
@@ -63,6 +66,7 @@ struct ElevationUpdateStats {
   std::size_t cells_replaced = 0;    ///< scan higher beyond the gate
   std::size_t cells_kept = 0;        ///< scan lower beyond the gate
   std::size_t cells_expired = 0;     ///< cells that became unknown by process noise
+  std::size_t cells_cleared = 0;     ///< cells cleared by the visibility cleanup
   std::size_t drift_cells = 0;       ///< cells known in scan and map (drift estimate)
   double drift_offset_m = 0.0;       ///< median scan − map height over them [m]
   double drift_correction_m = 0.0;   ///< shift applied to the map [m]
