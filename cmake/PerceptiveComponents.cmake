@@ -12,10 +12,8 @@
 #   PERCEPTIVE_STAGE_PUBLIC_DEPS_<stage>   dependencies that appear in the stage's public headers (Eigen).
 #   PERCEPTIVE_STAGE_PRIVATE_DEPS_<stage>  dependencies used only by the stage's src/<stage>/*.cpp.
 #
-# Found by reading the includes of include/perceptive/<stage>/ and src/<stage>/. OpenCV: no source uses
-# it yet, so no component links it (a shared library would otherwise carry a NEEDED entry, and every
-# consumer of perceptive::map a find_dependency(OpenCV), for nothing). The elevation grid map (issue #8)
-# lands in map and then adds `opencv` to PERCEPTIVE_STAGE_PRIVATE_DEPS_map.
+# Found by reading the includes of include/perceptive/<stage>/ and src/<stage>/. OpenCV is used by
+# src/map/terrain_layers.cpp only, privately (no public header includes it).
 include_guard(GLOBAL)
 
 set(PERCEPTIVE_STAGE_USES_common "")
@@ -32,7 +30,7 @@ set(PERCEPTIVE_STAGE_PRIVATE_DEPS_model urdfdom)    # robot_model_urdf.cpp
 
 set(PERCEPTIVE_STAGE_USES_map common config)         # LatestValue (terrain_source.hpp); GridConfig (grid_map.hpp)
 set(PERCEPTIVE_STAGE_PUBLIC_DEPS_map eigen)
-set(PERCEPTIVE_STAGE_PRIVATE_DEPS_map "")           # + opencv with the elevation grid map (#8)
+set(PERCEPTIVE_STAGE_PRIVATE_DEPS_map opencv)       # terrain_layers.cpp: inpaint, Sobel, box filters
 
 set(PERCEPTIVE_STAGE_USES_foothold common config map)
 set(PERCEPTIVE_STAGE_PUBLIC_DEPS_foothold eigen)

@@ -3,7 +3,7 @@
 #   eigen    Eigen3 3.4 (Eigen3::Eigen)
 #   urdfdom  urdfdom's model parser (urdfdom::urdfdom_model)
 #   yaml     yaml-cpp
-#   opencv   OpenCV core + imgproc
+#   opencv   OpenCV core + imgproc + photo (cv::inpaint)
 #   ipopt    Ipopt (libipopt.so alone, see below)
 # cmake/PerceptiveComponents.cmake says which component needs which, so each is looked up only when a
 # component being built (or, for consumers, requested) needs it.
@@ -42,9 +42,9 @@ macro(perceptive_find_dependency perceptive_dep_name)
       endif()
 
     elseif("${perceptive_dep_name}" STREQUAL "opencv")
-      find_dependency(OpenCV REQUIRED COMPONENTS core imgproc)
+      find_dependency(OpenCV REQUIRED COMPONENTS core imgproc photo)
       add_library(perceptive_dep::opencv INTERFACE IMPORTED)
-      target_link_libraries(perceptive_dep::opencv INTERFACE opencv_core opencv_imgproc)
+      target_link_libraries(perceptive_dep::opencv INTERFACE opencv_core opencv_imgproc opencv_photo)
 
     elseif("${perceptive_dep_name}" STREQUAL "ipopt")
       find_path(PERCEPTIVE_IPOPT_INCLUDE_DIR NAMES IpTNLP.hpp PATH_SUFFIXES coin coin-or

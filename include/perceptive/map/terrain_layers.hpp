@@ -1,0 +1,49 @@
+#pragma once
+/// \file
+/// The layers the foothold search reads, computed from the elevation layer with OpenCV image operations
+/// (paper Sec. III and eq. (5)). On the map's cells in map order (the circular buffer is unrolled into a
+/// preallocated image first):
+///  1. In-painting: unknown cells (occlusions behind step edges, the shadows of the legs) are filled from
+///     their known surroundings (cv::inpaint, Telea's method) into the layer "elevation_inpainted"; known
+///     cells keep their height. The in-painted layer feeds 2.–4.; "elevation" stays the measured map.
+///  2. Normals "normal_x", "normal_y", "normal_z": n = (−∂h/∂x, −∂h/∂y, 1) / ‖·‖ from 3×3 Sobel gradients
+///     (divided by 8 r; exact on planes).
+///  3. Slope "slope" [rad]: the angle between the normal and the gravity axis, atan ‖∇h‖.
+///  4. Foothold score "score", eq. (5), over a square window of radius window_radius_m (box filters):
+///       s_f = λ1 σ(s) + λ2 s̄² + λ3 |h − h̄|,
+///     with the slope s normalised by π/2 and the roughness |h − h̄| by max_step_height_m, each term and
+///     the sum clamped to [0, 1]. σ(s) is the standard deviation of the normalised slope in the window
+///     (edges), s̄ its mean (slopes), h̄ the mean height (roughness).
+/// Cells that stay unknown after in-painting (a map with no known cell) are NaN in every output layer.
+/// Set-up allocates the images once; compute() reuses them (OpenCV may still allocate internal buffers,
+/// e.g. inpaint's; this runs on the mapping thread, never in the 400 Hz loop).
+#include <memory>
+
+#include "perceptive/config/foothold_config.hpp"
+#include "perceptive/map/grid_map.hpp"
+
+namespace perceptive {
+
+class TerrainLayers {
+ public:
+  /// Adds the output layers to `map` (if missing) and sizes the images for it. The map must have an
+  /// "elevation" layer. \throws std::invalid_argument otherwise.
+  TerrainLayers(GridMap& map, const FootholdConfig& foothold);
+  ~TerrainLayers();
+  TerrainLayers(const TerrainLayers&) = delete;
+  TerrainLayers& operator=(const TerrainLayers&) = delete;
+  /// Recomputes every output layer of `map` (the same map, or one of the same size and layers).
+  void compute(GridMap& map) noexcept;
+  /// Window of eq. (5) in cells: 2 k + 1 with k = round(window_radius_m / resolution), at least 3.
+  int windowCells() const noexcept { return window_; }
+
+ private:
+  FootholdScoreConfig score_;
+  double max_step_m_;
+  int window_ = 3;
+  int elevation_, inpainted_, nx_, ny_, nz_, slope_, score_layer_;
+  struct Images;  // OpenCV images (private: OpenCV stays out of the public headers)
+  std::unique_ptr<Images> im_;
+};
+
+}  // namespace perceptive

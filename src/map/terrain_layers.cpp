@@ -1,0 +1,149 @@
+#include "perceptive/map/terrain_layers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/photo.hpp>
+
+namespace perceptive {
+
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+}
+
+struct TerrainLayers::Images {
+  cv::Mat h_, unknown_mask_, filled_, gx_, gy_, s_, mean_s_, mean_s2_, mean_h_, tmp_;
+  cv::Mat h16_, out16_;  // 16-bit images for cv::inpaint
+};
+
+TerrainLayers::~TerrainLayers() = default;
+
+TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold)
+    : score_(foothold.score), max_step_m_(foothold.max_step_height_m) {
+  elevation_ = map.layerIndex("elevation");
+  if (elevation_ < 0) throw std::invalid_argument("TerrainLayers: the map has no 'elevation' layer");
+  inpainted_ = map.addLayer("elevation_inpainted");
+  nx_ = map.addLayer("normal_x");
+  ny_ = map.addLayer("normal_y");
+  nz_ = map.addLayer("normal_z");
+  slope_ = map.addLayer("slope");
+  score_layer_ = map.addLayer("score");
+  window_ = 2 * std::max(1, static_cast<int>(std::lround(score_.window_radius_m / map.resolution()))) + 1;
+  // Images in map order: rows = y index, columns = x index.
+  const int rows = map.sizeY(), cols = map.sizeX();
+  im_ = std::make_unique<Images>();
+  Images& I = *im_;
+  for (cv::Mat* m : {&I.h_, &I.filled_, &I.gx_, &I.gy_, &I.s_, &I.mean_s_, &I.mean_s2_, &I.mean_h_, &I.tmp_}) {
+    m->create(rows, cols, CV_32F);
+  }
+  I.unknown_mask_.create(rows, cols, CV_8U);
+  I.h16_.create(rows, cols, CV_16U);
+  I.out16_.create(rows, cols, CV_16U);
+}
+
+void TerrainLayers::compute(GridMap& map) noexcept {
+  try {
+    Images& I = *im_;
+    cv::Mat &h_ = I.h_, &unknown_mask_ = I.unknown_mask_, &filled_ = I.filled_, &gx_ = I.gx_, &gy_ = I.gy_,
+            &s_ = I.s_, &mean_s_ = I.mean_s_, &mean_s2_ = I.mean_s2_, &mean_h_ = I.mean_h_, &tmp_ = I.tmp_;
+    const int rows = map.sizeY(), cols = map.sizeX();
+    // Unroll the circular buffer into map order; NaN → 0 with a mask.
+    int known = 0;
+    for (int iy = 0; iy < rows; ++iy) {
+      float* hr = h_.ptr<float>(iy);
+      unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
+      for (int ix = 0; ix < cols; ++ix) {
+        const float v = map.at(elevation_, {ix, iy});
+        const bool k = std::isfinite(v);
+        hr[ix] = k ? v : 0.0f;
+        um[ix] = k ? 0 : 255;
+        known += k ? 1 : 0;
+      }
+    }
+    if (known == 0) {
+      for (int layer : {inpainted_, nx_, ny_, nz_, slope_, score_layer_}) map.fill(layer, kNaN);
+      return;
+    }
+    // 1. In-painting (Telea, radius 3 cells) on a 16-bit image of the known heights scaled to their range
+    //    (cv::inpaint's 32-bit float path rounds as for integers and is off by up to ~1 in the image's
+    //    units: measured with OpenCV 4.6); known cells keep their measured height.
+    if (known < rows * cols) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int iy = 0; iy < rows; ++iy) {
+        const float* hr = h_.ptr<float>(iy);
+        const unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
+        for (int ix = 0; ix < cols; ++ix) {
+          if (um[ix] == 0) {
+            lo = std::min(lo, static_cast<double>(hr[ix]));
+            hi = std::max(hi, static_cast<double>(hr[ix]));
+          }
+        }
+      }
+      const double scale = hi - lo > 1e-9 ? 65535.0 / (hi - lo) : 0.0;
+      h_.convertTo(I.h16_, CV_16U, scale, -scale * lo);  // saturating: unknown cells (0) clamp to 0
+      cv::inpaint(I.h16_, unknown_mask_, I.out16_, 3.0, cv::INPAINT_TELEA);
+      for (int iy = 0; iy < rows; ++iy) {
+        float* fr = filled_.ptr<float>(iy);
+        const float* hr = h_.ptr<float>(iy);
+        const unsigned short* o = I.out16_.ptr<unsigned short>(iy);
+        const unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
+        for (int ix = 0; ix < cols; ++ix) {
+          fr[ix] = um[ix] ? static_cast<float>(scale > 0.0 ? lo + o[ix] / scale : lo) : hr[ix];
+        }
+      }
+    } else {
+      h_.copyTo(filled_);
+    }
+    const double r = map.resolution();
+    // 2. Normals from Sobel gradients (a 3x3 Sobel of a plane is 8 r times its slope).
+    cv::Sobel(filled_, gx_, CV_32F, 1, 0, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
+    cv::Sobel(filled_, gy_, CV_32F, 0, 1, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
+    // 3. Slope normalised by π/2.
+    for (int iy = 0; iy < rows; ++iy) {
+      const float* gxr = gx_.ptr<float>(iy);
+      const float* gyr = gy_.ptr<float>(iy);
+      float* sr = s_.ptr<float>(iy);
+      for (int ix = 0; ix < cols; ++ix) {
+        sr[ix] = static_cast<float>(std::atan(std::hypot(gxr[ix], gyr[ix])) / (0.5 * M_PI));
+      }
+    }
+    // 4. Window means (box filters): s̄, mean of s², h̄.
+    const cv::Size w(window_, window_);
+    cv::blur(s_, mean_s_, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    cv::multiply(s_, s_, tmp_);
+    cv::blur(tmp_, mean_s2_, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    cv::blur(filled_, mean_h_, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    const auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
+    for (int iy = 0; iy < rows; ++iy) {
+      const float* fr = filled_.ptr<float>(iy);
+      const float* gxr = gx_.ptr<float>(iy);
+      const float* gyr = gy_.ptr<float>(iy);
+      const float* sr = s_.ptr<float>(iy);
+      const float* msr = mean_s_.ptr<float>(iy);
+      const float* ms2r = mean_s2_.ptr<float>(iy);
+      const float* mhr = mean_h_.ptr<float>(iy);
+      for (int ix = 0; ix < cols; ++ix) {
+        const GridIndex i{ix, iy};
+        map.at(inpainted_, i) = fr[ix];
+        const double nrm = std::sqrt(1.0 + gxr[ix] * gxr[ix] + gyr[ix] * gyr[ix]);
+        map.at(nx_, i) = static_cast<float>(-gxr[ix] / nrm);
+        map.at(ny_, i) = static_cast<float>(-gyr[ix] / nrm);
+        map.at(nz_, i) = static_cast<float>(1.0 / nrm);
+        map.at(slope_, i) = static_cast<float>(sr[ix] * 0.5 * M_PI);
+        const double sigma = std::sqrt(std::max(0.0, static_cast<double>(ms2r[ix]) - msr[ix] * msr[ix]));
+        const double rough = std::abs(fr[ix] - mhr[ix]) / max_step_m_;
+        const double sf = score_.lambda_edges * clamp01(sigma) + score_.lambda_slope * clamp01(msr[ix] * msr[ix]) +
+                          score_.lambda_roughness * clamp01(rough);  // eq. (5)
+        map.at(score_layer_, i) = static_cast<float>(clamp01(sf));
+      }
+    }
+  } catch (...) {
+    // OpenCV reports errors as exceptions (e.g. out of memory): the layers are then unknown.
+    for (int layer : {inpainted_, nx_, ny_, nz_, slope_, score_layer_}) map.fill(layer, kNaN);
+  }
+}
+
+}  // namespace perceptive

@@ -1,0 +1,114 @@
+// Tests of TerrainLayers (src/map/terrain_layers.cpp): flat ground, a 20° slope, a 0.17 m step and an
+// occluded strip, sampled into a GridMap; normals, slope, the foothold score of eq. (5) and in-painting.
+#include "perceptive/map/terrain_layers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "perceptive/map/analytic_terrain.hpp"
+
+namespace {
+
+using namespace perceptive;
+
+FootholdConfig foothold() { return loadFootholdConfig(std::string(PERCEPTIVE_SOURCE_DIR) + "/config/foothold.yaml"); }
+
+GridMap sampled(const std::function<double(const Eigen::Vector2d&)>& h) {
+  GridMap m(1.6, 1.6, 0.035, {"elevation"});
+  const int e = m.layerIndex("elevation");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(e, {ix, iy}) = static_cast<float>(h(m.position({ix, iy})));
+  }
+  return m;
+}
+
+TEST(TerrainLayersTest, FlatGroundHasScoreZeroAndVerticalNormals) {
+  GridMap m = sampled([](const Eigen::Vector2d&) { return 0.3; });
+  TerrainLayers layers(m, foothold());
+  EXPECT_EQ(layers.windowCells(), 5);  // window radius 0.07 m = 2 cells
+  layers.compute(m);
+  const int s = m.layerIndex("score"), nz = m.layerIndex("normal_z"), sl = m.layerIndex("slope");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) {
+      ASSERT_NEAR(m.at(s, {ix, iy}), 0.0f, 1e-6f);
+      ASSERT_NEAR(m.at(nz, {ix, iy}), 1.0f, 1e-6f);
+      ASSERT_NEAR(m.at(sl, {ix, iy}), 0.0f, 1e-6f);
+    }
+  }
+  EXPECT_NEAR((m.normal(m.center()) - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-6);
+}
+
+TEST(TerrainLayersTest, SlopeOfTwentyDegreesGivesItsNormalAndAngleWithinOneDegree) {
+  const SlopeTerrain slope(20.0 * M_PI / 180.0, Eigen::Vector2d(1.0, 0.5));
+  GridMap m = sampled([&](const Eigen::Vector2d& p) { return slope.height(p); });
+  TerrainLayers layers(m, foothold());
+  layers.compute(m);
+  const Eigen::Vector3d n_true = slope.normal(Eigen::Vector2d::Zero());
+  const int sl = m.layerIndex("slope"), s = m.layerIndex("score");
+  double worst_normal = 0.0, worst_slope = 0.0;
+  for (int iy = 1; iy + 1 < m.sizeY(); ++iy) {
+    for (int ix = 1; ix + 1 < m.sizeX(); ++ix) {
+      const Eigen::Vector3d n = m.normal(m.position({ix, iy}));
+      worst_normal = std::max(worst_normal, std::acos(std::min(1.0, n.dot(n_true))));
+      worst_slope = std::max(worst_slope, std::abs(m.at(sl, {ix, iy}) - 20.0 * M_PI / 180.0));
+    }
+  }
+  EXPECT_LT(worst_normal * 180.0 / M_PI, 1.0);
+  EXPECT_LT(worst_slope * 180.0 / M_PI, 1.0);
+  std::printf("20 deg slope: worst normal error %.4f deg, slope error %.4f deg, score %.4f\n",
+              worst_normal * 180.0 / M_PI, worst_slope * 180.0 / M_PI, m.at(s, {20, 20}));
+  // Eq. (5) on a plane: no edges, no roughness, the slope term λ2 (20/90)² only.
+  const double expected = foothold().score.lambda_slope * std::pow(20.0 / 90.0, 2);
+  EXPECT_NEAR(m.at(s, {20, 20}), expected, 2e-3);
+}
+
+TEST(TerrainLayersTest, StepEdgeScoresHighAndTheGroundOneWindowAwayScoresZero) {
+  const double edge = 0.0175;  // on a lattice line between two columns
+  GridMap m = sampled([&](const Eigen::Vector2d& p) { return p.x() < edge ? 0.0 : 0.17; });
+  TerrainLayers layers(m, foothold());
+  layers.compute(m);
+  const int s = m.layerIndex("score");
+  GridIndex at_edge, away_low, away_high;
+  ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.001, 0.0), at_edge));
+  ASSERT_TRUE(m.index(Eigen::Vector2d(edge - 0.035 * 5.5, 0.0), away_low));   // beyond the window
+  ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.035 * 5.5, 0.0), away_high));
+  const float s_edge = m.at(s, at_edge);
+  EXPECT_GT(s_edge, 0.25f);
+  EXPECT_NEAR(m.at(s, away_low), 0.0f, 1e-6f);
+  EXPECT_NEAR(m.at(s, away_high), 0.0f, 1e-6f);
+  // The maximum score across the map is at the edge.
+  float best = 0.0f;
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) best = std::max(best, m.at(s, {ix, iy}));
+  }
+  EXPECT_NEAR(best, s_edge, 0.05f);
+  std::printf("0.17 m step: score at the edge %.3f, one window away %.3g / %.3g\n", s_edge, m.at(s, away_low),
+              m.at(s, away_high));
+}
+
+TEST(TerrainLayersTest, AnOccludedStripIsInpaintedFromItsSurroundings) {
+  // Ground at 0.1 m with a 0.3 m box far away (a height range for the image) and a 3-cell strip of
+  // unknown cells (the shadow behind an edge).
+  GridMap m = sampled([](const Eigen::Vector2d& p) { return p.x() > 0.6 && p.y() > 0.6 ? 0.4 : 0.1; });
+  const int e = m.layerIndex("elevation");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 20; ix < 23; ++ix) m.at(e, {ix, iy}) = std::numeric_limits<float>::quiet_NaN();
+  }
+  TerrainLayers layers(m, foothold());
+  layers.compute(m);
+  const int ip = m.layerIndex("elevation_inpainted");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    if (m.position({0, iy}).y() > 0.45) continue;  // the box's neighbourhood
+    for (int ix = 18; ix < 25; ++ix) ASSERT_NEAR(m.at(ip, {ix, iy}), 0.1f, 1e-3f) << ix << "," << iy;
+  }
+  EXPECT_TRUE(std::isnan(m.at(e, {21, 10})));  // the measured layer stays as it was
+  // A map without any known cell gives unknown layers.
+  m.fill(e, std::numeric_limits<float>::quiet_NaN());
+  layers.compute(m);
+  EXPECT_TRUE(std::isnan(m.at(m.layerIndex("score"), {5, 5})));
+}
+
+}  // namespace
