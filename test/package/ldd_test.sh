@@ -18,7 +18,8 @@ for lib in "$@"; do
   case "$name" in
     libperceptive_model.so*) want=(liburdfdom_model); unwanted=(ipopt yaml-cpp opencv mumps) ;;
     libperceptive_config.so*) want=(yaml-cpp); unwanted=(ipopt urdfdom opencv) ;;
-    libperceptive_planning.so*) want=(libipopt) ;;
+    libperceptive_planning.so*) want=(libipopt); unwanted=(opencv) ;;
+    libperceptive_map.so*) want=(libopencv_photo libopencv_imgproc); unwanted=(ipopt urdfdom) ;;
     libperceptive_common.so*) unwanted=(ipopt urdfdom yaml-cpp opencv) ;;
   esac
   for w in "${want[@]}"; do
