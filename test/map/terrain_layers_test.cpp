@@ -7,7 +7,9 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <vector>
 
+#include "alloc_counter.hpp"
 #include "perceptive/map/analytic_terrain.hpp"
 
 namespace {
@@ -109,6 +111,27 @@ TEST(TerrainLayersTest, AnOccludedStripIsInpaintedFromItsSurroundings) {
   m.fill(e, std::numeric_limits<float>::quiet_NaN());
   layers.compute(m);
   EXPECT_TRUE(std::isnan(m.at(m.layerIndex("score"), {5, 5})));
+}
+
+// OpenCV allocates inside its filters (filter engines, inpaint's work images) on every call: this runs on
+// the mapping thread, never in the 400 Hz loop (which reads the finished map through the terrain seam),
+// and ElevationMapping::update itself is allocation free. What is required here: the count per call is
+// the same on every call (no growth), and the output images are the preallocated ones.
+TEST(TerrainLayersTest, AllocationsPerComputeStayConstant) {
+  GridMap m = sampled([](const Eigen::Vector2d& p) { return p.x() < 0.0 ? 0.0 : 0.17; });
+  const int e = m.layerIndex("elevation");
+  for (int iy = 0; iy < m.sizeY(); ++iy) m.at(e, {10, iy}) = std::numeric_limits<float>::quiet_NaN();
+  TerrainLayers layers(m, foothold());
+  layers.compute(m);
+  std::vector<std::size_t> counts;
+  for (int k = 0; k < 5; ++k) {
+    perceptive::test::AllocationCounter counter;
+    layers.compute(m);
+    counts.push_back(counter.count());
+  }
+  for (std::size_t k = 1; k < counts.size(); ++k) EXPECT_EQ(counts[k], counts[0]);
+  EXPECT_LT(counts[0], 500u);
+  std::printf("OpenCV allocations per compute (46 x 46 map, unknown cells): %zu\n", counts[0]);
 }
 
 }  // namespace
