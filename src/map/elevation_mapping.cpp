@@ -133,6 +133,13 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
   // cannot be there any more (the ray passed through it).
   const VisibilityCleanupConfig& vis = config_.visibility_cleanup;
   if (vis.enabled && !scan_cells_.empty()) {
+    // Only where the ray runs below the highest known cell (minus the clearance) can it pass under a
+    // cell: each ray is walked from there on.
+    float h_top = -std::numeric_limits<float>::infinity();
+    for (std::size_t c = 0; c < n_cells; ++c) {
+      if (h[c] > h_top) h_top = h[c];  // NaN compares false
+    }
+    const double z_check = static_cast<double>(h_top) - vis.clearance_m;
     const Eigen::Vector2d s_xy = in.p_WS.head<2>();
     const double s_z = in.p_WS.z();
     const auto stride = static_cast<std::size_t>(vis.ray_stride);
@@ -146,7 +153,9 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       const Eigen::Vector2d dxy = p_W.head<2>() - s_xy;
       const double L2 = dxy.squaredNorm();
       if (L2 < 1e-12) continue;  // a vertical ray crosses only the point's own cell
-      map_.forEachOnLine(s_xy, p_W.head<2>(), [&](const GridIndex& i) {
+      if (p_W.z() >= z_check) continue;  // the whole ray runs above every cell
+      const double t0 = s_z > z_check ? (s_z - z_check) / (s_z - p_W.z()) : 0.0;
+      map_.forEachOnLine(s_xy + t0 * dxy, p_W.head<2>(), [&](const GridIndex& i) {
         const Eigen::Vector2d c = map_.position(i);
         if ((c - p_W.head<2>()).squaredNorm() <= skip2) return;  // the point's cell and its neighbours
         const int ci = map_.storageIndex(i);

@@ -31,6 +31,7 @@ GridMap::GridMap(double length_x_m, double length_y_m, double resolution_m, cons
   const Eigen::Vector2d c = center_W.allFinite() ? center_W : Eigen::Vector2d::Zero();
   ox_ = static_cast<int>(std::lround(c.x() / res_ - 0.5 * nx_));
   oy_ = static_cast<int>(std::lround(c.y() / res_ - 0.5 * ny_));
+  updateStorageOrigin();
 }
 
 int GridMap::addLayer(const std::string& name) {
@@ -116,6 +117,7 @@ Eigen::Vector2i GridMap::moveTo(const Eigen::Vector2d& center_W) noexcept {
   }
   ox_ = new_ox;
   oy_ = new_oy;
+  updateStorageOrigin();
   return Eigen::Vector2i(dx, dy);
 }
 

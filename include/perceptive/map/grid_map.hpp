@@ -90,9 +90,9 @@ class GridMap final : public Terrain {
   }
   /// Storage index of an on-map cell (for data()); precondition contains(i).
   int storageIndex(const GridIndex& i) const noexcept {
-    int sx = (ox_ + i.ix) % nx_, sy = (oy_ + i.iy) % ny_;
-    if (sx < 0) sx += nx_;
-    if (sy < 0) sy += ny_;
+    int sx = sox_ + i.ix, sy = soy_ + i.iy;  // sox_ = ox_ mod nx_ in [0, nx_), and 0 <= ix < nx_
+    if (sx >= nx_) sx -= nx_;
+    if (sy >= ny_) sy -= ny_;
     return sx + nx_ * sy;
   }
 
@@ -142,7 +142,12 @@ class GridMap final : public Terrain {
 
   int nx_ = 1, ny_ = 1;
   double res_ = 0.035;
-  int ox_ = 0, oy_ = 0;  // global lattice cell of the corner
+  int ox_ = 0, oy_ = 0;    // global lattice cell of the corner
+  int sox_ = 0, soy_ = 0;  // their storage column / row: ox_ mod nx_, oy_ mod ny_ (kept with them)
+  void updateStorageOrigin() noexcept {
+    sox_ = ((ox_ % nx_) + nx_) % nx_;
+    soy_ = ((oy_ % ny_) + ny_) % ny_;
+  }
   std::vector<std::string> names_;
   std::vector<std::vector<float>> layers_;
   std::string elevation_name_ = "elevation";

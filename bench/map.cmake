@@ -1,0 +1,1 @@
+perceptive_add_bench(map map_elevation_bench.cpp)
