@@ -8,7 +8,24 @@ namespace perceptive {
 
 namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+enum class Gated { kReplaced, kFused, kKept };
+
+// The gate of steps 3 and 5 (file comment): measurement z with variance v against the estimate (h, var).
+// Higher beyond the gate replaces, lower beyond it is ignored, within it the Kalman update.
+Gated gatedFuse(float& h, float& var, float z, float v, double gate) noexcept {
+  const double m = (z - h) / std::sqrt(static_cast<double>(var) + v);
+  if (m > gate) {
+    h = z;
+    var = v;
+    return Gated::kReplaced;
+  }
+  if (m < -gate) return Gated::kKept;
+  h = (var * z + v * h) / (var + v);
+  var = var * v / (var + v);
+  return Gated::kFused;
 }
+}  // namespace
 
 ElevationMapping::ElevationMapping(const MappingConfig& config, const Eigen::Vector2d& center_W)
     : config_(config), map_(config.grid, {kElevation, kVariance}, center_W) {
@@ -62,6 +79,10 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
   const double r_body2 = config_.sensor.foot_rejection_radius_m * config_.sensor.foot_rejection_radius_m;
   const double dmin2 = config_.sensor.min_range_m * config_.sensor.min_range_m;
   const double dmax2 = config_.sensor.max_range_m * config_.sensor.max_range_m;
+  const auto inRange = [&](const Eigen::Vector3d& p_S) {
+    const double d2 = p_S.squaredNorm();
+    return d2 >= dmin2 && d2 <= dmax2;
+  };
   scan_cells_.clear();
   for (std::size_t k = 0; k < in.num_points; ++k) {
     const Eigen::Vector3d p_S(in.points_S[3 * k], in.points_S[3 * k + 1], in.points_S[3 * k + 2]);
@@ -69,8 +90,7 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       ++st.rejected_invalid;
       continue;
     }
-    const double d2 = p_S.squaredNorm();
-    if (d2 < dmin2 || d2 > dmax2) {
+    if (!inRange(p_S)) {
       ++st.rejected_range;
       continue;
     }
@@ -99,14 +119,7 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       scan_cells_.push_back(c);  // within the reserved capacity (one entry per cell)
       continue;
     }
-    const double m = (z - sh) / std::sqrt(static_cast<double>(sv) + v);
-    if (m > gate) {
-      sh = z;  // higher: the cell's top
-      sv = v;
-    } else if (m >= -gate) {
-      sh = (sv * z + v * sh) / (sv + v);
-      sv = sv * v / (sv + v);
-    }
+    gatedFuse(sh, sv, z, v, gate);  // a higher point is the cell's top
   }
 
   // 4. Drift compensation: median of scan − map over the cells known in both.
@@ -146,9 +159,7 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
     const double skip2 = std::pow((static_cast<double>(vis.skip_cells) + 0.5) * map_.resolution(), 2);
     for (std::size_t k = 0; k < in.num_points; k += stride) {
       const Eigen::Vector3d p_S(in.points_S[3 * k], in.points_S[3 * k + 1], in.points_S[3 * k + 2]);
-      if (!p_S.allFinite()) continue;
-      const double d2 = p_S.squaredNorm();
-      if (d2 < dmin2 || d2 > dmax2) continue;
+      if (!p_S.allFinite() || !inRange(p_S)) continue;
       const Eigen::Vector3d p_W = in.p_WS + R * p_S;
       const Eigen::Vector2d dxy = p_W.head<2>() - s_xy;
       const double L2 = dxy.squaredNorm();
@@ -181,19 +192,12 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       ++st.cells_new;
       continue;
     }
-    const double m = (z - h[c]) / std::sqrt(static_cast<double>(var[c]) + v);
-    if (m > gate) {
-      h[c] = z;
-      var[c] = std::clamp(v, vmin, vmax);
-      ++st.cells_replaced;
-    } else if (m < -gate) {
-      ++st.cells_kept;
-    } else {
-      const float vm = var[c];
-      h[c] = (v * h[c] + vm * z) / (vm + v);
-      var[c] = std::clamp(vm * v / (vm + v), vmin, vmax);
-      ++st.cells_fused;
+    switch (gatedFuse(h[c], var[c], z, v, gate)) {
+      case Gated::kReplaced: ++st.cells_replaced; break;
+      case Gated::kFused: ++st.cells_fused; break;
+      case Gated::kKept: ++st.cells_kept; break;
     }
+    var[c] = std::clamp(var[c], vmin, vmax);
   }
   return st;
 }
