@@ -420,14 +420,14 @@ TEST(LockstepPlannerTest, TwoRunsWithTheSameInputsGiveIdenticalCommands) {
 // it stays ahead of the stance foot. The state reports the commanded velocity (position fixed).
 struct SwingRecord {
   double max_foot_z = -1e9;
-  double first_touchdown_s = 0.0;
+  double touchdown_s = 0.0;
   Eigen::Vector3d foothold = Eigen::Vector3d::Zero();
   Eigen::Vector3d stance = Eigen::Vector3d::Zero();
   std::array<Eigen::Vector3d, kNumLegs> normals{};
   bool wbc_ok = true;
 };
 
-SwingRecord recordFirstLfSwing(LocomotionController& c) {
+SwingRecord recordThirdLfSwing(LocomotionController& c) {
   LockstepPlanner planner(c, 2);
   JointCommand cmd;
   OperatorCommand walk;
@@ -449,13 +449,13 @@ SwingRecord recordFirstLfSwing(LocomotionController& c) {
       continue;
     }
     if (now && !swinging) {
-      r.first_touchdown_s = c.schedule().nextTouchdownTime(Leg::LF);
+      r.touchdown_s = c.schedule().nextTouchdownTime(Leg::LF);
       r.stance = c.wbcInput().p_WF_des[index(Leg::LF)];
     }
     if (now) {
       r.max_foot_z = std::max(r.max_foot_z, c.wbcInput().p_WF_des[index(Leg::LF)].z());
       r.foothold = c.footholds()[index(Leg::LF)];
-      r.first_touchdown_s = std::max(r.first_touchdown_s, c.schedule().nextTouchdownTime(Leg::LF));
+      r.touchdown_s = std::max(r.touchdown_s, c.schedule().nextTouchdownTime(Leg::LF));
       r.wbc_ok = r.wbc_ok && c.wbcOutput().status == WbcStatus::kOk;
     }
     swinging = now;
@@ -469,7 +469,7 @@ TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdapta
   const double foot_point = f.config.locomotion.foot_point_height_m;
   // Flat reference run: where LF stands and where it steps.
   auto flat_c = makeController();
-  const SwingRecord flat = recordFirstLfSwing(*flat_c);
+  const SwingRecord flat = recordThirdLfSwing(*flat_c);
   ASSERT_GT(flat.foothold.x() - flat.stance.x(), 0.02);  // it steps forward
   const double z0 = flat.stance.z() - foot_point;          // the ground under the kinematic feet
   const Eigen::Vector2d mid = 0.5 * (flat.stance.head<2>() + flat.foothold.head<2>());
@@ -481,7 +481,7 @@ TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdapta
     LatestTerrain<StepTerrain> terrain(StepTerrain(mid.x(), z0, z0 + 0.12));
     terrain.publish(StepTerrain(mid.x(), z0, z0 + 0.12));
     c->setTerrainSource(&terrain);
-    const SwingRecord step = recordFirstLfSwing(*c);
+    const SwingRecord step = recordThirdLfSwing(*c);
     EXPECT_NE(c->terrain(), nullptr);
     // Foothold height from the terrain (+ the foot point), not from the plane of the stance feet.
     EXPECT_NEAR(step.foothold.z(), z0 + 0.12 + foot_point, 1e-9);
@@ -489,7 +489,7 @@ TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdapta
     // Swing over the step edge: the apex clears h_obstacle (= the step top) by the configured clearance.
     EXPECT_GE(step.max_foot_z, z0 + 0.12 + f.config.swing.obstacle_clearance_m - 0.02);
     // Eq. (14): the swing over a higher obstacle is extended (touch-down later than on flat ground).
-    EXPECT_GT(step.first_touchdown_s, flat.first_touchdown_s + 0.01);
+    EXPECT_GT(step.touchdown_s, flat.touchdown_s + 0.01);
     EXPECT_TRUE(step.wbc_ok);
 
     // The blind trot (footnote 4: no gait adaptation) keeps the nominal timing on the same terrain.
@@ -498,8 +498,8 @@ TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdapta
     blind.terrain_normals = false;
     auto b = makeController(blind);
     b->setTerrainSource(&terrain);
-    const SwingRecord blind_step = recordFirstLfSwing(*b);
-    EXPECT_NEAR(blind_step.first_touchdown_s, flat.first_touchdown_s, 1e-9);
+    const SwingRecord blind_step = recordThirdLfSwing(*b);
+    EXPECT_NEAR(blind_step.touchdown_s, flat.touchdown_s, 1e-9);
   }
   // A 0.18 m box between the stance foot and the foothold, ground level on both sides: the foothold stays
   // on the ground, the swing clears the box top (h_obstacle of eq. (13) from the terrain), far higher
@@ -510,7 +510,7 @@ TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdapta
     LatestTerrain<BoxTerrain> terrain(BoxTerrain(z0, lo, hi, 0.18));
     terrain.publish(BoxTerrain(z0, lo, hi, 0.18));
     c->setTerrainSource(&terrain);
-    const SwingRecord box = recordFirstLfSwing(*c);
+    const SwingRecord box = recordThirdLfSwing(*c);
     EXPECT_NEAR(box.foothold.z(), z0 + foot_point, 1e-9);
     EXPECT_GE(box.max_foot_z, z0 + 0.18 + f.config.swing.obstacle_clearance_m - 0.02);
     EXPECT_LT(flat.max_foot_z, z0 + 0.18);
