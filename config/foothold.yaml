@@ -6,7 +6,7 @@ search_radius_m: 0.35   # Sec. IV-B: circle about the nominal foothold
 # Objective weights, Sec. IV-C, in the paper's descending order of weight.
 weights:
   default_leg_configuration: 10.0   # eq. (2)
-  foothold_score: 4.0               # eq. (5)
+  foothold_score: 8.0               # eq. (5); a sharp step edge scores ~0.4: worth ~16 cm of eq. (2)
   push_over: 2.0                    # eq. (6)
   support_area: 1.0                 # eq. (7)
   previous_foothold: 0.5            # eq. (8)

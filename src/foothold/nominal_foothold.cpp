@@ -68,15 +68,17 @@ NominalFoothold computeNominalFoothold(const NominalFootholdParams& params, cons
   const double t_lo = std::fmin(std::fmax(in.t_liftoff_s, 0.0), params.max_prediction_s);
   const double t_td = std::fmin(std::fmax(in.t_touchdown_s, 0.0), params.max_prediction_s);
   // Eq. (4): thigh velocity error, horizontal part only.
-  Eigen::Vector3d e = in.v_W_thigh -
-                      desiredPointVelocity(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps);
+  out.v_W_thigh_measured = in.v_W_thigh;
+  out.v_W_thigh_desired = desiredPointVelocity(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps);
+  Eigen::Vector3d e = out.v_W_thigh_measured - out.v_W_thigh_desired;
   e.z() = 0.0;
   out.e_W = e;
   // Sec. IV-A prediction with eq. (1) times, then eq. (4).
-  out.p_W_thigh_liftoff =
-      predictThigh(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps, t_lo) + params.k_v_s * e;
-  out.p_W_thigh_touchdown =
-      predictThigh(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps, t_td) + params.k_v_s * e;
+  out.p_W_thigh_liftoff_predicted = predictThigh(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps, t_lo);
+  out.p_W_thigh_touchdown_predicted =
+      predictThigh(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps, t_td);
+  out.p_W_thigh_liftoff = out.p_W_thigh_liftoff_predicted + params.k_v_s * e;
+  out.p_W_thigh_touchdown = out.p_W_thigh_touchdown_predicted + params.k_v_s * e;
   out.p_thigh_to_foot = defaultFootVector(params.l_nom_m, params.kappa, in.n_plane_W);  // eq. (3)
   out.p_W = 0.5 * (out.p_W_thigh_liftoff + out.p_W_thigh_touchdown) + out.p_thigh_to_foot;  // eq. (12)
   if (terrain != nullptr) {

@@ -135,7 +135,7 @@ void TerrainLayers::compute(GridMap& map) noexcept {
         map.at(slope_, i) = static_cast<float>(sr[ix] * 0.5 * M_PI);
         const double sigma = std::sqrt(std::max(0.0, static_cast<double>(ms2r[ix]) - msr[ix] * msr[ix]));
         const double rough = std::abs(fr[ix] - mhr[ix]) / max_step_m_;
-        const double sf = score_.lambda_edges * clamp01(sigma) + score_.lambda_slope * clamp01(msr[ix] * msr[ix]) +
+        const double sf = score_.lambda_edges * clamp01(2.0 * sigma) + score_.lambda_slope * clamp01(msr[ix] * msr[ix]) +
                           score_.lambda_roughness * clamp01(rough);  // eq. (5)
         map.at(score_layer_, i) = static_cast<float>(clamp01(sf));
       }

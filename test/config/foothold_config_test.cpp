@@ -16,7 +16,7 @@ TEST(FootholdConfig, ShippedFileLoads) {
   const FootholdConfig c = loadFootholdConfig(test::repoPath("config/foothold.yaml"));
   EXPECT_EQ(c.search_radius_m, 0.35);  // paper Sec. IV-B
   EXPECT_EQ(c.weights.default_leg_configuration, 10.0);
-  EXPECT_EQ(c.weights.foothold_score, 4.0);
+  EXPECT_EQ(c.weights.foothold_score, 8.0);
   EXPECT_EQ(c.weights.push_over, 2.0);
   EXPECT_EQ(c.weights.support_area, 1.0);
   EXPECT_EQ(c.weights.previous_foothold, 0.5);

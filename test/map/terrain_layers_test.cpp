@@ -78,7 +78,9 @@ TEST(TerrainLayersTest, StepEdgeScoresHighAndTheGroundOneWindowAwayScoresZero) {
   ASSERT_TRUE(m.index(Eigen::Vector2d(edge - 0.035 * 5.5, 0.0), away_low));   // beyond the window
   ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.035 * 5.5, 0.0), away_high));
   const float s_edge = m.at(s, at_edge);
-  EXPECT_GT(s_edge, 0.25f);
+  // 0.403: λ1 · 2σ (the edge term normalised to [0, 1], see terrain_layers.hpp) + slope + roughness. The
+  // literal σ gave 0.256; eq. (5) cannot reach 1 on a single step edge with λ1 = 0.4 either way.
+  EXPECT_GT(s_edge, 0.38f);
   EXPECT_NEAR(m.at(s, away_low), 0.0f, 1e-6f);
   EXPECT_NEAR(m.at(s, away_high), 0.0f, 1e-6f);
   // The maximum score across the map is at the edge.

@@ -9,7 +9,7 @@ namespace perceptive {
 /// Each >= 0 [-]; the objectives have their own units (m, score, 1/m), the weights make them comparable.
 struct FootholdWeights {
   double default_leg_configuration = 10.0;  ///< eq. (2), distance to the default foothold pattern
-  double foothold_score = 4.0;              ///< foothold score s_f of eq. (5) at the cell
+  double foothold_score = 8.0;              ///< foothold score s_f of eq. (5) at the cell
   double push_over = 2.0;                   ///< eq. (6), max score between consecutive footholds
   double support_area = 1.0;                ///< eq. (7), inverse distance sum to the other feet
   double previous_foothold = 0.5;           ///< eq. (8), distance to the previous optimum

@@ -61,6 +61,12 @@ struct NominalFoothold {
   Eigen::Vector3d p_W_thigh_touchdown = Eigen::Vector3d::Zero();  ///< p̃_thigh,touch-down, eq. (4) [m]
   Eigen::Vector3d p_thigh_to_foot = Eigen::Vector3d::Zero();      ///< eq. (3) [m]
   Eigen::Vector3d e_W = Eigen::Vector3d::Zero();  ///< horizontal thigh velocity error e_i of eq. (4) [m/s]
+  /// The Sec. IV-A predictions before the eq. (4) feedback, and the velocities of eq. (4), for a foothold
+  /// search that applies eqs. (3), (4), (12) itself (foothold_optimizer.hpp).
+  Eigen::Vector3d p_W_thigh_liftoff_predicted = Eigen::Vector3d::Zero();
+  Eigen::Vector3d p_W_thigh_touchdown_predicted = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W_thigh_measured = Eigen::Vector3d::Zero();
+  Eigen::Vector3d v_W_thigh_desired = Eigen::Vector3d::Zero();
   bool height_from_terrain = false;               ///< p_W.z is the terrain height at p_W.xy
 };
 

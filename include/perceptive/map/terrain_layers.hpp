@@ -13,7 +13,10 @@
 ///       s_f = λ1 σ(s) + λ2 s̄² + λ3 |h − h̄|,
 ///     with the slope s normalised by π/2 and the roughness |h − h̄| by max_step_height_m, each term and
 ///     the sum clamped to [0, 1]. σ(s) is the standard deviation of the normalised slope in the window
-///     (edges), s̄ its mean (slopes), h̄ the mean height (roughness).
+///     (edges), s̄ its mean (slopes), h̄ the mean height (roughness). "All quantities are normalized to the
+///     unit interval" (Sec. IV-C.2) is applied to σ too: the standard deviation of a quantity in [0, 1] is
+///     at most 1/2, so the edge term is λ1 · 2σ (with σ itself, a vertical edge scored at most λ1 / 2 and
+///     a 0.17 m step 0.26 in all, too little for the search to leave it at the paper's weight order).
 /// Cells that stay unknown after in-painting (a map with no known cell) are NaN in every output layer.
 /// Set-up allocates the images once; compute() reuses them (OpenCV may still allocate internal buffers,
 /// e.g. inpaint's; this runs on the mapping thread, never in the 400 Hz loop).

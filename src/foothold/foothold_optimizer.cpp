@@ -1,0 +1,324 @@
+#include "perceptive/foothold/foothold_optimizer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "perceptive/common/errors.hpp"
+#include "perceptive/foothold/default_foot_vector.hpp"
+
+namespace perceptive {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void check(bool ok, const char* key, const char* expected, double got) {
+  if (ok) return;
+  std::ostringstream os;
+  os << "FootholdOptimizerParams: key '" << key << "': expected " << expected << ", got " << got;
+  throw ConfigError(os.str());
+}
+
+bool nonNegative(double x) { return std::isfinite(x) && x >= 0.0; }
+bool positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+/// Lattice key of a cell: ties between equal costs go to the smaller (gx, gy).
+struct CellKey {
+  int gx = std::numeric_limits<int>::max();
+  int gy = std::numeric_limits<int>::max();
+  bool operator<(const CellKey& o) const { return gx < o.gx || (gx == o.gx && gy < o.gy); }
+};
+
+/// The best cell so far and the strict order "better than the best" on (cost, key).
+struct Best {
+  double cost = kInf;
+  CellKey key;
+  bool beatenBy(double c, const CellKey& k) const { return c < cost || (c == cost && k < key); }
+};
+
+/// Highest finite value of `layer` over the cells the segment a–b crosses; -inf if none is finite.
+/// With unknown_value finite, unknown cells count as that value (the score of eq. (6)).
+double maxOnLine(const GridMap& map, const float* layer, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                 double unknown_value) {
+  double m = -kInf;
+  map.forEachOnLine(a, b, [&](const GridIndex& i) {
+    const float v = layer[map.storageIndex(i)];
+    const double x = std::isfinite(v) ? static_cast<double>(v) : unknown_value;
+    if (x > m) m = x;
+  });
+  return m;
+}
+
+}  // namespace
+
+/// Per-leg constants of one search (eqs. (3), (4), (12)).
+struct FootholdOptimizer::LegSetup {
+  Eigen::Vector3d A, B;           // eq. (2) targets p̃_lo + d, p̃_td + d
+  Eigen::Vector3d thigh_lo, thigh_td;  // eq. (9) p̃_lo, p̃_td
+  Eigen::Vector3d p_nom;          // eq. (12)
+  std::array<Eigen::Vector3d, kNumLegs - 1> others;  // p̂_j, j ≠ i
+  bool push_over = false;         // eq. (6) active
+  int elevation = -1, score = -1;
+};
+
+FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, double map_resolution_m)
+    : params_(params), resolution_(map_resolution_m) {
+  const FootholdConfig& f = params_.foothold;
+  check(positive(map_resolution_m), "map_resolution_m", "a finite number > 0 [m]", map_resolution_m);
+  check(positive(f.search_radius_m), "search_radius_m", "a finite number > 0 [m]", f.search_radius_m);
+  check(positive(f.max_step_height_m), "max_step_height_m", "a finite number > 0 [m]", f.max_step_height_m);
+  check(nonNegative(f.min_foot_distance_m), "min_foot_distance_m", "a finite number >= 0 [m]", f.min_foot_distance_m);
+  const FootholdWeights& w = f.weights;
+  check(nonNegative(w.default_leg_configuration), "weights.default_leg_configuration", "a finite number >= 0",
+        w.default_leg_configuration);
+  check(nonNegative(w.foothold_score), "weights.foothold_score", "a finite number >= 0", w.foothold_score);
+  check(nonNegative(w.push_over), "weights.push_over", "a finite number >= 0", w.push_over);
+  check(nonNegative(w.support_area), "weights.support_area", "a finite number >= 0", w.support_area);
+  check(nonNegative(w.previous_foothold), "weights.previous_foothold", "a finite number >= 0", w.previous_foothold);
+  check(nonNegative(w.leg_over_extension), "weights.leg_over_extension", "a finite number >= 0", w.leg_over_extension);
+  check(positive(params_.l_nom_m), "l_nom_m", "a finite number > 0 [m]", params_.l_nom_m);
+  check(params_.kappa >= 0.0 && params_.kappa <= 1.0, "kappa", "a number in [0, 1]", params_.kappa);
+  check(nonNegative(params_.k_v_s), "k_v_s", "a finite number >= 0 [s]", params_.k_v_s);
+
+  // Offsets of every cell whose centre can lie within the radius of a nominal anywhere in its own cell,
+  // sorted by the lower bound of their horizontal distance from the nominal.
+  const int n = static_cast<int>(std::ceil(f.search_radius_m / resolution_)) + 1;
+  for (int dy = -n; dy <= n; ++dy) {
+    for (int dx = -n; dx <= n; ++dx) {
+      const double ex = std::max(0.0, std::abs(dx) - 0.5), ey = std::max(0.0, std::abs(dy) - 0.5);
+      const double lb = resolution_ * std::sqrt(ex * ex + ey * ey);
+      if (lb <= f.search_radius_m) offsets_.push_back(Offset{dx, dy, lb});
+    }
+  }
+  std::stable_sort(offsets_.begin(), offsets_.end(),
+                   [](const Offset& a, const Offset& b) { return a.rho_lb < b.rho_lb; });
+}
+
+bool FootholdOptimizer::setup(const FootholdQuery& q, const GridMap& map, std::size_t i, LegSetup& s,
+                              FootholdLegResult& out) const noexcept {
+  const FootholdLegQuery& lq = q.legs[i];
+  out = FootholdLegResult{};
+  if (!lq.search) {
+    out.status = FootholdStatus::kNotRequested;
+    return false;
+  }
+  out.status = FootholdStatus::kFailed;
+  const bool finite = lq.p_thigh_liftoff.allFinite() && lq.p_thigh_touchdown.allFinite() &&
+                      lq.v_thigh_measured.allFinite() && lq.v_thigh_desired.allFinite() &&
+                      lq.p_stance.allFinite() && (!lq.has_previous || lq.p_previous.allFinite()) &&
+                      q.n_plane.allFinite() && q.p_feet_measured[0].allFinite() &&
+                      q.p_feet_measured[1].allFinite() && q.p_feet_measured[2].allFinite() &&
+                      q.p_feet_measured[3].allFinite();
+  if (!finite) return false;
+  // Eq. (4): horizontal thigh velocity error fed back into both predictions; eq. (3); eq. (12).
+  Eigen::Vector3d e = lq.v_thigh_measured - lq.v_thigh_desired;
+  e.z() = 0.0;
+  s.thigh_lo = lq.p_thigh_liftoff + params_.k_v_s * e;
+  s.thigh_td = lq.p_thigh_touchdown + params_.k_v_s * e;
+  const Eigen::Vector3d d = defaultFootVector(params_.l_nom_m, params_.kappa, q.n_plane);
+  s.A = s.thigh_lo + d;
+  s.B = s.thigh_td + d;
+  s.p_nom = 0.5 * (s.thigh_lo + s.thigh_td) + d;
+  out.p_nom = s.p_nom;
+  std::size_t k = 0;
+  for (std::size_t j = 0; j < kNumLegs; ++j) {
+    if (j != i) s.others[k++] = q.p_feet_measured[j];
+  }
+  s.push_over = lq.swinging && lq.has_previous;
+  s.elevation = map.layerIndex("elevation");
+  s.score = map.layerIndex("score");
+  if (std::abs(map.resolution() - resolution_) > 1e-9 * resolution_) return false;  // kFailed
+  GridIndex c;
+  out.status = FootholdStatus::kNoTerrain;
+  out.p = s.p_nom;
+  if (s.elevation < 0 || s.score < 0 || !map.index(s.p_nom.head<2>(), c)) return false;
+  const float h_nom = map.at(s.elevation, c);
+  if (std::isfinite(h_nom)) {
+    out.p_nom.z() = h_nom;
+    out.p.z() = h_nom;
+  }
+  return true;
+}
+
+void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, std::size_t i, bool prune,
+                                  FootholdLegResult& out) const noexcept {
+  LegSetup s;
+  if (!setup(q, map, i, s, out)) return;
+  const FootholdLegQuery& lq = q.legs[i];
+  const FootholdConfig& f = params_.foothold;
+  const FootholdWeights& w = f.weights;
+  const float* elev = map.data(s.elevation);
+  const float* score = map.data(s.score);
+  const double r2 = f.search_radius_m * f.search_radius_m;
+  const double dmin = f.min_foot_distance_m;
+  const double hmax = f.max_step_height_m;
+  const Eigen::Vector2d stance_xy = lq.p_stance.head<2>();
+  const Eigen::Vector2d prev_xy = lq.p_previous.head<2>();
+  const Eigen::Vector2d nom_xy = s.p_nom.head<2>();
+
+  Best best;
+  FootholdCost best_cost;
+  Eigen::Vector3d best_p = Eigen::Vector3d::Zero();
+
+  // Evaluates one cell; returns nothing, updates best. The sums are formed in one fixed order in both
+  // modes, so equal cells give bit-identical totals.
+  const auto evaluate = [&](const GridIndex& idx) {
+    const int si = map.storageIndex(idx);
+    const float hf = elev[si];
+    if (!std::isfinite(hf)) return;
+    const Eigen::Vector2d xy = map.position(idx);
+    const Eigen::Vector3d p(xy.x(), xy.y(), static_cast<double>(hf));
+    ++out.cells_visited;
+    const CellKey key{map.cornerCellX() + idx.ix, map.cornerCellY() + idx.iy};
+    const float sf = score[si];
+    const double s_cell = std::isfinite(sf) ? static_cast<double>(sf) : 1.0;
+
+    if (!prune) {
+      // Reference, in the paper's order: constraints (eq. (10), eq. (11)), then every objective.
+      const double h_obs = std::max(maxOnLine(map, elev, xy, stance_xy, -kInf), std::max(p.z(), lq.p_stance.z()));
+      bool feasible = h_obs - p.z() < hmax && h_obs - lq.p_stance.z() < hmax;  // eq. (10)
+      double dist_sum = 0.0;
+      for (const Eigen::Vector3d& o : s.others) {
+        const double dj = (o - p).norm();
+        feasible = feasible && dj > dmin;  // eq. (11)
+        dist_sum += dj;
+      }
+      FootholdCost c;
+      c.default_leg_configuration = w.default_leg_configuration * ((s.A - p).norm() + (s.B - p).norm());  // (2)
+      c.foothold_score = w.foothold_score * s_cell;                                                    // (5)
+      c.previous_foothold = lq.has_previous ? w.previous_foothold * (lq.p_previous - p).norm() : 0.0;  // (8)
+      c.leg_over_extension = w.leg_over_extension * ((s.thigh_lo - p).norm() + (s.thigh_td - p).norm());  // (9)
+      c.support_area = w.support_area / dist_sum;                                                      // (7)
+      c.push_over = s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;         // (6)
+      if (!feasible) {
+        ++out.cells_infeasible;
+        return;
+      }
+      const double total = c.default_leg_configuration + c.foothold_score + c.previous_foothold +
+                           c.leg_over_extension + c.support_area + c.push_over;
+      if (best.beatenBy(total, key)) {
+        best.cost = total;
+        best.key = key;
+        best_cost = c;
+        best_p = p;
+      }
+      return;
+    }
+
+    // Pruned: cheapest first, abandon as soon as the partial sum cannot beat the best.
+    double dist_sum = 0.0;
+    for (const Eigen::Vector3d& o : s.others) {
+      const double dj = (o - p).norm();
+      if (!(dj > dmin)) {  // eq. (11)
+        ++out.cells_infeasible;
+        return;
+      }
+      dist_sum += dj;
+    }
+    FootholdCost c;
+    c.default_leg_configuration = w.default_leg_configuration * ((s.A - p).norm() + (s.B - p).norm());
+    double partial = c.default_leg_configuration;
+    if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    c.foothold_score = w.foothold_score * s_cell;
+    partial += c.foothold_score;
+    if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    c.previous_foothold = lq.has_previous ? w.previous_foothold * (lq.p_previous - p).norm() : 0.0;
+    partial += c.previous_foothold;
+    if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    c.leg_over_extension = w.leg_over_extension * ((s.thigh_lo - p).norm() + (s.thigh_td - p).norm());
+    partial += c.leg_over_extension;
+    if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    c.support_area = w.support_area / dist_sum;
+    partial += c.support_area;
+    if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    const double h_obs = std::max(maxOnLine(map, elev, xy, stance_xy, -kInf), std::max(p.z(), lq.p_stance.z()));
+    if (!(h_obs - p.z() < hmax && h_obs - lq.p_stance.z() < hmax)) {  // eq. (10)
+      ++out.cells_infeasible;
+      return;
+    }
+    c.push_over = s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;
+    partial += c.push_over;
+    if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    best.cost = partial;
+    best.key = key;
+    best_cost = c;
+    best_p = p;
+  };
+
+  if (prune) {
+    GridIndex c0;
+    map.index(nom_xy, c0);  // on the map: checked in setup()
+    const double w2 = 2.0 * w.default_leg_configuration;
+    for (const Offset& o : offsets_) {
+      // Ring bound: every remaining cell costs at least 2 w_dlc rho_lb (eq. (2), triangle inequality).
+      if (w2 * o.rho_lb > best.cost * (1.0 + 1e-9) + 1e-12) break;
+      const GridIndex idx{c0.ix + o.dx, c0.iy + o.dy};
+      if (!map.contains(idx)) continue;
+      if ((map.position(idx) - nom_xy).squaredNorm() > r2) continue;  // S_i: centre in the closed disc
+      evaluate(idx);
+    }
+  } else {
+    map.forEachInCircle(nom_xy, f.search_radius_m, evaluate);
+  }
+  if (!std::isfinite(best.cost)) {
+    // No known cell in S_i: no terrain there; known cells but all infeasible: no feasible cell. Either
+    // way out.p is the nominal.
+    out.status = out.cells_visited == 0 ? FootholdStatus::kNoTerrain : FootholdStatus::kNoFeasibleCell;
+    return;
+  }
+  out.status = FootholdStatus::kOk;
+  out.p = best_p;
+  out.cost = best_cost;
+}
+
+void FootholdOptimizer::search(const FootholdQuery& query, const GridMap& map,
+                               FootholdSearchResult& result) const noexcept {
+  for (std::size_t i = 0; i < kNumLegs; ++i) searchLeg(query, map, i, true, result.legs[i]);
+}
+
+void FootholdOptimizer::bruteForce(const FootholdQuery& query, const GridMap& map,
+                                   FootholdSearchResult& result) const noexcept {
+  for (std::size_t i = 0; i < kNumLegs; ++i) searchLeg(query, map, i, false, result.legs[i]);
+}
+
+FootholdSearchProvider::FootholdSearchProvider(const FootholdOptimizerParams& params, double map_resolution_m,
+                                               double foot_point_height_m)
+    : optimizer_(params, map_resolution_m), foot_point_height_m_(foot_point_height_m) {}
+
+void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
+                                             FootholdBatchResult& result) noexcept {
+  const auto* map = dynamic_cast<const GridMap*>(query.terrain);
+  const Eigen::Vector3d up = foot_point_height_m_ * Eigen::Vector3d::UnitZ();
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    FootholdLegQuery& l = q_.legs[i];
+    const NominalFoothold& n = query.nominal[i];
+    l.search = query.requested[i];
+    l.swinging = query.swinging[i];
+    l.p_thigh_liftoff = n.p_W_thigh_liftoff_predicted;
+    l.p_thigh_touchdown = n.p_W_thigh_touchdown_predicted;
+    l.v_thigh_measured = n.v_W_thigh_measured;
+    l.v_thigh_desired = n.v_W_thigh_desired;
+    l.p_stance = query.p_W_stance[i] - up;
+    l.p_previous = query.p_W_previous[i] - up;
+    l.has_previous = query.has_previous[i];
+    q_.p_feet_measured[i] = query.p_W_foot_measured[i] - up;
+  }
+  q_.n_plane = query.n_plane_W;
+  if (map == nullptr) {
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      result.status[i] = query.requested[i] ? FootholdStatus::kNoTerrain : FootholdStatus::kNotRequested;
+      last_.legs[i] = FootholdLegResult{};
+      last_.legs[i].status = result.status[i];
+    }
+    return;
+  }
+  optimizer_.search(q_, *map, last_);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    result.status[i] = last_.legs[i].status;
+    if (result.status[i] == FootholdStatus::kOk) result.p_W[i] = last_.legs[i].p + up;
+  }
+}
+
+}  // namespace perceptive

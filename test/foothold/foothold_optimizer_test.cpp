@@ -1,0 +1,397 @@
+// Tests of the batch foothold search (src/foothold/foothold_optimizer.cpp, paper Sec. IV): the pruned
+// search equals the brute-force transcription of eqs. (2)-(11) on random maps and states (rough, steps,
+// stairs, NaN holes, two resolutions); behaviour on flat ground, at a step edge, above h_max, next to another
+// foot, with push-over during swing; fallbacks; the provider seam; no allocation per call.
+#include "perceptive/foothold/foothold_optimizer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "alloc_counter.hpp"
+#include "perceptive/common/errors.hpp"
+#include "perceptive/config/mapping_config.hpp"
+#include "perceptive/map/analytic_terrain.hpp"
+#include "perceptive/map/terrain_layers.hpp"
+
+namespace perceptive {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+FootholdOptimizerParams defaultParams() {
+  FootholdOptimizerParams p;  // the defaults are those of config/foothold.yaml and controller.yaml's torso
+  p.foothold.search_radius_m = 0.35;
+  p.foothold.max_step_height_m = 0.25;
+  p.foothold.min_foot_distance_m = 0.10;
+  p.l_nom_m = 0.52;
+  p.kappa = 0.5;
+  p.k_v_s = 0.1;
+  return p;
+}
+
+GridMap makeMap(double res, const Vector2d& center = Vector2d::Zero()) {
+  return GridMap(1.6, 1.6, res, {"elevation", "score"}, center);
+}
+
+/// Fills elevation from a height function and the score with a simple edge measure (normalised height
+/// difference to the 4-neighbours), so that the score is non-trivial without OpenCV.
+template <typename H>
+void fill(GridMap& m, H&& h) {
+  const int e = m.layerIndex("elevation");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(e, {ix, iy}) = static_cast<float>(h(m.position({ix, iy})));
+  }
+  const int s = m.layerIndex("score");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) {
+      const float c = m.at(e, {ix, iy});
+      float d = 0.0f;
+      const GridIndex nb[4] = {{ix - 1, iy}, {ix + 1, iy}, {ix, iy - 1}, {ix, iy + 1}};
+      for (const GridIndex& n : nb) {
+        if (m.contains(n) && std::isfinite(m.at(e, n))) d = std::max(d, std::abs(m.at(e, n) - c));
+      }
+      m.at(s, {ix, iy}) = std::isfinite(c) ? std::min(1.0f, d / 0.05f) : NAN;
+    }
+  }
+}
+
+/// A query of a trotting robot at the map centre: legs at (±0.35, ±0.2), thigh height 0.55 above `ground`.
+FootholdQuery standingQuery(double ground = 0.0, double vx = 0.0) {
+  FootholdQuery q;
+  const double sx[4] = {0.35, 0.35, -0.35, -0.35}, sy[4] = {0.2, -0.2, 0.2, -0.2};
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    FootholdLegQuery& l = q.legs[i];
+    l.search = true;
+    l.swinging = false;
+    const Vector3d thigh(sx[i], sy[i], ground + 0.55);
+    l.p_thigh_touchdown = thigh + Vector3d(vx * 0.2, 0, 0);
+    l.p_thigh_liftoff = thigh + Vector3d(vx * 0.6, 0, 0);
+    l.v_thigh_measured = Vector3d(vx, 0, 0);
+    l.v_thigh_desired = Vector3d(vx, 0, 0);
+    l.p_stance = Vector3d(sx[i], sy[i], ground);
+    q.p_feet_measured[i] = l.p_stance;
+  }
+  return q;
+}
+
+void expectSameResult(const FootholdLegResult& a, const FootholdLegResult& b, const std::string& what) {
+  ASSERT_EQ(a.status, b.status) << what;
+  // Bit-identical: the same cell, the same sums.
+  EXPECT_EQ(a.p.x(), b.p.x()) << what;
+  EXPECT_EQ(a.p.y(), b.p.y()) << what;
+  EXPECT_EQ(a.p.z(), b.p.z()) << what;
+  EXPECT_EQ(a.cost.total(), b.cost.total()) << what;
+  EXPECT_EQ(a.cost.default_leg_configuration, b.cost.default_leg_configuration) << what;
+  EXPECT_EQ(a.cost.push_over, b.cost.push_over) << what;
+}
+
+// ≥ 10 000 random cases (maps and states) per resolution mix: the pruned search returns exactly the
+// brute-force optimum.
+TEST(FootholdOptimizer, PrunedSearchEqualsBruteForceOnRandomMapsAndStates) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const FootholdOptimizerParams params = defaultParams();
+  const FootholdOptimizer opt035(params, 0.035);
+  const FootholdOptimizer opt02(params, 0.02);
+  GridMap m035 = makeMap(0.035), m02 = makeMap(0.02);
+  long visited_pruned = 0, visited_brute = 0, cases = 0, ok = 0, infeasible = 0, off = 0;
+  for (int trial = 0; trial < 2800; ++trial) {
+    const bool fine = trial % 13 == 0;
+    GridMap& m = fine ? m02 : m035;
+    const FootholdOptimizer& opt = fine ? opt02 : opt035;
+    // Terrain family.
+    const int family = trial % 4;
+    const double a = 0.02 + 0.2 * u(rng), phase = u(rng) * 6.3, tread = 0.2 + 0.15 * u(rng);
+    const double rise = 0.05 + 0.2 * u(rng), edge_x = -0.3 + 0.6 * u(rng);
+    std::mt19937 cell_rng(static_cast<unsigned>(trial));
+    std::uniform_real_distribution<double> cu(0.0, 1.0);
+    const double hole_p = trial % 3 == 0 ? 0.15 : 0.0;
+    fill(m, [&](const Vector2d& p) {
+      if (cu(cell_rng) < hole_p) return static_cast<double>(NAN);
+      switch (family) {
+        case 0: return a * std::sin(7.0 * p.x() + phase) * std::cos(5.0 * p.y()) + 0.03 * cu(cell_rng);  // rough
+        case 1: return p.x() > edge_x ? rise : 0.0;                                                     // step
+        case 2: return rise * std::floor((p.x() - edge_x) / tread);                                     // stairs
+        default: return 0.01 * cu(cell_rng);                                                             // flat-ish
+      }
+    });
+    // State.
+    FootholdQuery q = standingQuery(0.0, 0.6 * u(rng) - 0.1);
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      FootholdLegQuery& l = q.legs[i];
+      const Vector3d jitter(0.15 * (u(rng) - 0.5), 0.15 * (u(rng) - 0.5), 0.05 * (u(rng) - 0.5));
+      l.p_thigh_liftoff += jitter;
+      l.p_thigh_touchdown += jitter;
+      l.v_thigh_measured += Vector3d(0.4 * (u(rng) - 0.5), 0.4 * (u(rng) - 0.5), 0.0);
+      l.swinging = u(rng) < 0.5;
+      l.has_previous = u(rng) < 0.7;
+      l.p_previous = Vector3d(l.p_stance.x() + 0.3 * (u(rng) - 0.3), l.p_stance.y() + 0.2 * (u(rng) - 0.5), 0.0);
+      l.p_stance.z() = 0.2 * u(rng);
+      q.p_feet_measured[i] += Vector3d(0.1 * (u(rng) - 0.5), 0.1 * (u(rng) - 0.5), 0.0);
+      l.search = u(rng) < 0.95;
+    }
+    if (trial % 50 == 7) q.legs[0].p_thigh_liftoff.x() += 2.0;  // nominal off the map
+    q.n_plane = Vector3d(0.2 * (u(rng) - 0.5), 0.2 * (u(rng) - 0.5), 1.0).normalized();
+    FootholdSearchResult pruned, brute;
+    opt.search(q, m, pruned);
+    opt.bruteForce(q, m, brute);
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      expectSameResult(pruned.legs[i], brute.legs[i], "trial " + std::to_string(trial) + " leg " + std::to_string(i));
+      if (!q.legs[i].search) continue;
+      ++cases;
+      ok += pruned.legs[i].status == FootholdStatus::kOk;
+      infeasible += pruned.legs[i].status == FootholdStatus::kNoFeasibleCell;
+      off += pruned.legs[i].status == FootholdStatus::kNoTerrain;
+      visited_pruned += pruned.legs[i].cells_visited;
+      visited_brute += brute.legs[i].cells_visited;
+    }
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_GE(cases, 10000);
+  EXPECT_GT(ok, 9000);
+  EXPECT_GT(off, 40);  // the off-map cases occurred
+  // The ring bound skips most cells (measured ~0.2 of them visited).
+  EXPECT_LT(static_cast<double>(visited_pruned), 0.5 * static_cast<double>(visited_brute));
+  RecordProperty("visited_ratio", std::to_string(static_cast<double>(visited_pruned) / visited_brute));
+  RecordProperty("no_feasible_cases", std::to_string(infeasible));
+}
+
+TEST(FootholdOptimizer, FlatGroundOptimumIsTheNominalCellWhenStandingAndOnTheEq2ValleyWhenWalking) {
+  const FootholdOptimizer opt(defaultParams(), 0.035);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdSearchResult r;
+  opt.search(standingQuery(), m, r);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    ASSERT_EQ(r.legs[i].status, FootholdStatus::kOk);
+    EXPECT_LE((r.legs[i].p - r.legs[i].p_nom).head<2>().cwiseAbs().maxCoeff(), 0.035) << i;
+    EXPECT_EQ(r.legs[i].p.z(), 0.0);
+  }
+  // Walking: eq. (2) is constant along the segment between its two targets (an ellipse of zero
+  // eccentricity's degenerate case), so the optimum may slide along it, within half its length.
+  const double vx = 0.3;
+  opt.search(standingQuery(0.0, vx), m, r);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    ASSERT_EQ(r.legs[i].status, FootholdStatus::kOk);
+    const Vector3d d = r.legs[i].p - r.legs[i].p_nom;
+    EXPECT_LE(std::abs(d.x()), 0.5 * vx * 0.4 + 0.035) << i;
+    EXPECT_LE(std::abs(d.y()), 0.035) << i;
+  }
+}
+
+TEST(FootholdOptimizer, StepEdgeUnderTheNominalMovesTheFootOntoFlatGround) {
+  // The nominal of LF lies on the edge of a 0.17 m step; the score layer comes from TerrainLayers (eq. (5)).
+  MappingConfig mc;
+  mc.grid.length_x_m = 1.6;
+  mc.grid.length_y_m = 1.6;
+  mc.grid.resolution_m = 0.035;
+  GridMap m(mc.grid, {"elevation"}, Vector2d::Zero());
+  const FootholdOptimizerParams params = defaultParams();
+  const FootholdScoreConfig& sc = params.foothold.score;
+  TerrainLayers layers(m, params.foothold);
+  const FootholdOptimizer opt(params, 0.035);
+  FootholdQuery q = standingQuery();
+  FootholdSearchResult r;
+  opt.search(q, m, r);  // no score layer values yet: the map is unknown
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kNoTerrain);
+  const double edge_x = r.legs[0].p_nom.x();  // from the first call's nominal
+  const int e = m.layerIndex("elevation");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(e, {ix, iy}) = m.position({ix, iy}).x() > edge_x ? 0.17f : 0.0f;
+  }
+  layers.compute(m);
+  opt.search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  const int s = m.layerIndex("score");
+  GridIndex c;
+  ASSERT_TRUE(m.index(r.legs[0].p.head<2>(), c));
+  EXPECT_LT(m.at(s, c), 0.01f);  // a flat cell
+  EXPECT_GT(std::abs(r.legs[0].p.x() - edge_x), sc.window_radius_m);  // at least one score window away
+  // On one side: its height is one of the two levels exactly.
+  EXPECT_TRUE(r.legs[0].p.z() == 0.0 || std::abs(r.legs[0].p.z() - 0.17) < 1e-6);
+  RecordProperty("moved_off_edge_m", std::to_string(std::abs(r.legs[0].p.x() - edge_x)));
+}
+
+TEST(FootholdOptimizer, AStepHigherThanHmaxIsNeverChosen) {
+  const FootholdOptimizer opt(defaultParams(), 0.035);
+  GridMap m = makeMap(0.035);
+  // The front legs' nominals (x = 0.45) on a 0.3 m platform (> h_max = 0.25) starting at x = 0.38; their
+  // stance feet (x = 0.35) on the ground.
+  FootholdQuery q = standingQuery();
+  for (std::size_t i = 0; i < 2; ++i) {
+    q.legs[i].p_thigh_liftoff.x() += 0.1;
+    q.legs[i].p_thigh_touchdown.x() += 0.1;
+  }
+  fill(m, [](const Vector2d& p) { return p.x() > 0.38 ? 0.3 : 0.0; });
+  FootholdSearchResult r;
+  opt.search(q, m, r);
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_EQ(r.legs[i].status, FootholdStatus::kOk);
+    EXPECT_EQ(r.legs[i].p.z(), 0.0) << i;
+    EXPECT_LE(r.legs[i].p.x(), 0.38) << i;
+    EXPECT_NEAR(r.legs[i].p_nom.z(), 0.3, 1e-6) << i;
+  }
+  // Eq. (10) is what rejects the platform: with h_max above its height no cell is infeasible.
+  EXPECT_GT(r.legs[0].cells_infeasible, 0u);
+  FootholdOptimizerParams tall = defaultParams();
+  tall.foothold.max_step_height_m = 0.35;
+  FootholdOptimizer(tall, 0.035).search(q, m, r);
+  EXPECT_EQ(r.legs[0].cells_infeasible, 0u);
+}
+
+TEST(FootholdOptimizer, MinimumDistanceToTheOtherFeetIsRespected) {
+  const FootholdOptimizerParams params = defaultParams();
+  const FootholdOptimizer opt(params, 0.035);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdQuery q = standingQuery();
+  FootholdSearchResult r;
+  opt.search(q, m, r);
+  const Vector3d nominal_choice = r.legs[0].p;
+  q.p_feet_measured[1] = nominal_choice + Vector3d(0.0, -0.02, 0.0);  // RF's foot next to LF's optimum
+  opt.search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_GT((r.legs[0].p - q.p_feet_measured[1]).norm(), params.foothold.min_foot_distance_m);
+  EXPECT_LT((r.legs[0].p - q.p_feet_measured[1]).norm(), params.foothold.min_foot_distance_m + 0.06);
+  EXPECT_GT(r.legs[0].cells_infeasible, 0u);
+}
+
+TEST(FootholdOptimizer, PushOverKeepsASwingingFootFromJumpingAcrossAnEdge) {
+  const FootholdOptimizer opt(defaultParams(), 0.035);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdQuery q = standingQuery();
+  FootholdSearchResult r;
+  opt.search(q, m, r);
+  const Vector3d nom = r.legs[0].p_nom;
+  // A one-cell line of score 1 just behind the nominal (an edge), the previous optimum behind it.
+  const int s = m.layerIndex("score");
+  GridIndex cn;
+  ASSERT_TRUE(m.index(nom.head<2>(), cn));
+  for (int iy = 0; iy < m.sizeY(); ++iy) m.at(s, {cn.ix - 1, iy}) = 1.0f;
+  const double x_edge = m.position({cn.ix - 1, 0}).x();
+  q.legs[0].has_previous = true;
+  q.legs[0].p_previous = Vector3d(x_edge - 0.07, nom.y(), 0.0);
+  q.legs[0].swinging = false;  // grounded: eq. (6) is 0, the optimum follows the nominal across the edge
+  opt.search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_GT(r.legs[0].p.x(), x_edge);
+  EXPECT_EQ(r.legs[0].cost.push_over, 0.0);
+  q.legs[0].swinging = true;  // swinging: crossing the edge costs w_push · 1; it stays behind the edge
+  opt.search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_LT(r.legs[0].p.x(), x_edge);
+  EXPECT_EQ(r.legs[0].cost.push_over, 0.0);  // its line from the previous optimum stays on score 0
+}
+
+TEST(FootholdOptimizer, FallbacksNominalOffTheMapNoFeasibleCellAndNotRequested) {
+  FootholdOptimizerParams params = defaultParams();
+  const FootholdOptimizer opt(params, 0.035);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdQuery q = standingQuery();
+  q.legs[0].p_thigh_liftoff.x() += 3.0;
+  q.legs[0].p_thigh_touchdown.x() += 3.0;
+  q.legs[3].search = false;
+  FootholdSearchResult r;
+  opt.search(q, m, r);
+  EXPECT_EQ(r.legs[0].status, FootholdStatus::kNoTerrain);
+  EXPECT_LT((r.legs[0].p - r.legs[0].p_nom).norm(), 1e-15);  // the nominal is the result
+  EXPECT_GT(r.legs[0].p.x(), 1.0);
+  EXPECT_EQ(r.legs[1].status, FootholdStatus::kOk);
+  EXPECT_EQ(r.legs[3].status, FootholdStatus::kNotRequested);
+  // Every cell within d_min of another foot: no feasible cell.
+  params.foothold.min_foot_distance_m = 5.0;
+  const FootholdOptimizer strict(params, 0.035);
+  strict.search(standingQuery(), m, r);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    EXPECT_EQ(r.legs[i].status, FootholdStatus::kNoFeasibleCell);
+    EXPECT_LT((r.legs[i].p - r.legs[i].p_nom).norm(), 1e-15);
+  }
+  // A map of another resolution or without a score layer.
+  GridMap coarse = makeMap(0.05);
+  fill(coarse, [](const Vector2d&) { return 0.0; });
+  opt.search(standingQuery(), coarse, r);
+  EXPECT_EQ(r.legs[0].status, FootholdStatus::kFailed);
+  GridMap no_score(1.6, 1.6, 0.035, {"elevation"});
+  opt.search(standingQuery(), no_score, r);
+  EXPECT_EQ(r.legs[0].status, FootholdStatus::kNoTerrain);
+  // Non-finite input.
+  q = standingQuery();
+  q.legs[2].v_thigh_measured.x() = NAN;
+  opt.search(q, m, r);
+  EXPECT_EQ(r.legs[2].status, FootholdStatus::kFailed);
+}
+
+TEST(FootholdOptimizer, InvalidParametersThrow) {
+  FootholdOptimizerParams p = defaultParams();
+  p.foothold.weights.support_area = -1.0;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
+  p = defaultParams();
+  p.kappa = 1.5;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
+  EXPECT_THROW(FootholdOptimizer(defaultParams(), 0.0), ConfigError);
+}
+
+TEST(FootholdSearchProvider, ConvertsFootPointsAndRejectsOtherTerrains) {
+  const double foot = 0.0075;
+  FootholdSearchProvider provider(defaultParams(), 0.035, foot);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d& p) { return 0.1 + 0.0 * p.x(); });
+  const FootholdQuery lq = standingQuery(0.1);
+  FootholdBatchQuery q;
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    q.requested[i] = true;
+    q.nominal[i].p_W_thigh_liftoff_predicted = lq.legs[i].p_thigh_liftoff;
+    q.nominal[i].p_W_thigh_touchdown_predicted = lq.legs[i].p_thigh_touchdown;
+    q.p_W_stance[i] = lq.legs[i].p_stance + Vector3d(0, 0, foot);
+    q.p_W_foot_measured[i] = q.p_W_stance[i];
+  }
+  q.terrain = &m;
+  FootholdBatchResult res;
+  provider.selectFootholds(q, res);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    ASSERT_EQ(res.status[i], FootholdStatus::kOk);
+    EXPECT_NEAR(res.p_W[i].z(), 0.1 + foot, 1e-6);  // a foot point above the cell's height
+    EXPECT_EQ(provider.lastResult().legs[i].p.head<2>(), res.p_W[i].head<2>());
+  }
+  const FlatTerrain flat(0.0);
+  q.terrain = &flat;
+  provider.selectFootholds(q, res);
+  EXPECT_EQ(res.status[0], FootholdStatus::kNoTerrain);
+  q.terrain = nullptr;
+  provider.selectFootholds(q, res);
+  EXPECT_EQ(res.status[0], FootholdStatus::kNoTerrain);
+}
+
+TEST(FootholdOptimizer, SearchAndProviderDoNotAllocate) {
+  const FootholdOptimizer opt(defaultParams(), 0.035);
+  FootholdSearchProvider provider(defaultParams(), 0.035, 0.0075);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d& p) { return 0.05 * std::sin(8.0 * p.x()); });
+  FootholdQuery q = standingQuery(0.0, 0.3);
+  for (auto& l : q.legs) {
+    l.swinging = true;
+    l.has_previous = true;
+    l.p_previous = l.p_stance + Vector3d(0.1, 0, 0);
+  }
+  FootholdBatchQuery bq;
+  bq.requested.fill(true);
+  bq.terrain = &m;
+  FootholdSearchResult r;
+  FootholdBatchResult br;
+  test::AllocationCounter counter;
+  for (int k = 0; k < 50; ++k) {
+    opt.search(q, m, r);
+    opt.bruteForce(q, m, r);
+    provider.selectFootholds(bq, br);
+  }
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+}  // namespace
+}  // namespace perceptive
