@@ -17,3 +17,8 @@ if("${PERCEPTIVE_STAGES}" STREQUAL "${PERCEPTIVE_ALL_STAGES}" AND BUILD_SHARED_L
     COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/ldd_test.sh ${perceptive_component_files})
   set_tests_properties(package.library_links_no_mujoco_no_lcm PROPERTIES LABELS package)
 endif()
+
+# docs/examples/foothold_search built against the installed package and run on its PNG: four footholds.
+add_test(NAME package.example_foothold_search
+  COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/example_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.example_foothold_search PROPERTIES LABELS package TIMEOUT 600)

@@ -1,0 +1,1 @@
+perceptive_add_bench(foothold foothold_search_bench.cpp)

@@ -1,0 +1,158 @@
+// Benchmarks of the batch foothold search (issue #12; paper Sec. IV-F: 1.8 ms mean for four feet on an
+// i7-7600U, about twice that at worst; the control period is 2.5 ms).
+//   BM_FootholdSearch/<scene>/<resolution mm>/<mode>: one FootholdOptimizer call for four legs, all
+//     swinging with a previous optimum (every term active, eq. (6) included), robot trotting at 0.3 m/s at
+//     the map centre. scene 0 flat, 1 stairs (0.17 m rise, 0.29 m tread), 2 rough (random bumps ±5 cm);
+//     mode 0 pruned (search()), 1 brute force (bruteForce()). The score layer is TerrainLayers' eq. (5).
+// After the runs a table prints the speed-up (brute / pruned) per scene and resolution from this run.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "perceptive/config/foothold_config.hpp"
+#include "perceptive/foothold/foothold_optimizer.hpp"
+#include "perceptive/map/terrain_layers.hpp"
+
+namespace {
+
+using namespace perceptive;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+const std::string kRoot = PERCEPTIVE_SOURCE_DIR;
+const char* kScenes[] = {"flat", "stairs", "rough"};
+
+double sceneHeight(int scene, const Vector2d& p, std::mt19937& rng) {
+  switch (scene) {
+    case 0: return 0.0;
+    case 1: return p.x() < 0.3 ? 0.0 : 0.17 * (1.0 + std::floor((p.x() - 0.3) / 0.29));
+    default: {
+      std::uniform_real_distribution<double> u(-0.01, 0.01);
+      return 0.04 * std::sin(9.0 * p.x()) * std::cos(7.0 * p.y()) + u(rng);
+    }
+  }
+}
+
+struct Setup {
+  GridMap map;
+  FootholdOptimizer optimizer;
+  FootholdQuery query;
+  Setup(int scene, double res, const FootholdConfig& fc)
+      : map(1.6, 1.6, res, {"elevation"}, Vector2d::Zero()), optimizer(params(fc), res) {
+    std::mt19937 rng(5);
+    const int e = map.layerIndex("elevation");
+    for (int iy = 0; iy < map.sizeY(); ++iy) {
+      for (int ix = 0; ix < map.sizeX(); ++ix) {
+        map.at(e, {ix, iy}) = static_cast<float>(sceneHeight(scene, map.position({ix, iy}), rng));
+      }
+    }
+    TerrainLayers layers(map, fc);
+    layers.compute(map);
+    const double sx[4] = {0.35, 0.35, -0.35, -0.35}, sy[4] = {0.2, -0.2, 0.2, -0.2};
+    const double vx = 0.3;
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      FootholdLegQuery& l = query.legs[i];
+      const Vector2d xy(sx[i], sy[i]);
+      const double ground = map.height(xy);
+      const Vector3d thigh(sx[i], sy[i], ground + 0.55);
+      l.search = true;
+      l.swinging = true;
+      l.p_thigh_touchdown = thigh + Vector3d(vx * 0.2, 0, 0);
+      l.p_thigh_liftoff = thigh + Vector3d(vx * 0.6, 0, 0);
+      l.v_thigh_measured = Vector3d(vx + 0.05, 0.02, 0);
+      l.v_thigh_desired = Vector3d(vx, 0, 0);
+      l.p_stance = Vector3d(sx[i] - 0.1, sy[i], map.height(Vector2d(sx[i] - 0.1, sy[i])));
+      l.has_previous = true;
+      l.p_previous = Vector3d(sx[i] + 0.12, sy[i] + 0.02, ground);
+      query.p_feet_measured[i] = l.p_stance;
+    }
+  }
+  static FootholdOptimizerParams params(const FootholdConfig& fc) {
+    FootholdOptimizerParams p;
+    p.foothold = fc;
+    return p;
+  }
+};
+
+void BM_FootholdSearch(benchmark::State& state) {
+  const int scene = static_cast<int>(state.range(0));
+  const double res = 1e-3 * static_cast<double>(state.range(1));
+  const bool brute = state.range(2) != 0;
+  const FootholdConfig fc = loadFootholdConfig(kRoot + "/config/foothold.yaml");
+  Setup s(scene, res, fc);
+  FootholdSearchResult r;
+  for (auto _ : state) {
+    if (brute) {
+      s.optimizer.bruteForce(s.query, s.map, r);
+    } else {
+      s.optimizer.search(s.query, s.map, r);
+    }
+    benchmark::DoNotOptimize(r);
+  }
+  double visited = 0.0, pruned = 0.0;
+  int ok = 0;
+  for (const FootholdLegResult& l : r.legs) {
+    visited += l.cells_visited;
+    pruned += l.cells_pruned;
+    ok += l.status == FootholdStatus::kOk;
+  }
+  state.counters["cells_visited"] = visited;
+  state.counters["cells_pruned"] = pruned;
+  state.counters["legs_ok"] = ok;
+  state.SetLabel(std::string(kScenes[scene]) + (brute ? " brute" : " pruned"));
+}
+
+BENCHMARK(BM_FootholdSearch)
+    ->ArgNames({"scene", "res_mm", "brute"})
+    ->ArgsProduct({{0, 1, 2}, {35, 10}, {0, 1}})
+    ->Unit(benchmark::kMicrosecond);
+
+/// Console output plus, at the end, the brute / pruned ratio per scene and resolution of this run (median
+/// of the repetitions when --benchmark_repetitions is given, else the single run).
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& r : runs) {
+      const bool aggregate = r.run_type == Run::RT_Aggregate;
+      if (aggregate && r.aggregate_name != "median") continue;
+      if (!aggregate && saw_aggregates_) continue;
+      if (aggregate) saw_aggregates_ = true;
+      times_[r.run_name.str()] = r.GetAdjustedRealTime();
+    }
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    std::printf("\nspeed-up brute / pruned (real time, this run):\n");
+    for (int scene = 0; scene < 3; ++scene) {
+      for (int res : {35, 10}) {
+        const std::string base = "BM_FootholdSearch/scene:" + std::to_string(scene) + "/res_mm:" + std::to_string(res);
+        const auto p = times_.find(base + "/brute:0"), b = times_.find(base + "/brute:1");
+        if (p == times_.end() || b == times_.end()) continue;
+        std::printf("  %-6s %2d mm: pruned %9.2f us, brute %9.2f us, x%.1f\n", kScenes[scene], res, p->second,
+                    b->second, b->second / p->second);
+      }
+    }
+  }
+
+ private:
+  std::map<std::string, double> times_;
+  bool saw_aggregates_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}
