@@ -11,8 +11,9 @@ namespace perceptive {
 
 namespace {
 
-enum Stage { kStageSchedule = 0, kStageFootholds, kStagePlan, kStageSwing, kStageWbc, kStageImpedance };
-constexpr const char* kStageNames[] = {"schedule", "footholds", "plan", "swing", "wbc", "impedance"};
+// kStageFootholdSearch: the provider's call inside kStageFootholds (the report's foothold_search_us).
+enum Stage { kStageSchedule = 0, kStageFootholds, kStagePlan, kStageSwing, kStageWbc, kStageImpedance, kStageFootholdSearch };
+constexpr const char* kStageNames[] = {"schedule", "footholds", "plan", "swing", "wbc", "impedance", "foothold_search"};
 
 [[noreturn]] void throwParam(const char* name, const char* expected, double found) {
   std::ostringstream os;
@@ -462,8 +463,7 @@ void LocomotionController::stageSchedule(const RobotState& state, const Operator
         schedule_.swingPhase(leg) >= params_.early_touchdown_min_phase) {
       early_[i] = true;
       ++counters_.early_touchdowns;
-      ++counters_.touchdowns;
-      counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+      countTouchdown(i, swing_[i].target());
       p_W_hold_[i] = data_.p_WF[i];
     }
     if (sched && schedule_.touchedDown(leg) && !early_[i]) {
@@ -475,16 +475,14 @@ void LocomotionController::stageSchedule(const RobotState& state, const Operator
         ++counters_.late_touchdowns;
       } else {
         p_W_hold_[i] = data_.p_WF[i];
-        ++counters_.touchdowns;
-        counters_.sum_touchdown_error += data_.p_WF[i] - swing_[i].target();
+        countTouchdown(i, swing_[i].target());
       }
     }
     if (late_[i] && (state.contact[i] || t - t_late_[i] >= params_.late_touchdown_max_s)) {
       if (!state.contact[i]) ++counters_.late_touchdown_timeouts;
       late_[i] = false;
       p_W_hold_[i] = data_.p_WF[i];
-      ++counters_.touchdowns;
-      counters_.sum_touchdown_error += data_.p_WF[i] - p_late_[i];
+      countTouchdown(i, p_late_[i]);
     }
     if (sched) early_[i] = false;
     contact_[i] = (sched && !late_[i]) || early_[i];
@@ -502,6 +500,17 @@ void LocomotionController::stageSchedule(const RobotState& state, const Operator
 }
 
 // ---- 2. control frame (Sec. IV-A) and footholds: eq. (12) nominal, then the provider's batch search ----
+void LocomotionController::countTouchdown(std::size_t i, const Eigen::Vector3d& target) noexcept {
+  ++counters_.touchdowns;
+  counters_.sum_touchdown_error += data_.p_WF[i] - target;
+  const double d = (p_W_foothold_[i] - nominal_[i].p_W).head<2>().norm();
+  if (std::isfinite(d)) {
+    counters_.sum_foothold_displacement_m += d;
+    counters_.max_foothold_displacement_m = std::max(counters_.max_foothold_displacement_m, d);
+    if (d > LocomotionCounters::kDisplacedFootholdM) ++counters_.displaced_touchdowns;
+  }
+}
+
 void LocomotionController::stageFootholds(const RobotState& state) noexcept {
   planes_.updateControlPlane(contact_, data_.p_WF);
   const TerrainPlane& plane = planes_.controlPlane();
@@ -555,7 +564,10 @@ void LocomotionController::stageFootholds(const RobotState& state) noexcept {
   const bool ask = provider_ != nullptr;
   if (ask) {
     for (std::size_t i = 0; i < kNumLegs; ++i) result.status[i] = FootholdStatus::kFailed;
-    provider_->selectFootholds(query, result);
+    {
+      ScopedStage stage(timer_, stage_ids_[kStageFootholdSearch]);
+      provider_->selectFootholds(query, result);
+    }
     ++counters_.foothold_provider_calls;
   }
   for (std::size_t i = 0; i < kNumLegs; ++i) {

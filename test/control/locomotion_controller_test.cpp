@@ -18,7 +18,9 @@
 #include "perceptive/config/robot_config.hpp"
 #include "perceptive/control/locomotion_controller.hpp"
 #include "perceptive/control/locomotion_planning.hpp"
+#include "perceptive/foothold/foothold_optimizer.hpp"
 #include "perceptive/map/analytic_terrain.hpp"
+#include "perceptive/map/grid_map.hpp"
 #include "perceptive/map/terrain_source.hpp"
 
 namespace {
@@ -263,19 +265,21 @@ class RecordingTimer final : public StageTimer {
   std::vector<int> begins, ends;
 };
 
-TEST(LocomotionControllerTest, ReportsItsSixStagesEveryBalanceTick) {
+TEST(LocomotionControllerTest, ReportsItsSixStagesEveryBalanceTickAndTheSearchOnlyWithAProvider) {
   auto c = makeController();
   RecordingTimer timer;
   c->attachStageTimer(timer);
-  EXPECT_EQ(timer.names, (std::vector<std::string>{"schedule", "footholds", "plan", "swing", "wbc", "impedance"}));
+  EXPECT_EQ(timer.names, (std::vector<std::string>{"schedule", "footholds", "plan", "swing", "wbc", "impedance",
+                                                   "foothold_search"}));
   JointCommand cmd;
   c->reset(standingState(0.0));
   for (int k = 1; k <= 500; ++k) c->update(standingState(k * kDt), OperatorCommand{}, cmd);
   const int balance = static_cast<int>(c->counters().ticks - c->counters().stand_up_ticks);
   EXPECT_EQ(balance, 101);
   for (std::size_t s = 0; s < timer.names.size(); ++s) {
-    EXPECT_EQ(timer.begins[s], balance) << timer.names[s];
-    EXPECT_EQ(timer.ends[s], balance) << timer.names[s];
+    const int expected = timer.names[s] == "foothold_search" ? 0 : balance;  // no provider attached
+    EXPECT_EQ(timer.begins[s], expected) << timer.names[s];
+    EXPECT_EQ(timer.ends[s], expected) << timer.names[s];
   }
 }
 
@@ -351,6 +355,68 @@ TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdow
       EXPECT_EQ(n.late_touchdown_timeouts, n.late_touchdowns);
     }
   }
+}
+
+// The perceptive tick: a GridMap handed over through LatestTerrain (the mapper's 6 Hz hand-off, filled in
+// place and published every 66 ticks) and the batch foothold search as the provider. Neither the producer's
+// hand-off nor the tick allocates.
+TEST(LocomotionControllerTest, PerceptiveTickWithGridMapHandOffAndFootholdSearchDoesNotAllocate) {
+  auto c = makeController();
+  LockstepPlanner planner(*c, 2);
+  const GridMap prototype(1.6, 1.6, 0.035, {"elevation", "score", "normal_x", "normal_y", "normal_z"});
+  LatestTerrain<GridMap> terrain(prototype);
+  FootholdOptimizerParams fp;
+  fp.foothold = fixture().foothold;
+  fp.l_nom_m = fixture().config.torso.l_nom_m;
+  fp.kappa = fixture().config.torso.kappa;
+  fp.k_v_s = fixture().config.torso.k_v;
+  FootholdSearchProvider provider(fp, 0.035, c->params().foot_point_height_m);
+  c->setTerrainSource(&terrain);
+  c->setFootholdProvider(&provider);
+  // The mapper's side: fill the write slot in place (ground with 2 cm bumps, bad cells under the nominal
+  // footholds), recentre
+  // on the robot, publish.
+  const auto handOff = [&terrain](double x0) {
+    GridMap& m = terrain.writeSlot();
+    m.moveTo(Eigen::Vector2d(x0, 0.0));
+    const int e = m.layerIndex("elevation"), sc = m.layerIndex("score"), nz = m.layerIndex("normal_z");
+    for (int iy = 0; iy < m.sizeY(); ++iy) {
+      for (int ix = 0; ix < m.sizeX(); ++ix) {
+        const Eigen::Vector2d p = m.position({ix, iy});
+        m.at(e, {ix, iy}) = static_cast<float>(0.01 * std::sin(20.0 * p.x()));
+        m.at(sc, {ix, iy}) = std::abs(p.x()) > 0.30 && std::abs(p.x()) < 0.48 ? 0.8f : 0.0f;  // under the feet
+        m.at(nz, {ix, iy}) = 1.0f;
+      }
+    }
+    terrain.publish();
+  };
+  JointCommand cmd;
+  OperatorCommand walk;
+  walk.vx_mps = 0.3;
+  c->reset(standingState(0.0));
+  int k = 1;
+  for (; k <= 401; ++k) {
+    if (k % 66 == 1) handOff(0.0);
+    lockstepTick(*c, planner, standingState(k * kDt), walk, cmd);
+  }
+  std::size_t allocations = 0;
+  for (; k <= 401 + 1600; ++k) {
+    RobotState s = standingState(k * kDt);
+    planner.beforeTick();  // Ipopt allocates: outside the counted tick
+    {
+      perceptive::test::AllocationCounter counter;
+      if (k % 66 == 1) handOff(0.0);
+      c->update(s, walk, cmd);
+      allocations += counter.count();
+    }
+    planner.afterTick();
+  }
+  EXPECT_EQ(allocations, 0u);
+  const LocomotionCounters& n = c->counters();
+  EXPECT_EQ(n.terrain_ticks, n.foothold_provider_calls);
+  EXPECT_GT(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kOk)], 4000u);
+  EXPECT_GT(n.touchdowns, 8u);
+  EXPECT_GT(n.displaced_touchdowns, 0u);  // the score ridges move footholds off the nominal
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -649,6 +715,15 @@ TEST(FootholdSeamTest, ControllerUsesTheProvidersFootholdsAndFallsBackToNominalO
     if (seq.phases[p].in_contact[LF] && (seq.phases[p].p_W_foot[LF] - c->footholds()[LF]).norm() < 1e-9) found = true;
   }
   EXPECT_TRUE(found);
+  // Two more gait cycles: touch-down displacement from the nominal. Only LF's footholds are displaced,
+  // each by |(0.05, -0.02)|.
+  for (const int end = k + 640; k < end; ++k) lockstepTick(*c, planner, standingState(k * kDt), walk, cmd);
+  const double d_lf = std::hypot(0.05, 0.02);
+  ASSERT_GE(n.touchdowns, 8u);
+  ASSERT_GT(n.displaced_touchdowns, 0u);
+  EXPECT_LT(n.displaced_touchdowns, n.touchdowns);
+  EXPECT_NEAR(n.max_foothold_displacement_m, d_lf, 1e-9);
+  EXPECT_NEAR(n.sum_foothold_displacement_m, d_lf * static_cast<double>(n.displaced_touchdowns), 1e-9);
 }
 
 }  // namespace

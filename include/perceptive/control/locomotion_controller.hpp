@@ -129,6 +129,13 @@ struct LocomotionCounters {
   /// Foothold provider: per status, the leg-ticks it returned that status for (index: FootholdStatus).
   std::array<std::uint64_t, kNumFootholdStatus> foothold_status_counts{};
   std::uint64_t foothold_provider_calls = 0;  ///< ticks the provider was called
+  /// At each touch-down, the horizontal distance of the foothold the swing aimed at from the leg's nominal
+  /// foothold of eq. (12) (both of the last tick the foothold was chosen): sum, maximum, and the number of
+  /// touch-downs displaced by more than kDisplacedFootholdM (the foothold search moved the foot).
+  static constexpr double kDisplacedFootholdM = 0.02;
+  double sum_foothold_displacement_m = 0.0;
+  double max_foothold_displacement_m = 0.0;
+  std::uint64_t displaced_touchdowns = 0;
 };
 
 /// The locomotion controller (see the file comment).
@@ -219,6 +226,8 @@ class LocomotionController final : public Controller, public StageTimedControlle
   // The six stages of update(), in order (file comment).
   void stageSchedule(const RobotState& state, const OperatorCommand& command, double dt) noexcept;
   void stageFootholds(const RobotState& state) noexcept;
+  /// Touch-down counters of leg i: tracking error against `target`, foothold displacement from nominal.
+  void countTouchdown(std::size_t i, const Eigen::Vector3d& target) noexcept;
   void stagePlan(double t, double dt) noexcept;
   void stageSwing(double t) noexcept;
   WbcStatus stageWbc(const RobotState& state, double dt) noexcept;
@@ -262,7 +271,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   FootholdBatchQuery foothold_query_;
   FootholdBatchResult foothold_result_;
   StageTimer* timer_ = nullptr;
-  std::array<int, 6> stage_ids_{{-1, -1, -1, -1, -1, -1}};
+  std::array<int, 7> stage_ids_{{-1, -1, -1, -1, -1, -1, -1}};
 
   // ---- tick state ----
   Phase phase_ = Phase::kStandUp;
