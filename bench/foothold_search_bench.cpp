@@ -4,9 +4,15 @@
 //     swinging with a previous optimum (every term active, eq. (6) included), robot trotting at 0.3 m/s at
 //     the map centre. scene 0 flat, 1 stairs (0.17 m rise, 0.29 m tread), 2 rough (random bumps ±5 cm);
 //     mode 0 pruned (search()), 1 brute force (bruteForce()). The score layer is TerrainLayers' eq. (5).
+//   BM_FootholdSearchRandomStates/<scene>/<resolution mm>: the pruned search over 256 random states (thigh
+//     predictions ±10 cm, velocity errors, previous optima, swinging or not), each call timed; counters
+//     p50_us, p99_us, max_us: median, 99th percentile and worst single call (the paper's "about twice the
+//     mean" worst case); on a loaded machine the max measures preemption, the p99 the search.
 // After the runs a table prints the speed-up (brute / pruned) per scene and resolution from this run.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -107,6 +113,49 @@ void BM_FootholdSearch(benchmark::State& state) {
   state.counters["legs_ok"] = ok;
   state.SetLabel(std::string(kScenes[scene]) + (brute ? " brute" : " pruned"));
 }
+
+void BM_FootholdSearchRandomStates(benchmark::State& state) {
+  const int scene = static_cast<int>(state.range(0));
+  const double res = 1e-3 * static_cast<double>(state.range(1));
+  const FootholdConfig fc = loadFootholdConfig(kRoot + "/config/foothold.yaml");
+  Setup s(scene, res, fc);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<FootholdQuery> queries(256, s.query);
+  for (FootholdQuery& q : queries) {
+    for (FootholdLegQuery& l : q.legs) {
+      const Vector3d jitter(0.1 * u(rng), 0.1 * u(rng), 0.0);
+      l.p_thigh_liftoff += jitter;
+      l.p_thigh_touchdown += jitter;
+      l.v_thigh_measured += Vector3d(0.2 * u(rng), 0.2 * u(rng), 0.0);
+      l.swinging = u(rng) > 0.0;
+      l.p_previous += Vector3d(0.1 * u(rng), 0.05 * u(rng), 0.0);
+    }
+  }
+  std::vector<double> us;
+  us.reserve(1 << 20);
+  FootholdSearchResult r;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    s.optimizer.search(queries[k++ % queries.size()], s.map, r);
+    benchmark::DoNotOptimize(r);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(dt);
+    if (us.size() < us.capacity()) us.push_back(1e6 * dt);
+  }
+  std::sort(us.begin(), us.end());
+  state.counters["p50_us"] = us.empty() ? 0.0 : us[us.size() / 2];
+  state.counters["p99_us"] = us.empty() ? 0.0 : us[us.size() * 99 / 100];
+  state.counters["max_us"] = us.empty() ? 0.0 : us.back();
+  state.SetLabel(std::string(kScenes[scene]) + " pruned, 256 random states");
+}
+
+BENCHMARK(BM_FootholdSearchRandomStates)
+    ->ArgNames({"scene", "res_mm"})
+    ->ArgsProduct({{0, 1, 2}, {35, 10}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_FootholdSearch)
     ->ArgNames({"scene", "res_mm", "brute"})
