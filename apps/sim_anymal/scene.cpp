@@ -163,6 +163,29 @@ SceneIndex SceneIndex::build(const mjModel& m) {
   return ix;
 }
 
+std::vector<StairLevel> stairLevels(const StairsSceneParams& p) {
+  std::vector<StairLevel> out;
+  const bool up = p.direction == StairsSceneParams::Direction::kUp;
+  const double end = p.start_x_m + p.length();
+  const double x_first = p.start_x_m + (up ? p.bottom_length_m : p.top_length_m);
+  const auto riser = [&](std::int64_t k) { return x_first + static_cast<double>(k) * p.tread_m; };  // 0-based
+  if (up) {
+    // Level k (1-based) from riser k − 1 to riser k (the last one to the end of the top floor).
+    for (std::int64_t k = 1; k <= p.steps; ++k) {
+      out.push_back({"stair_" + std::to_string(k), riser(k - 1), k == p.steps ? end : riser(k),
+                     static_cast<double>(k) * p.rise_m});
+    }
+  } else {
+    // The top floor, then after riser k (1-based, k < steps) the level (steps − k) · rise.
+    out.push_back({"stair_top", p.start_x_m, riser(0), p.totalRise()});
+    for (std::int64_t k = 1; k < p.steps; ++k) {
+      out.push_back({"stair_" + std::to_string(p.steps - k), riser(k - 1), riser(k),
+                     static_cast<double>(p.steps - k) * p.rise_m});
+    }
+  }
+  return out;
+}
+
 std::string generateTerrainXml(const SceneConfig& scene) {
   std::ostringstream x;
   x << "<mujoco model=\"generated_terrain\">\n"
@@ -223,8 +246,18 @@ std::string generateTerrainXml(const SceneConfig& scene) {
       }
       break;
     }
+    case SceneConfig::Kind::kStairs: {
+      for (const StairLevel& l : stairLevels(scene.stairs)) {
+        x << "    <geom name=\"" << l.name << "\" type=\"box\" size=\"" << fmt(0.5 * (l.x1_m - l.x0_m)) << " "
+          << fmt(0.5 * scene.stairs.width_m) << " " << fmt(0.5 * l.height_m) << "\" pos=\""
+          << fmt(0.5 * (l.x0_m + l.x1_m)) << " 0 " << fmt(0.5 * l.height_m) << "\" " << kTerrainAttrs
+          << " rgba=\"0.6 0.58 0.52 1\"/>\n";
+      }
+      break;
+    }
     case SceneConfig::Kind::kMjcf:
-      throw ConfigError("generateTerrainXml: scene kind 'mjcf' has no generator (expected flat, slope or blocks)");
+      throw ConfigError(
+          "generateTerrainXml: scene kind 'mjcf' has no generator (expected flat, slope, blocks or stairs)");
   }
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();

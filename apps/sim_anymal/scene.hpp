@@ -85,10 +85,24 @@ struct SimScene {
   std::string description;  ///< e.g. "generator slope" or the user file path
 };
 
-/// Writes the MJCF text of the generated terrain of `scene` (kind kFlat, kSlope or kBlocks): a plane
+/// One raised level of a stairs flight: a box from z = 0 to height_m over x ∈ [x0_m, x1_m] (the flight's
+/// width in y, centred on y = 0), named as its geom.
+struct StairLevel {
+  std::string name;  ///< "stair_<k>": the level k·rise (k = 1..steps); "stair_top" for a down flight's top floor
+  double x0_m = 0.0;
+  double x1_m = 0.0;
+  double height_m = 0.0;
+};
+
+/// The boxes of a stairs flight (StairsSceneParams in scenario_config.hpp), in order of increasing x; the
+/// bottom floor is the ground plane and has no box. Their top faces are the flight's surfaceHeight().
+std::vector<StairLevel> stairLevels(const StairsSceneParams& stairs);
+
+/// Writes the MJCF text of the generated terrain of `scene` (kind kFlat, kSlope, kBlocks or kStairs): a plane
 /// `sim_floor` at z = 0 plus, for slope, the boxes `ramp_up`, `plateau`, `ramp_down` (top faces exactly on
 /// the ramp / plateau surfaces, everything else below them), for blocks, boxes `block_<i>` with their base
-/// on z = 0 (centres and heights uniform from std::mt19937(seed), drawn x, y, height per block).
+/// on z = 0 (centres and heights uniform from std::mt19937(seed), drawn x, y, height per block), for
+/// stairs, the boxes of stairLevels().
 /// \throws ConfigError for kind kMjcf.
 std::string generateTerrainXml(const SceneConfig& scene);
 

@@ -21,7 +21,7 @@ SceneConfig readScene(const YamlSection& s) {
     scene.mjcf = s.string("mjcf");
     return scene;
   }
-  const std::string generator = s.choice("generator", {"flat", "slope", "blocks"});
+  const std::string generator = s.choice("generator", {"flat", "slope", "blocks", "stairs"});
   if (generator == "flat") {
     scene.kind = SceneConfig::Kind::kFlat;
   } else if (generator == "slope") {
@@ -31,6 +31,20 @@ SceneConfig readScene(const YamlSection& s) {
     p.start_x_m = s.number("start_x_m");
     p.ramp_length_m = s.number("ramp_length_m", ValueRange::positive());
     p.plateau_length_m = s.number("plateau_length_m", ValueRange::nonNegative());
+    p.width_m = s.number("width_m", ValueRange::positive());
+  } else if (generator == "stairs") {
+    scene.kind = SceneConfig::Kind::kStairs;
+    StairsSceneParams& p = scene.stairs;
+    p.rise_m = s.number("rise_m", {0.0, 1.0, false, true});
+    p.steps = s.integer("steps", ValueRange::closed(1, 100));
+    // One riser has no tread between risers: the key may be left out.
+    p.tread_m = p.steps == 1 ? s.numberOr("tread_m", p.tread_m, ValueRange::positive())
+                             : s.number("tread_m", ValueRange::positive());
+    p.direction = s.choice("direction", {"up", "down"}) == "up" ? StairsSceneParams::Direction::kUp
+                                                                : StairsSceneParams::Direction::kDown;
+    p.start_x_m = s.number("start_x_m");
+    p.bottom_length_m = s.number("bottom_length_m", ValueRange::nonNegative());
+    p.top_length_m = s.number("top_length_m", ValueRange::positive());
     p.width_m = s.number("width_m", ValueRange::positive());
   } else {
     scene.kind = SceneConfig::Kind::kBlocks;
@@ -49,6 +63,21 @@ SceneConfig readScene(const YamlSection& s) {
 }
 
 }  // namespace
+
+double StairsSceneParams::surfaceHeight(double x) const {
+  const double end = start_x_m + length();
+  if (x < start_x_m || x > end) return 0.0;
+  const bool up = direction == Direction::kUp;
+  // x of the first riser; riser k (0-based) is at x0 + k · tread.
+  const double x0 = start_x_m + (up ? bottom_length_m : top_length_m);
+  // Risers at or before x (the higher side at a riser: up counts it, down does not).
+  std::int64_t passed = 0;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    const double xk = x0 + static_cast<double>(k) * tread_m;
+    if (up ? x >= xk : x > xk) passed = k + 1;
+  }
+  return up ? static_cast<double>(passed) * rise_m : static_cast<double>(steps - passed) * rise_m;
+}
 
 std::vector<ScenarioConfig> loadScenarios(const std::string& path) {
   // Scenario names are the top-level keys; YamlFile rejects a repeated key, so names are unique.

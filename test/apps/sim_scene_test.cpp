@@ -155,6 +155,85 @@ TEST(SimScene, BlocksScenarioPlacesConfiguredBlocks) {
   EXPECT_NE(generateTerrainXml(sc.scene), generateTerrainXml(other));
 }
 
+// Stairs: the terrain under vertical rays is the flight's closed-form surface (StairsSceneParams::
+// surfaceHeight), checked at hand-computed points too; one box per raised level.
+void expectStairsProfile(const SimScene& s, const StairsSceneParams& p) {
+  MjDataPtr d(mj_makeData(s.model.get()));
+  mj_forward(s.model.get(), d.get());
+  int checked = 0;
+  for (int i = 0; i <= 200; ++i) {
+    const double x = p.start_x_m - 0.5 + 0.025 * i + 0.0037;  // off the risers
+    for (const double y : {-0.49 * p.width_m, 0.0, 0.49 * p.width_m}) {
+      EXPECT_NEAR(terrainHeight(s, *d, x, y), p.surfaceHeight(x), 1e-9) << "x " << x << " y " << y;
+      ++checked;
+    }
+    // Beyond the width the ground is flat.
+    EXPECT_NEAR(terrainHeight(s, *d, x, 0.5 * p.width_m + 0.01), 0.0, 1e-12) << x;
+  }
+  EXPECT_EQ(checked, 603);
+}
+
+TEST(SimScene, StepUpScenarioIsOneRiserOfSeventeenCentimetres) {
+  const ScenarioConfig sc = scenario("step_up");
+  ASSERT_EQ(sc.scene.kind, SceneConfig::Kind::kStairs);
+  const StairsSceneParams& p = sc.scene.stairs;
+  EXPECT_EQ(p.steps, 1);
+  EXPECT_EQ(p.rise_m, 0.17);
+  const SimScene s = loadScene(sc.scene, kRepo);
+  expectTerrainCollidesWithRobot(s);
+  EXPECT_EQ(s.index.terrain_collision_geoms.size(), 2u);  // floor, stair_1
+  EXPECT_GE(mj_name2id(s.model.get(), mjOBJ_GEOM, "stair_1"), 0);
+  expectStairsProfile(s, p);
+  MjDataPtr d(mj_makeData(s.model.get()));
+  mj_forward(s.model.get(), d.get());
+  EXPECT_NEAR(terrainHeight(s, *d, 0.999, 0.0), 0.0, 1e-12);
+  EXPECT_NEAR(terrainHeight(s, *d, 1.001, 0.0), 0.17, 1e-12);
+  EXPECT_NEAR(terrainHeight(s, *d, 2.999, 0.0), 0.17, 1e-12);
+  EXPECT_NEAR(terrainHeight(s, *d, 3.001, 0.0), 0.0, 1e-12);
+}
+
+TEST(SimScene, StaircaseScenarioRisesFourStepsToItsTopFloor) {
+  const ScenarioConfig sc = scenario("staircase");
+  const StairsSceneParams& p = sc.scene.stairs;
+  const SimScene s = loadScene(sc.scene, kRepo);
+  expectTerrainCollidesWithRobot(s);
+  EXPECT_EQ(s.index.terrain_collision_geoms.size(), 5u);  // floor, stair_1..stair_4
+  expectStairsProfile(s, p);
+  MjDataPtr d(mj_makeData(s.model.get()));
+  mj_forward(s.model.get(), d.get());
+  // Risers at x = 1.00, 1.29, 1.58, 1.87; top floor to 3.37 m at 0.68 m.
+  const double expected[][2] = {{0.99, 0.0}, {1.01, 0.17}, {1.28, 0.17}, {1.30, 0.34}, {1.57, 0.34},
+                                {1.59, 0.51}, {1.86, 0.51}, {1.88, 0.68}, {3.36, 0.68}, {3.38, 0.0}};
+  for (const auto& e : expected) EXPECT_NEAR(terrainHeight(s, *d, e[0], 0.3), e[1], 1e-12) << e[0];
+}
+
+TEST(SimScene, StairsDownStartOnTheTopFloorAndEndOnTheGround) {
+  SceneConfig c;
+  c.kind = SceneConfig::Kind::kStairs;
+  StairsSceneParams& p = c.stairs;
+  p.rise_m = 0.15;
+  p.tread_m = 0.3;
+  p.steps = 3;
+  p.direction = StairsSceneParams::Direction::kDown;
+  p.start_x_m = -0.5;
+  p.top_length_m = 1.0;
+  p.bottom_length_m = 0.4;
+  p.width_m = 2.0;
+  EXPECT_NEAR(p.length(), 1.0 + 2 * 0.3 + 0.4, 1e-15);
+  const SimScene s = loadScene(c, kRepo);
+  expectStairsProfile(s, p);
+  MjDataPtr d(mj_makeData(s.model.get()));
+  mj_forward(s.model.get(), d.get());
+  // Top floor 0.45 m over [-0.5, 0.5), risers down at 0.5, 0.8, 1.1.
+  const double expected[][2] = {{-0.51, 0.0}, {-0.49, 0.45}, {0.49, 0.45}, {0.51, 0.30},
+                                {0.79, 0.30}, {0.81, 0.15}, {1.09, 0.15}, {1.11, 0.0}};
+  for (const auto& e : expected) EXPECT_NEAR(terrainHeight(s, *d, e[0], -0.2), e[1], 1e-12) << e[0];
+  const std::vector<StairLevel> levels = stairLevels(p);
+  ASSERT_EQ(levels.size(), 3u);
+  EXPECT_EQ(levels[0].name, "stair_top");
+  EXPECT_EQ(levels[2].name, "stair_1");
+}
+
 TEST(SimScene, UserFileWithoutFloorGetsOneWithFloorDoesNot) {
   TerrainFile no_floor(R"(<mujoco><worldbody>
   <geom name="step" type="box" size="0.5 1 0.1" pos="2 0 0.1"/>

@@ -19,7 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 TEST(Scenarios, ShippedFileLoads) {
   const std::vector<ScenarioConfig> s = loadScenarios(test::repoPath("config/scenarios.yaml"));
-  ASSERT_EQ(s.size(), 3u);
+  ASSERT_EQ(s.size(), 5u);
   EXPECT_EQ(s[0].name, "flat");
   EXPECT_EQ(s[0].scene.kind, SceneConfig::Kind::kFlat);
   EXPECT_EQ(s[0].p_W_start, Eigen::Vector3d(0.0, 0.0, 0.56));
@@ -50,6 +50,89 @@ TEST(Scenarios, ShippedFileLoads) {
   EXPECT_EQ(b.x_max_m, 4.0);
   EXPECT_EQ(b.y_min_m, -1.0);
   EXPECT_EQ(b.y_max_m, 1.0);
+
+  EXPECT_EQ(s[3].name, "step_up");
+  ASSERT_EQ(s[3].scene.kind, SceneConfig::Kind::kStairs);
+  const StairsSceneParams& step = s[3].scene.stairs;
+  EXPECT_EQ(step.rise_m, 0.17);
+  EXPECT_EQ(step.steps, 1);
+  EXPECT_EQ(step.tread_m, 0.29);  // left out of the file: the default, unused for one riser
+  EXPECT_EQ(step.direction, StairsSceneParams::Direction::kUp);
+  EXPECT_EQ(step.start_x_m, 1.0);
+  EXPECT_EQ(step.bottom_length_m, 0.0);
+  EXPECT_EQ(step.top_length_m, 2.0);
+  EXPECT_EQ(step.width_m, 3.0);
+
+  EXPECT_EQ(s[4].name, "staircase");
+  ASSERT_EQ(s[4].scene.kind, SceneConfig::Kind::kStairs);
+  const StairsSceneParams& st = s[4].scene.stairs;
+  EXPECT_EQ(st.rise_m, 0.17);
+  EXPECT_EQ(st.tread_m, 0.29);
+  EXPECT_EQ(st.steps, 4);
+  EXPECT_EQ(st.direction, StairsSceneParams::Direction::kUp);
+  EXPECT_NEAR(st.totalRise(), 0.68, 1e-15);
+  EXPECT_NEAR(st.length(), 3 * 0.29 + 1.5, 1e-15);
+}
+
+TEST(Scenarios, StairsSurfaceHeightTakesTheHigherSideAtARiser) {
+  StairsSceneParams p;
+  p.rise_m = 0.2;
+  p.tread_m = 0.25;
+  p.steps = 2;
+  p.start_x_m = 1.0;
+  p.bottom_length_m = 0.5;
+  p.top_length_m = 1.0;
+  // Up: bottom floor [1.0, 1.5), risers at 1.5 and 1.75, top floor to 2.75.
+  EXPECT_EQ(p.surfaceHeight(0.9), 0.0);
+  EXPECT_EQ(p.surfaceHeight(1.2), 0.0);
+  EXPECT_EQ(p.surfaceHeight(1.5), 0.2);
+  EXPECT_EQ(p.surfaceHeight(1.74), 0.2);
+  EXPECT_EQ(p.surfaceHeight(1.75), 0.4);
+  EXPECT_EQ(p.surfaceHeight(2.75), 0.4);
+  EXPECT_EQ(p.surfaceHeight(2.76), 0.0);
+  // Down: top floor [1.0, 2.0), risers at 2.0 and 2.25, bottom floor to 2.75.
+  p.direction = StairsSceneParams::Direction::kDown;
+  EXPECT_EQ(p.surfaceHeight(1.0), 0.4);
+  EXPECT_EQ(p.surfaceHeight(2.0), 0.4);
+  EXPECT_EQ(p.surfaceHeight(2.01), 0.2);
+  EXPECT_EQ(p.surfaceHeight(2.25), 0.2);
+  EXPECT_EQ(p.surfaceHeight(2.26), 0.0);
+}
+
+TEST(Scenarios, StairsUnknownDirection) {
+  const std::string p = mutatedConfig("scenarios.yaml", "steps: 4\n    direction: up", "steps: 4\n    direction: sideways");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'staircase.scene.direction': expected one of 'up', 'down', got 'sideways'");
+}
+
+TEST(Scenarios, StairsRiseOutOfRange) {
+  const std::string p = mutatedConfig("scenarios.yaml", "rise_m: 0.17\n    steps: 1", "rise_m: 0.0\n    steps: 1");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'step_up.scene.rise_m': expected a number in (0, 1], got 0.0");
+}
+
+TEST(Scenarios, StairsZeroSteps) {
+  const std::string p = mutatedConfig("scenarios.yaml", "steps: 4", "steps: 0");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'staircase.scene.steps': expected an integer in [1, 100], got 0");
+}
+
+TEST(Scenarios, StairsTreadRequiredForSeveralSteps) {
+  const std::string p = mutatedConfig("scenarios.yaml", "    tread_m: 0.29\n", "");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }), p + ": key 'staircase.scene.tread_m': missing (expected a number > 0)");
+}
+
+TEST(Scenarios, StairsTopFloorMustHaveLength) {
+  const std::string p = mutatedConfig("scenarios.yaml", "top_length_m: 1.5", "top_length_m: 0.0");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'staircase.scene.top_length_m': expected a number > 0, got 0.0");
+}
+
+TEST(Scenarios, StairsUnknownKey) {
+  const std::string p = mutatedConfig("scenarios.yaml", "    tread_m: 0.29\n", "    tread_m: 0.29\n    nosing_m: 0.02\n");
+  EXPECT_EQ(configError([&] { loadScenarios(p); }),
+            p + ": key 'staircase.scene.nosing_m': unknown key (allowed: mjcf, generator, rise_m, steps, tread_m, "
+                "direction, start_x_m, bottom_length_m, top_length_m, width_m)");
 }
 
 TEST(Scenarios, ShippedScenariosAreFeasible) {
@@ -101,9 +184,9 @@ TEST(Scenarios, SceneWithNeither) {
 
 TEST(Scenarios, UnknownGenerator) {
   const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}",
-                                      "scene: {generator: stairs}");
+                                      "scene: {generator: spiral}");
   EXPECT_EQ(configError([&] { loadScenarios(p); }),
-            p + ": key 'flat.scene.generator': expected one of 'flat', 'slope', 'blocks', got 'stairs'");
+            p + ": key 'flat.scene.generator': expected one of 'flat', 'slope', 'blocks', 'stairs', got 'spiral'");
 }
 
 TEST(Scenarios, ParameterOfAnotherGenerator) {
