@@ -24,3 +24,10 @@ if(TARGET perceptive_app_common AND TARGET run_trial AND TARGET sim_anymal AND T
   perceptive_add_test(apps/trot_integration_test.cpp LABEL integration LIBS perceptive_app_common)
   add_dependencies(test_apps_trot_integration_test run_trial sim_anymal perceptive_controller)
 endif()
+# The elevation map from the simulator's camera, in-process (apps/map_render/sim_mapping.hpp): accuracy
+# against the scene's true heights while standing and trotting; map_render's pictures.
+if(TARGET map_render_core)
+  perceptive_add_test(apps/map_sim_accuracy_test.cpp MUJOCO LIBS map_render_core perceptive_app_common)
+  perceptive_add_test(apps/map_render_test.cpp MUJOCO LIBS map_render_core)
+  add_dependencies(test_apps_map_render_test map_render)
+endif()
