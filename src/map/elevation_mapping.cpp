@@ -36,6 +36,8 @@ ElevationMapping::ElevationMapping(const MappingConfig& config, const Eigen::Vec
   scan_var_.assign(n, kNaN);
   scan_cells_.reserve(n);
   drift_diff_.reserve(n);
+  col_max_.assign(static_cast<std::size_t>(map_.sizeX()), kNaN);
+  row_max_.assign(static_cast<std::size_t>(map_.sizeY()), kNaN);
 }
 
 double ElevationMapping::pointSigma(double depth_m) const noexcept {
@@ -147,16 +149,61 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
   const VisibilityCleanupConfig& vis = config_.visibility_cleanup;
   if (vis.enabled && !scan_cells_.empty()) {
     // Only where the ray runs below the highest known cell (minus the clearance) can it pass under a
-    // cell: each ray is walked from there on.
-    float h_top = -std::numeric_limits<float>::infinity();
-    for (std::size_t c = 0; c < n_cells; ++c) {
-      if (h[c] > h_top) h_top = h[c];  // NaN compares false
+    // cell: each ray is walked from there on. Finer: per map column (row) the highest known cell; a ray
+    // can clear a cell of a column only if that column's maximum stands above the ray's lowest point over
+    // the column (the check projects cell centres onto the ray: up to half a cell diagonal outside the
+    // column's stretch of the ray, hence the margin of one cell). So each ray starts at the first column
+    // (for rays closer to the y axis: row) that passes this test, or is skipped if none does. Clearing
+    // only lowers cells, so the maxima stay upper bounds during the walks: exactly the cells of the
+    // whole walk from t0 are cleared.
+    const float neg_inf = -std::numeric_limits<float>::infinity();
+    std::fill(col_max_.begin(), col_max_.end(), neg_inf);
+    std::fill(row_max_.begin(), row_max_.end(), neg_inf);
+    float h_top = neg_inf;
+    for (int iy = 0; iy < map_.sizeY(); ++iy) {
+      float& rm = row_max_[static_cast<std::size_t>(iy)];
+      for (int ix = 0; ix < map_.sizeX(); ++ix) {
+        const float v = h[map_.storageIndex({ix, iy})];  // NaN compares false below
+        if (v > rm) rm = v;
+        float& cm = col_max_[static_cast<std::size_t>(ix)];
+        if (v > cm) cm = v;
+      }
+      if (rm > h_top) h_top = rm;
     }
     const double z_check = static_cast<double>(h_top) - vis.clearance_m;
     const Eigen::Vector2d s_xy = in.p_WS.head<2>();
     const double s_z = in.p_WS.z();
     const auto stride = static_cast<std::size_t>(vis.ray_stride);
-    const double skip2 = std::pow((static_cast<double>(vis.skip_cells) + 0.5) * map_.resolution(), 2);
+    const double res = map_.resolution();
+    const double skip2 = std::pow((static_cast<double>(vis.skip_cells) + 0.5) * res, 2);
+    // The ray parameter at which the walk of the ray s → p (from t0) must begin; > 1: nothing to clear.
+    const auto firstClearable = [&](double t0, const Eigen::Vector2d& dxy, double L2, double p_z) {
+      const bool along_x = std::abs(dxy.x()) >= std::abs(dxy.y());
+      const double s = along_x ? s_xy.x() : s_xy.y();
+      const double d = along_x ? dxy.x() : dxy.y();  // the larger component: |d| >= sqrt(L2 / 2) > 0
+      const int origin = along_x ? map_.cornerCellX() : map_.cornerCellY();
+      const int n = along_x ? map_.sizeX() : map_.sizeY();
+      const float* m = along_x ? col_max_.data() : row_max_.data();
+      const double margin_t = res / std::sqrt(L2);
+      const double dz = p_z - s_z;
+      const auto z_at = [&](double t) { return s_z + std::clamp(t, 0.0, 1.0) * dz; };
+      int g = static_cast<int>(std::floor((s + t0 * d) / res));
+      const int g_end = static_cast<int>(std::floor((s + d) / res));
+      const int step = d > 0.0 ? 1 : -1;
+      double ta = t0;
+      for (;; g += step) {
+        double tb = ((d > 0.0 ? g + 1 : g) * res - s) / d;  // where the ray leaves column g
+        const bool last = (g - g_end) * step >= 0 || tb >= 1.0;
+        if (last) tb = 1.0;
+        const int i = g - origin;
+        if (i >= 0 && i < n &&
+            static_cast<double>(m[i]) > std::min(z_at(ta - margin_t), z_at(tb + margin_t)) + vis.clearance_m) {
+          return ta > t0 ? std::max(t0, ta - 1e-9) : t0;  // just before the column: no cell of it is missed
+        }
+        if (last) return 2.0;
+        ta = tb;
+      }
+    };
     for (std::size_t k = 0; k < in.num_points; k += stride) {
       const Eigen::Vector3d p_S(in.points_S[3 * k], in.points_S[3 * k + 1], in.points_S[3 * k + 2]);
       if (!p_S.allFinite() || !inRange(p_S)) continue;
@@ -166,7 +213,9 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       if (L2 < 1e-12) continue;  // a vertical ray crosses only the point's own cell
       if (p_W.z() >= z_check) continue;  // the whole ray runs above every cell
       const double t0 = s_z > z_check ? (s_z - z_check) / (s_z - p_W.z()) : 0.0;
-      map_.forEachOnLine(s_xy + t0 * dxy, p_W.head<2>(), [&](const GridIndex& i) {
+      const double t1 = firstClearable(t0, dxy, L2, p_W.z());
+      if (t1 > 1.0) continue;
+      map_.forEachOnLine(s_xy + t1 * dxy, p_W.head<2>(), [&](const GridIndex& i) {
         const Eigen::Vector2d c = map_.position(i);
         if ((c - p_W.head<2>()).squaredNorm() <= skip2) return;  // the point's cell and its neighbours
         const int ci = map_.storageIndex(i);

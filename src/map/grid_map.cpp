@@ -65,16 +65,6 @@ Eigen::Vector2d GridMap::center() const noexcept {
   return Eigen::Vector2d((ox_ + 0.5 * nx_) * res_, (oy_ + 0.5 * ny_) * res_);
 }
 
-bool GridMap::index(const Eigen::Vector2d& p_W, GridIndex& out) const noexcept {
-  if (!p_W.allFinite()) return false;
-  const double fx = std::floor(p_W.x() / res_), fy = std::floor(p_W.y() / res_);
-  // Compare in double first: far-away points must not overflow the int conversion.
-  if (fx < ox_ || fy < oy_ || fx >= static_cast<double>(ox_) + nx_ || fy >= static_cast<double>(oy_) + ny_) return false;
-  out.ix = static_cast<int>(fx) - ox_;
-  out.iy = static_cast<int>(fy) - oy_;
-  return true;
-}
-
 void GridMap::fill(int layer, float value) noexcept { std::fill(layers_[layer].begin(), layers_[layer].end(), value); }
 
 void GridMap::clearAll() noexcept {

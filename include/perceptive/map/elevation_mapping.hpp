@@ -100,6 +100,7 @@ class ElevationMapping {
   std::vector<float> scan_h_, scan_var_;      // per storage cell, NaN: not in this scan
   std::vector<int> scan_cells_;               // storage indices touched by this scan
   std::vector<float> drift_diff_;             // scan − map over common cells (median)
+  std::vector<float> col_max_, row_max_;      // highest known cell per map column / row (visibility cleanup)
   double t_last_ = 0.0;
   bool have_last_ = false;
 };

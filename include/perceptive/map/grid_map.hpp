@@ -81,7 +81,17 @@ class GridMap final : public Terrain {
 
   /// The cell holding p_W (x, y in W [m]); false (out untouched) if p_W is off the map or not finite.
   /// Cells are half-open: [x0, x0 + r) × [y0, y0 + r).
-  bool index(const Eigen::Vector2d& p_W, GridIndex& out) const noexcept;
+  bool index(const Eigen::Vector2d& p_W, GridIndex& out) const noexcept {
+    if (!p_W.allFinite()) return false;
+    const double fx = std::floor(p_W.x() / res_), fy = std::floor(p_W.y() / res_);
+    // Compare in double first: far-away points must not overflow the int conversion.
+    if (fx < ox_ || fy < oy_ || fx >= static_cast<double>(ox_) + nx_ || fy >= static_cast<double>(oy_) + ny_) {
+      return false;
+    }
+    out.ix = static_cast<int>(fx) - ox_;
+    out.iy = static_cast<int>(fy) - oy_;
+    return true;
+  }
   /// True if (ix, iy) lies on the map.
   bool contains(const GridIndex& i) const noexcept { return i.ix >= 0 && i.iy >= 0 && i.ix < nx_ && i.iy < ny_; }
   /// Centre of a cell in W [m] (also for indices off the map: the lattice continues).
