@@ -13,14 +13,29 @@ enum class Gated { kReplaced, kFused, kKept };
 
 // The gate of steps 3 and 5 (file comment): measurement z with variance v against the estimate (h, var).
 // Higher beyond the gate replaces, lower beyond it is ignored, within it the Kalman update.
+//
+// The gate compares the Mahalanobis distance m = d / sqrt(S), d = z − h (float), S = var + v (double),
+// with ±gate. It is decided from d² against gate² S, without the square root and the division, wherever
+// that is unambiguous: d is a float, so d² is exact in double, and gate² S carries a relative error below
+// 1e-15, while the quotient m itself is within 4e-16 of the exact ratio; so outside a band of relative
+// width 1e-12 around the gate both tests agree. Inside the band m is formed exactly as it always was.
 Gated gatedFuse(float& h, float& var, float z, float v, double gate) noexcept {
-  const double m = (z - h) / std::sqrt(static_cast<double>(var) + v);
-  if (m > gate) {
+  const float d = z - h;
+  const double S = static_cast<double>(var) + v;
+  const double d2 = static_cast<double>(d) * static_cast<double>(d), g2S = gate * gate * S;
+  int side = 0;  // +1: beyond the gate above, -1: below, 0: within
+  if (d2 > g2S * (1.0 + 1e-12)) {
+    side = d > 0.0f ? 1 : -1;
+  } else if (!(d2 < g2S * (1.0 - 1e-12))) {
+    const double m = d / std::sqrt(S);
+    side = m > gate ? 1 : (m < -gate ? -1 : 0);
+  }
+  if (side > 0) {
     h = z;
     var = v;
     return Gated::kReplaced;
   }
-  if (m < -gate) return Gated::kKept;
+  if (side < 0) return Gated::kKept;
   h = (var * z + v * h) / (var + v);
   var = var * v / (var + v);
   return Gated::kFused;
