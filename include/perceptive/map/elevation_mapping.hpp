@@ -20,7 +20,9 @@
 ///     gain × that offset so that it agrees with the scan.
 ///  4b. Visibility cleanup (visibility_cleanup section): every ray_stride-th point's ray from the sensor is
 ///     walked over the map (supercover line); a known cell standing more than clearance_m above the ray
-///     at that cell is cleared, except the skip_cells cells around the point's own (grazing rays).
+///     at that cell is cleared, except the skip_cells cells around the point's own (grazing rays). A ray
+///     is walked only from the first map column (or row) whose highest known cell could stand above it;
+///     the cells cleared are those of the whole walk.
 ///  5. Fusion of the scan into the map, per cell: an unknown cell takes the scan; otherwise with the
 ///     Mahalanobis distance m = (z_scan − h) / sqrt(σ²_map + σ²_scan): m > threshold, the scan is higher
 ///     (a new obstacle): it replaces the cell; m < −threshold, the scan is lower (the cell may hide an
