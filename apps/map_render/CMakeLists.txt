@@ -12,9 +12,9 @@ foreach(stage IN ITEMS map control config model)
 endforeach()
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
-add_library(map_render_core STATIC sim_mapping.cpp render.cpp)
+add_library(map_render_core STATIC sim_mapping.cpp render.cpp map_file.cpp)
 target_include_directories(map_render_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(map_render_core PUBLIC sim_anymal_core perceptive::perceptive opencv_core opencv_imgproc
+target_link_libraries(map_render_core PUBLIC sim_anymal_core perceptive::perceptive perceptive_app_headers opencv_core opencv_imgproc
                       opencv_imgcodecs)
 target_compile_features(map_render_core PUBLIC cxx_std_17)
 

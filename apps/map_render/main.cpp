@@ -3,10 +3,14 @@
 // frames (6 Hz apart), integrates them with ElevationMapping, computes the TerrainLayers, and writes
 // <out>_elevation.png, <out>_score.png and <out>_normal.png (render.hpp), optionally with footholds.
 // It also prints how well the elevation reproduces the scene's true heights (sim_mapping.hpp).
+// --save-map FILE writes the map (map_file.hpp); --map FILE renders a saved map instead of a scenario
+// (the TerrainLayers are computed if the file has only an "elevation" layer).
 //
 //   map_render --scenario staircase --pose 0,0,0 --out docs/img/map_staircase
 //   map_render --scenario step_up --footholds "1.2,0.1;1.2,-0.1" --out /tmp/step
 //   map_render --scenario staircase --footholds-file footholds.txt --out /tmp/stairs
+//   map_render --scenario staircase --save-map /tmp/stairs.json --out /tmp/stairs
+//   map_render --map /tmp/stairs.json --out /tmp/again
 // Foothold files: one foothold "x y" (or "x,y") in W [m] per line; '#' starts a comment.
 #include <cmath>
 #include <fstream>
@@ -17,6 +21,7 @@
 
 #include "app_util.hpp"
 #include "cli.hpp"
+#include "map_file.hpp"
 #include "perceptive/common/errors.hpp"
 #include "render.hpp"
 #include "sim_mapping.hpp"
@@ -69,12 +74,15 @@ std::vector<Eigen::Vector2d> readFootholdFile(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app("map_render: elevation / score / normal pictures of the map built from the simulated camera "
                "(in-process, no LCM)");
-  std::string scenario, out_prefix, footholds_text, footholds_file, repo;
+  std::string scenario, out_prefix, footholds_text, footholds_file, repo, map_in, map_out;
   std::vector<double> pose, range;
   int frames = 6, px = 8;
   double resolution = 0.0, ahead = 1.0;
   std::uint64_t seed = 1;
-  app.add_option("--scenario", scenario, "scenario of config/scenarios.yaml (e.g. staircase)")->required();
+  auto* scenario_opt = app.add_option("--scenario", scenario, "scenario of config/scenarios.yaml (e.g. staircase)");
+  auto* map_opt = app.add_option("--map", map_in, "render this map file (map_file.hpp) instead of a scenario");
+  scenario_opt->excludes(map_opt);
+  app.add_option("--save-map", map_out, "also write the map built from the scenario to this file")->excludes(map_opt);
   cli::addNumberList(app, "--pose", pose, 3, 3, "x,y,yaw", "base pose [m, m, rad]")->default_str("the scenario's start");
   app.add_option("--out", out_prefix, "output prefix: writes <out>_elevation.png, _score.png, _normal.png")->required();
   app.add_option("--frames", frames, "depth frames integrated (6 Hz apart)")->check(CLI::Range(1, 1000));
@@ -88,6 +96,7 @@ int main(int argc, char** argv) {
   app.add_option("--repo", repo, "repository root")->default_str("found from the executable");
   if (const auto status = cli::parse(app, argc, argv, [&] {
         if (!range.empty() && !(range[1] > range[0])) throw CLI::ValidationError("--range", "expected lo < hi");
+        if (scenario.empty() && map_in.empty()) throw CLI::RequiredError("--scenario or --map");
       })) {
     return *status;
   }
@@ -97,6 +106,40 @@ int main(int argc, char** argv) {
     return 3;
   }
   try {
+    RenderOptions ro;
+    ro.px_per_cell = px;
+    if (!range.empty()) {
+      ro.fixed_range = true;
+      ro.range_lo = range[0];
+      ro.range_hi = range[1];
+    }
+    if (!footholds_text.empty()) ro.footholds_W = parseFootholds(footholds_text);
+    if (!footholds_file.empty()) {
+      const std::vector<Eigen::Vector2d> f = readFootholdFile(footholds_file);
+      ro.footholds_W.insert(ro.footholds_W.end(), f.begin(), f.end());
+    }
+    const auto writeAll = [&](const GridMap& map) {
+      const std::pair<LayerKind, const char*> kinds[] = {
+          {LayerKind::kElevation, "elevation"}, {LayerKind::kScore, "score"}, {LayerKind::kNormal, "normal"}};
+      for (const auto& [kind, name] : kinds) {
+        const std::string path = out_prefix + "_" + name + ".png";
+        writePng(path, renderLayer(map, kind, ro));
+        std::cout << "map_render: wrote " << path << "\n";
+      }
+    };
+    if (!map_in.empty()) {
+      GridMap map = readMapFile(map_in);
+      if (map.layerIndex("score") < 0 || map.layerIndex("normal_z") < 0) {
+        if (map.layerIndex("elevation") < 0) {
+          throw ConfigError(map_in + ": key 'layers': expected an 'elevation' layer (or score and normals), got none");
+        }
+        TerrainLayers(map, loadFootholdConfig(repo + "/config/foothold.yaml")).compute(map);
+      }
+      std::cout << "map_render: " << map_in << ", " << map.sizeX() << " x " << map.sizeY() << " cells of "
+                << map.resolution() << " m\n";
+      writeAll(map);
+      return 0;
+    }
     ScenarioConfig chosen;
     bool found = false;
     for (const ScenarioConfig& s : loadScenarios(repo + "/config/scenarios.yaml")) {
@@ -111,18 +154,6 @@ int main(int argc, char** argv) {
     if (resolution > 0.0) options.mapping.grid.resolution_m = resolution;
     options.ahead_m = ahead;
     options.camera.seed = seed;
-    RenderOptions ro;
-    ro.px_per_cell = px;
-    if (!range.empty()) {
-      ro.fixed_range = true;
-      ro.range_lo = range[0];
-      ro.range_hi = range[1];
-    }
-    if (!footholds_text.empty()) ro.footholds_W = parseFootholds(footholds_text);
-    if (!footholds_file.empty()) {
-      const std::vector<Eigen::Vector2d> f = readFootholdFile(footholds_file);
-      ro.footholds_W.insert(ro.footholds_W.end(), f.begin(), f.end());
-    }
 
     // The robot in its standing pose (keyframe "standing") at the requested base pose.
     sim::MjDataPtr d(mj_makeData(scene.model.get()));
@@ -149,13 +180,11 @@ int main(int argc, char** argv) {
               << " points per frame, " << map.sizeX() << " x " << map.sizeY() << " cells of " << map.resolution()
               << " m\nmap_render: elevation vs true heights: " << acc.summary() << "\n";
 
-    const std::pair<LayerKind, const char*> kinds[] = {
-        {LayerKind::kElevation, "elevation"}, {LayerKind::kScore, "score"}, {LayerKind::kNormal, "normal"}};
-    for (const auto& [kind, name] : kinds) {
-      const std::string path = out_prefix + "_" + name + ".png";
-      writePng(path, renderLayer(map, kind, ro));
-      std::cout << "map_render: wrote " << path << "\n";
+    if (!map_out.empty()) {
+      writeMapFile(map_out, map);
+      std::cout << "map_render: wrote " << map_out << "\n";
     }
+    writeAll(map);
   } catch (const std::exception& e) {
     std::cerr << "map_render: " << e.what() << "\n";
     return 3;

@@ -5,7 +5,9 @@
 //    the row of h, footholds are drawn where they are;
 //  - the score picture uses the fixed range [0, 1]; the normal picture encodes (0, 0, 1) as (128, 128, 255);
 //  - the executable, run on the staircase scenario in-process (no LCM), writes three decodable PNGs of
-//    the expected size and exits 0; a bad option exits 2, an unknown scenario 3 with a message.
+//    the expected size and exits 0; a bad option exits 2, an unknown scenario 3 with a message;
+//  - the map file (map_file.hpp): write → read gives the same geometry and every value bit for bit (NaN
+//    kept), malformed files fail naming the file and key; the tool renders a saved map.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +20,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "map_file.hpp"
+#include "perceptive/common/errors.hpp"
 #include "render.hpp"
 
 namespace {
@@ -105,6 +109,83 @@ TEST(MapRender, FixedRangeClampsAndScoreUsesZeroToOne) {
   EXPECT_THROW(renderLayer(GridMap(1.0, 1.0, 0.1, {"elevation"}), LayerKind::kScore, o), std::invalid_argument);
 }
 
+std::string tempPath(const std::string& name) {
+  return (fs::temp_directory_path() / ("map_render_test_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  FILE* f = std::fopen(path.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+}
+
+TEST(MapFile, RoundTripKeepsGeometryAndEveryValue) {
+  GridMap m = rampMap();
+  m.moveTo(Eigen::Vector2d(-3.27, 5.1));  // a corner far from the origin, storage rotated
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(0, {ix, iy}) = 0.123456789f * static_cast<float>(ix - 2 * iy);
+  }
+  m.at(0, {1, 4}) = std::nanf("");
+  const std::string p = tempPath("roundtrip.json");
+  writeMapFile(p, m);
+  const GridMap r = readMapFile(p);
+  std::remove(p.c_str());
+  EXPECT_EQ(r.sizeX(), m.sizeX());
+  EXPECT_EQ(r.sizeY(), m.sizeY());
+  EXPECT_EQ(r.resolution(), m.resolution());
+  EXPECT_EQ(r.cornerCellX(), m.cornerCellX());
+  EXPECT_EQ(r.cornerCellY(), m.cornerCellY());
+  ASSERT_EQ(r.layerNames(), m.layerNames());
+  int compared = 0;
+  for (int l = 0; l < static_cast<int>(m.layerNames().size()); ++l) {
+    for (int iy = 0; iy < m.sizeY(); ++iy) {
+      for (int ix = 0; ix < m.sizeX(); ++ix) {
+        const float a = m.at(l, {ix, iy}), b = r.at(l, {ix, iy});
+        if (std::isnan(a)) {
+          EXPECT_TRUE(std::isnan(b));
+        } else {
+          EXPECT_EQ(a, b) << l << " " << ix << " " << iy;  // bit for bit
+        }
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 5 * 60);
+  EXPECT_TRUE(std::isnan(r.at(0, {1, 4})));
+}
+
+std::string mapFileError(const std::string& text) {
+  const std::string p = tempPath("bad.json");
+  writeText(p, text);
+  std::string msg;
+  try {
+    readMapFile(p);
+  } catch (const ConfigError& e) {
+    msg = e.what();
+  }
+  std::remove(p.c_str());
+  const std::size_t colon = msg.find(": ");
+  return colon == std::string::npos ? "(no error: " + msg + ")" : msg.substr(colon + 2);
+}
+
+TEST(MapFile, MalformedFilesNameTheKey) {
+  const std::string head = R"({"format": "perceptive_grid_map", "version": 1, "resolution_m": 0.1, "size": [2, 1], )";
+  EXPECT_EQ(mapFileError(head + R"("corner_cell": [0, 0], "layers": {"elevation": [0.1, null]}})"), "(no error: )");
+  EXPECT_EQ(mapFileError(head + R"("corner_cell": [0, 0], "layers": {"elevation": [0.1]}})"),
+            "key 'layers.elevation': expected 2 values (2 x 1), got an array of 1");
+  EXPECT_EQ(mapFileError(head + R"("corner_cell": [0, 0], "layers": {"elevation": [0.1, "x"]}})"),
+            "key 'layers.elevation[1]': expected a number or null, got the string \"x\"");
+  EXPECT_EQ(mapFileError(head + R"("layers": {"elevation": [0.1, 0.2]}})"),
+            "key 'corner_cell': expected a value, got none (missing)");
+  EXPECT_EQ(mapFileError(head + R"("corner_cell": [0, 0], "layers": {}, "colour": 1})"),
+            "key 'colour': expected no such key (allowed: format, version, resolution_m, size, corner_cell, layers), got it");
+  EXPECT_EQ(mapFileError(R"({"format": "grid", "version": 1})"),
+            "key 'format': expected \"perceptive_grid_map\", got the string \"grid\"");
+  EXPECT_EQ(mapFileError(R"({"format": "perceptive_grid_map", "version": 1, "resolution_m": 0.1, "size": [0, 1], "corner_cell": [0, 0], "layers": {}})"),
+            "key 'size': expected two integers >= 1, got [0,1]");
+}
+
 int run(const std::string& args, std::string* output = nullptr) {
   const std::string log = (fs::temp_directory_path() / ("map_render_test_" + std::to_string(::getpid()) + ".log")).string();
   const int status = std::system((kTool + " " + args + " > " + log + " 2>&1").c_str());
@@ -136,8 +217,17 @@ TEST(MapRender, ToolWritesThreeDecodablePngsOfTheStaircase) {
     EXPECT_EQ(img.cols, 46 * 6 + 106) << name;
     EXPECT_EQ(img.rows, 46 * 6 + 80) << name;
   }
+  // A saved map renders again to pictures of the same size.
+  ASSERT_EQ(run("--repo " + kRepo + " --scenario step_up --frames 1 --px-per-cell 5 --save-map " + prefix +
+                ".json --out " + prefix, &out), 0) << out;
+  ASSERT_EQ(run("--repo " + kRepo + " --map " + prefix + ".json --px-per-cell 5 --out " + prefix + "_again", &out), 0) << out;
+  const cv::Mat first = cv::imread(prefix + "_elevation.png"), again = cv::imread(prefix + "_again_elevation.png");
+  ASSERT_FALSE(again.empty());
+  EXPECT_EQ(again.size(), first.size());
+  EXPECT_EQ(cv::norm(first, again, cv::NORM_INF), 0.0);  // the same map, the same picture
   fs::remove_all(dir);
   EXPECT_EQ(run("--repo " + kRepo + " --scenario staircase --frames 0 --out " + prefix), 2);
+  EXPECT_EQ(run("--repo " + kRepo + " --out " + prefix), 2);  // neither --scenario nor --map
   EXPECT_EQ(run("--repo " + kRepo + " --scenario nowhere --out " + prefix, &out), 3);
   EXPECT_NE(out.find("no scenario 'nowhere'"), std::string::npos) << out;
 }
