@@ -164,6 +164,47 @@ void expectTrotted(const TrotResult& r) {
   EXPECT_LT(r.max_foot_x_m, 0.95);
 }
 
+// The measure itself: a map holding the scene's heights scores 0, an offset of 3 cm scores 3 cm, and a
+// riser cell at its lower side is 0 in the primary error but 0.17 m in the strict one.
+TEST(MapSimAccuracy, TheMeasureSeesOffsetsAndTheLowerSideOfAnEdge) {
+  const sim::SimScene scene = loadScenarioScene(kRepo, "step_up");
+  const TerrainTruth truth(*scene.model, scene.index);
+  EXPECT_NEAR(truth.height(0.99, 0.3), 0.0, 1e-12);
+  EXPECT_NEAR(truth.height(1.01, 0.3), 0.17, 1e-12);
+  GridMap m(1.6, 1.6, 0.035, {"elevation"}, Eigen::Vector2d(1.0, 0.0));
+  GridIndex riser;
+  ASSERT_TRUE(m.index(Eigen::Vector2d(1.0, 0.0), riser));
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) {
+      // The higher side within the cell: 0.17 from the riser's cell column on.
+      m.at(0, {ix, iy}) = ix >= riser.ix ? 0.17f : 0.0f;
+    }
+  }
+  MapAccuracy a = compareWithTruth(m, 0, truth);
+  EXPECT_EQ(a.valid, 2116u);
+  EXPECT_EQ(a.coverage, 1.0);
+  EXPECT_LT(a.max_m, 1e-6);
+  EXPECT_LT(a.strict_max_m, 1e-6);
+  EXPECT_EQ(a.edge_cells, 46u);  // the riser's column (its neighbours are more than 1 cm from the riser)
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(0, {ix, iy}) += 0.03f;
+  }
+  a = compareWithTruth(m, 0, truth);
+  EXPECT_NEAR(a.p95_m, 0.03, 1e-6);
+  EXPECT_NEAR(a.p50_m, 0.03, 1e-6);
+  EXPECT_NEAR(a.mean_signed_m, 0.03, 1e-6);
+  EXPECT_EQ(a.within_2cm, 0.0);
+  // The riser column at the lower side: inside its interval [0, 0.17], 0.17 below its top.
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(0, {ix, iy}) = ix > riser.ix ? 0.17f : 0.0f;
+  }
+  a = compareWithTruth(m, 0, truth);
+  EXPECT_LT(a.max_m, 1e-6);
+  EXPECT_NEAR(a.strict_max_m, 0.17, 1e-6);
+  m.at(0, {3, 3}) = std::nanf("");
+  EXPECT_EQ(compareWithTruth(m, 0, truth).valid, 2115u);  // unknown cells are not valid
+}
+
 TEST(MapSimAccuracy, StandingFlatGround) {
   const MapAccuracy a = standingAccuracy("flat");
   expectAccurate(a, 0.5);
