@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <future>
 #include <sstream>
@@ -44,9 +45,31 @@ ControllerNode::ControllerNode(lcm::LCM& lcm, Controller& controller, const Oper
 
 ControllerNode::~ControllerNode() { stop(); }
 
+void ControllerNode::setMapHandoff(MapHandoff* handoff, double map_timeout_s) {
+  map_ = handoff;
+  map_timeout_s_ = map_timeout_s;
+}
+
 void ControllerNode::startLockstep(LockstepPlanner* planner) {
   lockstep_planner_ = planner;
+  lockstep_ = true;
   subscription_ = lcm_.subscribe(lcm_channels::ROBOT_STATE, &ControllerNode::onStateLockstep, this);
+  if (map_ != nullptr) map_subscription_ = lcm_.subscribe(lcm_channels::ELEVATION_MAP, &ControllerNode::onMap, this);
+}
+
+void ControllerNode::recordStaleness(std::int64_t state_utime, std::uint64_t acquires_before) noexcept {
+  if (map_ == nullptr || map_->acquires() == acquires_before || map_->acquiredUtime() < 0) return;
+  ++ticks_with_map_;
+  staleness_.add(static_cast<double>(state_utime - map_->acquiredUtime()));
+}
+
+void ControllerNode::runLockstepTick(const perceptive_lcm::robot_state_t& state) {
+  if (lockstep_planner_ != nullptr) lockstep_planner_->beforeTick();  // between ticks: not timed
+  const std::uint64_t acquires = map_ != nullptr ? map_->acquires() : 0;
+  const double compute_us = tick_.run(state, sink_);
+  stats_.recordTick(compute_us, 0.0, period_us_);
+  recordStaleness(state.utime, acquires);
+  if (lockstep_planner_ != nullptr) lockstep_planner_->afterTick();
 }
 
 void ControllerNode::onStateLockstep(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -55,10 +78,65 @@ void ControllerNode::onStateLockstep(const lcm::ReceiveBuffer* rbuf, const std::
     return;
   }
   ++states_received_;
-  if (lockstep_planner_ != nullptr) lockstep_planner_->beforeTick();  // between ticks: not timed
-  const double compute_us = tick_.run(lockstep_state_, sink_);
-  stats_.recordTick(compute_us, 0.0, period_us_);
-  if (lockstep_planner_ != nullptr) lockstep_planner_->afterTick();
+  if (map_ != nullptr && held_) {
+    // The simulator waits for our answer, so a new state while one is held means the held one was
+    // given up by the simulator (it restarted or timed out): forget it.
+    held_ = false;
+  }
+  const std::int64_t wanted = lockstep_state_.map_utime;
+  if (map_ != nullptr && wanted > map_->handedUtime() && wanted != given_up_utime_) {
+    if (map_->stagedUtime() == wanted) {
+      map_->handOver();
+    } else {
+      held_ = true;  // the tick runs when the map arrives (onMap) or from poll() after the timeout
+      held_state_ = lockstep_state_;
+      held_since_ns_ = steadyNowNs();
+      return;
+    }
+  }
+  runLockstepTick(lockstep_state_);
+}
+
+void ControllerNode::onMap(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
+  if (!map_->receive(rbuf->data, rbuf->data_size)) return;
+  if (!lockstep_) {
+    map_->handOver();  // real time: the latest map, at once
+    return;
+  }
+  if (held_ && map_->stagedUtime() == held_state_.map_utime) {
+    map_->handOver();
+    held_ = false;
+    ++map_waits_;
+    map_wait_max_ms_ = std::max(map_wait_max_ms_, 1e-6 * static_cast<double>(steadyNowNs() - held_since_ns_));
+    runLockstepTick(held_state_);
+  }
+}
+
+void ControllerNode::poll() {
+  if (!held_) return;
+  if (1e-9 * static_cast<double>(steadyNowNs() - held_since_ns_) < map_timeout_s_) return;
+  held_ = false;
+  ++maps_missing_;
+  given_up_utime_ = held_state_.map_utime;
+  runLockstepTick(held_state_);  // without the map it asked for: the previous one stays in use
+}
+
+Json ControllerNode::mapJson() const {
+  Json j = Json::object();
+  if (map_ == nullptr) return j;
+  const MapHandoffCounters& c = map_->counters();
+  j["received"] = c.received;
+  j["rejected_size"] = c.rejected_size;
+  j["decode_errors"] = c.decode_errors;
+  j["rejected_geometry"] = c.rejected_geometry;
+  j["handed_over"] = c.handed_over;
+  j["missing"] = maps_missing_;
+  j["ticks_with_map"] = ticks_with_map_;
+  const bool any = staleness_.count() > 0;
+  j["staleness_s"] = {{"p50", any ? Json(1e-6 * staleness_.percentile(50.0)) : Json(nullptr)},
+                      {"max", any ? Json(1e-6 * staleness_.max()) : Json(nullptr)}};
+  j["wait_ms"] = {{"waits", map_waits_}, {"max", map_wait_max_ms_}};
+  return j;
 }
 
 void ControllerNode::onStateRealtime(const lcm::ReceiveBuffer* rbuf, const std::string& /*channel*/) {
@@ -73,6 +151,7 @@ void ControllerNode::onStateRealtime(const lcm::ReceiveBuffer* rbuf, const std::
 
 std::string ControllerNode::startRealtime(const RealtimeOptions& options) {
   subscription_ = lcm_.subscribe(lcm_channels::ROBOT_STATE, &ControllerNode::onStateRealtime, this);
+  if (map_ != nullptr) map_subscription_ = lcm_.subscribe(lcm_channels::ELEVATION_MAP, &ControllerNode::onMap, this);
   std::promise<std::string> setup;
   std::future<std::string> setup_done = setup.get_future();
   thread_ = std::thread([this, options, &setup] {
@@ -125,8 +204,10 @@ void ControllerNode::realtimeLoop() {
     if (!have_state) {
       stats_.recordNoState();
     } else {
+      const std::uint64_t acquires = map_ != nullptr ? map_->acquires() : 0;
       const double compute_us = tick_.run(latest_.read(), sink_);
       stats_.recordTick(compute_us, 1e-3 * static_cast<double>(late_ns), period_us_);
+      recordStaleness(latest_.read().utime, acquires);
     }
     // More than a period behind: count it (above) and re-phase rather than run a burst of ticks.
     if (late_ns > period_ns_) next = start;
@@ -139,6 +220,10 @@ void ControllerNode::stop() {
   if (subscription_ != nullptr) {
     lcm_.unsubscribe(subscription_);
     subscription_ = nullptr;
+  }
+  if (map_subscription_ != nullptr) {
+    lcm_.unsubscribe(map_subscription_);
+    map_subscription_ = nullptr;
   }
 }
 

@@ -21,15 +21,18 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "app_config.hpp"
 #include "app_util.hpp"
 #include "cli.hpp"
 #include "controller_node.hpp"
 #include "json_file.hpp"
+#include "map_handoff.hpp"
 #include "planner_thread.hpp"
 #include "perceptive/common/errors.hpp"
 #include "perceptive/config/controller_config.hpp"
 #include "perceptive/config/foothold_config.hpp"
 #include "perceptive/config/gait_config.hpp"
+#include "perceptive/config/mapping_config.hpp"
 #include "perceptive/config/robot_config.hpp"
 #include "perceptive/control/locomotion_controller.hpp"
 #include "perceptive/control/stand_controller.hpp"
@@ -67,8 +70,8 @@ int main(int argc, char** argv) {
   lockstep_flag->excludes(realtime_flag);
   app.add_option("--controller", pipeline,
                  "pipeline. trot: blind is the paper's blind trot (footnote 4: friction cones along world z, no "
-                 "gait adaptation); perceptive adds eqs. (13)-(14) adaptation and terrain normals (no map "
-                 "yet: terrain = the stance-foot plane)")
+                 "gait adaptation); perceptive adds eqs. (13)-(14) adaptation and terrain normals, on the "
+                 "elevation map received on ELEVATION_MAP (--map)")
       ->check(CLI::IsMember({"perceptive", "blind"}));
   app.add_option("--controller-kind", controller_kind,
                  "controller: trot = LocomotionController (schedule, footholds eq. 12, ZMP plan, swing, WBC, "
@@ -94,6 +97,10 @@ int main(int argc, char** argv) {
   app.add_option("--ready-fd", ready_fd, "write one byte to this file descriptor once subscribed, then close it "
                                          "(-1: none)")
       ->check(CLI::Range(-1, std::numeric_limits<int>::max()));
+  std::string map_arg = "on";
+  app.add_option("--map", map_arg, "perceptive trot: subscribe ELEVATION_MAP and use the map as the terrain "
+                                   "(lockstep: synchronised by robot_state_t.map_utime)")
+      ->check(CLI::IsMember({"on", "off"}));
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   const bool lockstep = realtime_flag->count() == 0;
   const bool fifo = !no_fifo;
@@ -119,6 +126,8 @@ int main(int argc, char** argv) {
   double period_s = 0.0025;
   std::int64_t lockstep_latency_ticks = 1;
   double plan_deadline_s = 0.02;
+  std::unique_ptr<MapHandoff> map_handoff;
+  double map_timeout_s = 2.0;
   try {
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
     ControllerConfig ccfg = loadControllerConfig(config_dir + "/controller.yaml");
@@ -143,6 +152,14 @@ int main(int argc, char** argv) {
         lp.gait_adaptation = false;
       }
       auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, lp);
+      if (pipeline == "perceptive" && map_arg == "on") {
+        // The map's grid (rows x cols exactly; any other size is rejected) and the lockstep wait.
+        const MappingConfig mapping = loadMappingConfig(config_dir + "/mapping.yaml");
+        const AppConfig apps = loadAppConfig(config_dir + "/apps.yaml");
+        map_timeout_s = apps.lockstep_map_timeout_s;
+        map_handoff = std::make_unique<MapHandoff>(mapping.grid);  // three GridMaps + staging, once
+        loco->setTerrainSource(map_handoff.get());
+      }
       lockstep_latency_ticks = ccfg.zmp.lockstep_latency_ticks;
       plan_deadline_s = ccfg.zmp.max_wall_time_s;
       locomotion = loco.get();
@@ -166,6 +183,7 @@ int main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   ControllerNode node(lcm, *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
+  if (map_handoff) node.setMapHandoff(map_handoff.get(), map_timeout_s);
   std::string scheduling = "lockstep (event driven in the LCM thread)";
   std::unique_ptr<LockstepPlanner> lockstep_planner;
   if (lockstep) {
@@ -206,6 +224,7 @@ int main(int argc, char** argv) {
       std::cerr << "perceptive_controller: LCM handle failed, stopping\n";
       break;
     }
+    node.poll();  // lockstep: a tick held for its map runs once the map is overdue
   }
   node.stop();
   if (planner) planner->stop();
@@ -290,6 +309,14 @@ int main(int argc, char** argv) {
         pl["latency_ticks"] = lockstep_planner->latencyTicks();
       }
       j["planner"] = pl;
+    }
+    // Elevation map input (null without it): counters and the map's age at each tick that had one.
+    if (map_handoff) {
+      j["map"] = node.mapJson();
+      j["map_staleness_s"] = j["map"]["staleness_s"];
+    } else {
+      j["map"] = nullptr;
+      j["map_staleness_s"] = nullptr;
     }
     j["sched_fifo"] = node.realtimeFifo();
     j["cpu_pinned"] = node.realtimePinned();

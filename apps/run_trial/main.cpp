@@ -1,5 +1,6 @@
-// run_trial: runs one trial — the simulator and the controller as separate processes on a private LCM
-// network inside a private network namespace this process creates — and writes a JSON report.
+// run_trial: runs one trial — the simulator, the controller and (with --controller perceptive) the
+// elevation mapper as separate processes on a private LCM network inside a private network namespace
+// this process creates — and writes a JSON report.
 //
 //   run_trial --scenario flat --duration 10 --report /tmp/r.json
 //
@@ -26,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "app_config.hpp"
 #include "app_util.hpp"
 #include "cli.hpp"
 #include "json_file.hpp"
@@ -115,19 +117,53 @@ Json statsFigure(const Json& stats, const char* key) {
   return stats.is_object() && stats.contains(key) ? stats.at(key) : Json(nullptr);
 }
 
+// stats[a][b], null when missing.
+Json nestedFigure(const Json& stats, const char* a, const char* b) {
+  const Json x = statsFigure(stats, a);
+  return statsFigure(x, b);
+}
+
+// Starts `argv` with the write end of a fresh pipe as the value of its --ready-fd argument (appended)
+// and waits up to 30 s for its byte. Returns the pid, or -1 (the child stopped) if it did not come up;
+// `status` then describes why.
+pid_t spawnAndWaitReady(std::vector<std::string> argv, std::string& status);
+
+pid_t spawnAndWaitReady(std::vector<std::string> argv, std::string& status_text) {
+  int ready[2];
+  if (pipe2(ready, O_CLOEXEC) != 0) {
+    status_text = std::string("pipe: ") + std::strerror(errno);
+    return -1;
+  }
+  fcntl(ready[1], F_SETFD, 0);  // the child inherits the write end
+  argv.insert(argv.end(), {"--ready-fd", std::to_string(ready[1])});
+  const pid_t pid = spawn(argv);
+  close(ready[1]);
+  char byte = 0;
+  pollfd pfd{ready[0], POLLIN, 0};
+  const bool came_up = poll(&pfd, 1, 30000) == 1 && read(ready[0], &byte, 1) == 1;
+  close(ready[0]);
+  if (came_up) return pid;
+  int status = 0;
+  const bool exited = waitpid(pid, &status, WNOHANG) == pid;
+  if (!exited) status = stopChild(pid, 2.0);
+  status_text = describeStatus(status);
+  return -1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario, scene, repo, scenarios_file, report_path, sim_exe, controller_exe;
+  std::string scenario, scene, repo, scenarios_file, report_path, sim_exe, controller_exe, mapper_exe;
   std::vector<double> start, goal, velocity;
   double duration = 0.0, wall_timeout = 0.0;
   std::string pipeline = "perceptive", kind = "trot", impedance = "on";
   long long seed = 0;
   bool keep_temp = false, stand_only = false;
-  std::vector<std::string> sim_extra, controller_extra;
+  std::vector<std::string> sim_extra, controller_extra, mapper_extra;
 
-  CLI::App app("run_trial: one trial, sim_anymal and perceptive_controller as LCM processes in a private "
-               "network namespace, and its JSON report (always printed on stdout).\n"
+  CLI::App app("run_trial: one trial, sim_anymal, perceptive_controller and (--controller perceptive) "
+               "elevation_mapper as LCM processes in a private network namespace, and its JSON report (always "
+               "printed on stdout).\n"
                "  run_trial (--scenario NAME | --scene FILE --start x,y,z,yaw --goal x,y) [options]",
                "run_trial");
   app.option_defaults()->always_capture_default();
@@ -160,7 +196,9 @@ int main(int argc, char** argv) {
       ->default_str("none");
   app.add_option("--controller-arg", controller_extra, "extra argument for perceptive_controller (repeatable)")
       ->default_str("none");
+  app.add_option("--mapper-arg", mapper_extra, "extra argument for elevation_mapper (repeatable)")->default_str("none");
   app.add_option("--sim-exe", sim_exe, "simulator executable")->default_str("sibling in the build tree");
+  app.add_option("--mapper-exe", mapper_exe, "elevation mapper executable")->default_str("sibling in the build tree");
   app.add_option("--controller-exe", controller_exe, "controller executable")->default_str("sibling in the build tree");
   app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
   app.add_option("--scenarios-file", scenarios_file, "scenario file")->default_str("<repo>/config/scenarios.yaml");
@@ -192,6 +230,15 @@ int main(int argc, char** argv) {
     }
   }
   if (scenarios_file.empty()) scenarios_file = repo + "/config/scenarios.yaml";
+  AppConfig apps;
+  try {
+    apps = loadAppConfig(repo + "/config/apps.yaml");
+  } catch (const std::exception& e) {
+    std::cerr << "run_trial: " << e.what() << "\n";
+    return 2;
+  }
+  // The mapper runs with the perceptive pipeline (whose controller uses the map); lockstep synchronises it.
+  const bool with_mapper = pipeline == "perceptive";
 
   // The scenario's command and duration (for the controller and the wall-time guard).
   double scenario_duration = 10.0;
@@ -232,6 +279,14 @@ int main(int argc, char** argv) {
               << "; build target perceptive_controller or pass --controller-exe)\n";
     return 4;
   }
+  if (with_mapper) {
+    if (mapper_exe.empty()) mapper_exe = findSibling("elevation_mapper");
+    if (mapper_exe.empty() || !isExecutableFile(mapper_exe)) {
+      std::cerr << "run_trial: elevation_mapper not found (looked next to " << executablePath()
+                << "; build target elevation_mapper or pass --mapper-exe)\n";
+      return 4;
+    }
+  }
 
   const std::string ns_error = enterPrivateNetworkNamespace();
   if (!ns_error.empty()) {
@@ -239,6 +294,13 @@ int main(int argc, char** argv) {
     return 3;
   }
   setenv("LCM_DEFAULT_URL", kTrialLcmUrl, 1);
+  // Room for whole ~1 MB clouds in the mapper's socket: net.core.rmem_max of the namespace (where the
+  // kernel keeps it per namespace and lets us write it) and the mapper's recv_buf_size.
+  const RmemMaxResult rmem = setNamespaceRmemMax(apps.netns_rmem_max_bytes);
+  if (!rmem.written) {
+    std::cerr << "run_trial: net.core.rmem_max not set in the namespace (" << rmem.error << "); it reads "
+              << rmem.after << " bytes there\n";
+  }
 
   char tmpl[] = "/tmp/run_trial.XXXXXX";
   if (mkdtemp(tmpl) == nullptr) {
@@ -248,6 +310,7 @@ int main(int argc, char** argv) {
   const std::string tmp = tmpl;
   const std::string summary_path = tmp + "/sim_summary.json";
   const std::string stats_path = tmp + "/controller_stats.json";
+  const std::string mapper_path = tmp + "/mapper_summary.json";
 
   struct sigaction sa {};
   sa.sa_handler = onSignal;
@@ -259,36 +322,40 @@ int main(int argc, char** argv) {
   std::snprintf(vel, sizeof vel, "%.17g,%.17g,%.17g", command[0], command[1], command[2]);
   const auto wall_start = std::chrono::steady_clock::now();
 
-  // Controller first: it must be subscribed before the simulator publishes its first state.
-  int ready[2];
-  if (pipe2(ready, O_CLOEXEC) != 0) {
-    std::cerr << "run_trial: pipe: " << std::strerror(errno) << "\n";
-    return 4;
+  // Mapper and controller first: both must be subscribed before the simulator publishes its first state.
+  pid_t mapper_pid = -1;
+  if (with_mapper) {
+    const std::string mapper_url =
+        std::string(kTrialLcmUrl) + "&recv_buf_size=" + std::to_string(apps.mapper_recv_buf_bytes);
+    std::vector<std::string> margs = {mapper_exe, "--lcm-url", mapper_url, "--summary", mapper_path, "--repo", repo,
+                                      "--recv-buf-check", std::to_string(apps.mapper_recv_buf_bytes)};
+    margs.insert(margs.end(), mapper_extra.begin(), mapper_extra.end());
+    std::string why;
+    mapper_pid = spawnAndWaitReady(margs, why);
+    if (mapper_pid < 0) {
+      std::cerr << "run_trial: the elevation mapper did not come up (" << why << ")\n";
+      rmdir(tmp.c_str());
+      return 4;
+    }
   }
-  fcntl(ready[1], F_SETFD, 0);  // the controller inherits the write end
   std::vector<std::string> cargs = {controller_exe, realtime ? "--realtime" : "--lockstep", "--controller", pipeline,
                                     "--controller-kind", kind, "--impedance", impedance, "--velocity", vel,
-                                    "--stats", stats_path, "--lcm-url", kTrialLcmUrl, "--repo", repo,
-                                    "--ready-fd", std::to_string(ready[1])};
+                                    "--stats", stats_path, "--lcm-url", kTrialLcmUrl, "--repo", repo};
   cargs.insert(cargs.end(), controller_extra.begin(), controller_extra.end());
-  const pid_t controller_pid = spawn(cargs);
-  close(ready[1]);
-  char byte = 0;
-  pollfd pfd{ready[0], POLLIN, 0};
-  const bool came_up = poll(&pfd, 1, 30000) == 1 && read(ready[0], &byte, 1) == 1;
-  close(ready[0]);
-  if (!came_up) {
-    int status = 0;
-    const bool exited = waitpid(controller_pid, &status, WNOHANG) == controller_pid;
-    if (!exited) status = stopChild(controller_pid, 2.0);
-    std::cerr << "run_trial: the controller did not come up (" << describeStatus(status) << ")\n";
-    rmdir(tmp.c_str());  // still empty
+  std::string why;
+  const pid_t controller_pid = spawnAndWaitReady(cargs, why);
+  if (controller_pid < 0) {
+    std::cerr << "run_trial: the controller did not come up (" << why << ")\n";
+    if (mapper_pid > 0) stopChild(mapper_pid, 5.0);
+    unlink(mapper_path.c_str());
+    rmdir(tmp.c_str());
     return 4;
   }
 
   std::vector<std::string> sargs = {sim_exe, realtime ? "--realtime" : "--lockstep", "--seed", std::to_string(seed),
                                     "--summary", summary_path, "--lcm-url", kTrialLcmUrl, "--repo", repo,
-                                    "--scenarios-file", scenarios_file};
+                                    "--scenarios-file", scenarios_file, "--map-sync",
+                                    with_mapper && !realtime ? "on" : "off"};
   if (!scenario.empty()) {
     sargs.insert(sargs.end(), {"--scenario", scenario});
   } else {
@@ -319,6 +386,7 @@ int main(int argc, char** argv) {
     sim_status = stopChild(sim_pid, 3.0);
   }
   const int controller_status = stopChild(controller_pid, 5.0);
+  const int mapper_status = mapper_pid > 0 ? stopChild(mapper_pid, 5.0) : 0;
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   Json sim;               // null unless the simulator wrote its summary
@@ -334,6 +402,15 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "run_trial: controller stats: " << e.what() << "\n";
   }
+  Json mapper;  // null unless the mapper ran and wrote its summary
+  if (with_mapper) {
+    try {
+      mapper = readJsonFile(mapper_path);
+    } catch (const std::exception& e) {
+      std::cerr << "run_trial: mapper summary: " << e.what() << "\n";
+    }
+  }
+  if (!mapper.is_object()) mapper = nullptr;
   if (!sim.is_object()) sim = nullptr;
   if (!controller_stats.is_object()) controller_stats = nullptr;
   // A figure of the simulator's summary; null when the summary or the figure is missing.
@@ -372,7 +449,36 @@ int main(int argc, char** argv) {
     report["late_starts"] = statsFigure(controller_stats, "late_starts");
   }
   report["foothold_search_us"] = statsFigure(controller_stats, "foothold_search_us");
-  report["map_update_ms"] = statsFigure(controller_stats, "map_update_ms");
+  // Elevation map figures (null without the mapper). map_update_ms: the mapper's ElevationMapping::update
+  // + TerrainLayers::compute per cloud (wall clock); map_staleness_s: tick time − map utime at each
+  // controller tick that had a map (simulated time).
+  report["map_update_ms"] = statsFigure(mapper, "map_update_ms");
+  report["map_staleness_s"] = statsFigure(controller_stats, "map_staleness_s");
+  report["map_updates"] = statsFigure(mapper, "map_updates");
+  {
+    Json clouds = Json::object();
+    clouds["published"] = simFigure("clouds_published");
+    clouds["received"] = statsFigure(mapper, "clouds_received");
+    clouds["lost"] = clouds["published"].is_number() && clouds["received"].is_number()
+                         ? Json(clouds["published"].get<long long>() - clouds["received"].get<long long>())
+                         : Json(nullptr);
+    clouds["over_bound"] = statsFigure(mapper, "clouds_over_bound");
+    clouds["superseded"] = statsFigure(mapper, "clouds_superseded");
+    report["clouds"] = with_mapper ? clouds : Json(nullptr);
+    Json maps = Json::object();
+    maps["published"] = statsFigure(mapper, "maps_published");
+    maps["received_by_sim"] = simFigure("maps_received");
+    maps["received_by_controller"] = nestedFigure(controller_stats, "map", "received");
+    maps["handed_over"] = nestedFigure(controller_stats, "map", "handed_over");
+    maps["missed_by_sim"] = nestedFigure(sim, "map_sync", "missed");
+    maps["missing_in_controller"] = nestedFigure(controller_stats, "map", "missing");
+    report["maps"] = with_mapper ? maps : Json(nullptr);
+  }
+  report["netns_rmem_max"] = {{"requested", apps.netns_rmem_max_bytes},
+                              {"before", rmem.before},
+                              {"after", rmem.after},
+                              {"written", rmem.written},
+                              {"error", rmem.error}};
   report["controller"] = pipeline;
   report["controller_kind"] = kind;
   report["impedance"] = impedance;
@@ -382,8 +488,10 @@ int main(int argc, char** argv) {
   report["wall_time_s"] = wall_s;
   report["sim_exit"] = describeStatus(*sim_status);
   report["controller_exit"] = describeStatus(controller_status);
+  report["mapper_exit"] = with_mapper ? Json(describeStatus(mapper_status)) : Json(nullptr);
   report["sim"] = sim;
   report["controller_stats"] = controller_stats;
+  report["mapper"] = mapper;
 
   const std::string text = report.dump(2);
   std::cout << text << std::endl;
@@ -399,6 +507,7 @@ int main(int argc, char** argv) {
   if (!keep_temp) {
     unlink(summary_path.c_str());
     unlink(stats_path.c_str());
+    unlink(mapper_path.c_str());
     rmdir(tmp.c_str());
   } else {
     std::cerr << "run_trial: raw outputs kept in " << tmp << "\n";

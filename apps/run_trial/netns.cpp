@@ -52,6 +52,32 @@ std::string unshareNetwork() {
 
 }  // namespace
 
+RmemMaxResult setNamespaceRmemMax(long long bytes) {
+  constexpr const char* kPath = "/proc/sys/net/core/rmem_max";
+  const auto readValue = [&]() -> long long {
+    std::ifstream f(kPath);
+    long long v = -1;
+    if (!(f >> v)) return -1;
+    return v;
+  };
+  RmemMaxResult r;
+  r.before = readValue();
+  const int fd = open(kPath, O_WRONLY | O_CLOEXEC);
+  if (fd < 0) {
+    r.error = errnoText(std::string("open(") + kPath + ", O_WRONLY)");
+  } else {
+    const std::string text = std::to_string(bytes) + "\n";
+    if (write(fd, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
+      r.error = errnoText(std::string("write(") + kPath + ")");
+    } else {
+      r.written = true;
+    }
+    close(fd);
+  }
+  r.after = readValue();
+  return r;
+}
+
 std::string enterPrivateNetworkNamespace() {
   std::string err = unshareNetwork();
   if (!err.empty()) return err;

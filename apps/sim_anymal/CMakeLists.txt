@@ -16,7 +16,7 @@ add_library(sim_anymal_core STATIC
 target_include_directories(sim_anymal_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sim_anymal_core
   PUBLIC perceptive::perceptive perceptive_dep::mujoco perceptive_lcm_msgs perceptive_dep::lcm
-         perceptive_app_headers Threads::Threads)
+         perceptive_app_headers perceptive_app_config Threads::Threads)
 target_compile_features(sim_anymal_core PUBLIC cxx_std_17)
 set_target_properties(sim_anymal_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

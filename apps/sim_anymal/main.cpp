@@ -17,6 +17,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
+#include "app_config.hpp"
 #include "cli.hpp"
 #include "json_file.hpp"
 #include "perceptive/common/errors.hpp"
@@ -110,6 +111,17 @@ int main(int argc, char** argv) {
   app.add_option("--lockstep-timeout", run.lockstep_timeout_s, "lockstep: wall-clock wait for one answer [s]")
       ->check(cli::positive());
   app.add_option("--watchdog-ms", watchdog_ms, "realtime: maximum command age [ms]")->check(cli::positive());
+  std::string map_sync = "off", config_dir;
+  app.add_option("--map-sync", map_sync, "lockstep with the camera on: wait for the elevation map of each cloud "
+                                         "(capture time + --map-latency) and announce it in robot_state_t.map_utime")
+      ->check(CLI::IsMember({"on", "off"}));
+  auto* latency_opt = app.add_option("--map-latency", run.map_latency_s, "map sync: simulated mapping latency [s]")
+                          ->check(cli::atLeast(0.0))
+                          ->default_str("config/apps.yaml lockstep.map_latency_s");
+  auto* map_timeout_opt = app.add_option("--map-timeout", run.map_timeout_s, "map sync: wall-clock wait for one map [s]")
+                              ->check(cli::positive())
+                              ->default_str("config/apps.yaml lockstep.map_timeout_s");
+  app.add_option("--config-dir", config_dir, "directory of apps.yaml (map sync)")->default_str("<repo>/config");
   app.add_option("--summary", summary_file, "write the run summary as JSON there")->default_str("none");
   app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
   app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
@@ -128,6 +140,8 @@ int main(int argc, char** argv) {
   }
   if (repo.empty()) repo = findRepo();
   if (scenarios_file.empty()) scenarios_file = (fs::path(repo) / "config/scenarios.yaml").string();
+  if (config_dir.empty()) config_dir = (fs::path(repo) / "config").string();
+  run.map_sync = map_sync == "on";
 
   mju_user_warning = onMujocoWarning;
   mju_user_error = onMujocoError;
@@ -166,16 +180,23 @@ int main(int argc, char** argv) {
     run.monitor.start_xy = run.start.p_WB.head<2>();
     core_config.watchdog_enabled = !run.lockstep;
 
+    if (run.map_sync) {
+      const app::AppConfig apps = app::loadAppConfig(config_dir + "/apps.yaml");
+      if (latency_opt->count() == 0) run.map_latency_s = apps.lockstep_map_latency_s;
+      if (map_timeout_opt->count() == 0) run.map_timeout_s = apps.lockstep_map_timeout_s;
+      checkMapSync(run);
+    }
     SimScene sim_scene = loadScene(scene, repo);
     SimCore core(std::move(sim_scene), run.start, core_config);
     lcm::LCM lcm(lcm_url);
     if (!lcm.good()) throw ConfigError("--lcm-url '" + lcm_url + "': LCM failed to initialise");
 
-    std::fprintf(stderr, "sim_anymal: %s, %s, timestep %g s x %d per %g s period, camera %s %dx%d, lcm %s\n",
+    std::fprintf(stderr, "sim_anymal: %s, %s, timestep %g s x %d per %g s period, camera %s %dx%d, map sync %s, "
+                 "lcm %s\n",
                  scenario_name.empty() ? scene_file.c_str() : scenario_name.c_str(),
                  run.lockstep ? "lockstep" : "real time", core.model().opt.timestep, core.substeps(),
                  core.controlPeriod(), run.camera_enabled ? "on" : "off", run.camera.width, run.camera.height,
-                 lcm_url.c_str());
+                 run.map_sync ? "on" : "off", lcm_url.c_str());
     const RunSummary summary = runSimulation(core, lcm, run, &g_stop);
     if (!summary_file.empty()) {
       try {

@@ -11,11 +11,14 @@
 #include <thread>
 #include <vector>
 
+#include <perceptive_lcm/elevation_map_t.hpp>
 #include <perceptive_lcm/imu_t.hpp>
 #include <perceptive_lcm/joint_command_t.hpp>
 #include <perceptive_lcm/robot_state_t.hpp>
 
 #include "channels.hpp"
+#include "lcm_bounds.hpp"
+#include "perceptive/common/errors.hpp"
 
 namespace perceptive::sim {
 
@@ -41,12 +44,27 @@ struct CommandInbox {
   }
 };
 
+// Receives ELEVATION_MAP as raw buffers: only the fingerprint and the utime are read (nothing decoded).
+struct MapInbox {
+  std::int64_t newest_utime = -1;
+  int received = 0;
+  void onMap(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    std::int64_t utime = 0;
+    if (!app::fingerprintIs(rbuf->data, rbuf->data_size, perceptive_lcm::elevation_map_t::getHash()) ||
+        !app::peekInt64(rbuf->data, rbuf->data_size, app::kElevationMapUtimeOffset, utime)) {
+      return;
+    }
+    ++received;
+    newest_utime = std::max(newest_utime, utime);
+  }
+};
+
 // Camera frames cast off the physics thread (real-time mode): the loop hands over a qpos snapshot,
 // the worker runs mj_kinematics on its own mjData, casts, and publishes.
 class CameraWorker {
  public:
-  CameraWorker(const mjModel& m, DepthCamera& camera, lcm::LCM& lcm, double drift_z_mps)
-      : m_(m), camera_(camera), lcm_(lcm), drift_z_mps_(drift_z_mps), d_(mj_makeData(&m)),
+  CameraWorker(const mjModel& m, DepthCamera& camera, lcm::LCM& lcm, double drift_z_mps, std::atomic<int>& published)
+      : m_(m), camera_(camera), lcm_(lcm), drift_z_mps_(drift_z_mps), published_(published), d_(mj_makeData(&m)),
         qpos_(static_cast<std::size_t>(m.nq)), thread_([this] { run(); }) {}
   ~CameraWorker() {
     {
@@ -86,6 +104,7 @@ class CameraWorker {
       camera_.capture(*d_, frame_);
       toPointCloudMsg(frame_, std::llround(t * 1e6), drift_z_mps_ * t, msg_);
       lcm_.publish(ch::POINT_CLOUD, &msg_);
+      published_.fetch_add(1);
       std::lock_guard<std::mutex> lock(mutex_);
       busy_ = false;
     }
@@ -95,6 +114,7 @@ class CameraWorker {
   DepthCamera& camera_;
   lcm::LCM& lcm_;
   double drift_z_mps_;
+  std::atomic<int>& published_;
   MjDataPtr d_;
   std::vector<double> qpos_;
   double time_ = 0.0;
@@ -128,15 +148,29 @@ void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z
   msg.quat_WS[1] = frame.q_WS.x();
   msg.quat_WS[2] = frame.q_WS.y();
   msg.quat_WS[3] = frame.q_WS.z();
-  msg.num_points = static_cast<std::int32_t>(frame.points.size());
-  msg.points.resize(frame.points.size());
-  for (std::size_t i = 0; i < frame.points.size(); ++i) {
-    msg.points[i].resize(3);
-    for (int k = 0; k < 3; ++k) msg.points[i][static_cast<std::size_t>(k)] = frame.points[i][k];
+  const std::size_t n = frame.points.size();
+  msg.num_values = static_cast<std::int32_t>(3 * n);
+  msg.xyz.resize(3 * n);  // flat layout (point_cloud_t.lcm); no allocation once the size was reached
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) msg.xyz[3 * i + k] = frame.points[i][static_cast<int>(k)];
+  }
+}
+
+void checkMapSync(const RunConfig& c) {
+  if (!c.map_sync) return;
+  const double period = 1.0 / c.camera.rate_hz;
+  if (!(c.map_latency_s >= 0.0 && c.map_latency_s < period)) {
+    throw ConfigError("map sync: map_latency_s: expected a value in [0, " + std::to_string(period) +
+                      ") s (below the camera period 1 / rate_hz), got " + std::to_string(c.map_latency_s));
+  }
+  if (!(c.map_timeout_s > 0.0 && c.map_timeout_s < c.lockstep_timeout_s)) {
+    throw ConfigError("map sync: map_timeout_s: expected a value in (0, lockstep_timeout_s = " +
+                      std::to_string(c.lockstep_timeout_s) + ") s, got " + std::to_string(c.map_timeout_s));
   }
 }
 
 RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, const std::atomic<bool>* stop) {
+  checkMapSync(config);
   TrialMonitorConfig monitor_config = config.monitor;
   monitor_config.period_s = core.controlPeriod();
   TrialMonitor monitor(monitor_config);
@@ -147,12 +181,21 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   CommandInbox inbox;
   inbox.t0 = wall0;
   lcm::Subscription* sub = lcm.subscribe(ch::JOINT_COMMAND, &CommandInbox::onCommand, &inbox);
+  MapInbox maps;
+  lcm::Subscription* map_sub = lcm.subscribe(ch::ELEVATION_MAP, &MapInbox::onMap, &maps);
+  const bool map_sync = config.map_sync && config.lockstep && camera != nullptr;
+  std::int64_t pending_cloud_utime = -1;  // map_sync: the cloud whose map is awaited
+  double pending_release_s = 0.0;         // its capture time + map_latency_s
+  std::int64_t map_utime = -1;            // robot_state_t.map_utime of the states published
 
   RunSummary summary;
   summary.lockstep = config.lockstep;
+  summary.map_sync = map_sync;
+  summary.map_latency_s = config.map_latency_s;
+  std::atomic<int> worker_published{0};
   std::unique_ptr<CameraWorker> worker;
   if (camera && !config.lockstep) {
-    worker = std::make_unique<CameraWorker>(core.model(), *camera, lcm, core.config().drift_z_mps);
+    worker = std::make_unique<CameraWorker>(core.model(), *camera, lcm, core.config().drift_z_mps, worker_published);
   }
   DepthFrame frame;
   perceptive_lcm::point_cloud_t cloud_msg{};
@@ -198,7 +241,30 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
       interrupted = true;
       break;
     }
+    if (map_sync && pending_cloud_utime >= 0 && core.time() + 1e-9 >= pending_release_s) {
+      // Do not advance past capture time + latency before the map of that cloud is here.
+      const Clock::time_point wait0 = Clock::now();
+      const Clock::time_point give_up =
+          wait0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(config.map_timeout_s));
+      while (maps.newest_utime < pending_cloud_utime && !(stop != nullptr && stop->load())) {
+        const auto remaining = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - Clock::now()).count();
+        if (remaining <= 0) break;
+        if (lcm.handleTimeout(static_cast<int>(std::min<long long>(remaining, 100))) < 0) break;
+      }
+      summary.map_wait_max_ms = std::max(summary.map_wait_max_ms, 1e3 * secondsSince(wait0));
+      if (maps.newest_utime >= pending_cloud_utime) {
+        ++summary.maps_synced;
+        map_utime = pending_cloud_utime;
+      } else if (!(stop != nullptr && stop->load())) {
+        ++summary.maps_missed;
+        std::fprintf(stderr, "sim_anymal: no elevation map for the cloud of t = %.4f s within %.3f s (wall); "
+                             "going on without it\n", 1e-6 * static_cast<double>(pending_cloud_utime),
+                     config.map_timeout_s);
+      }
+      pending_cloud_utime = -1;
+    }
     core.fillRobotState(state_msg);
+    state_msg.map_utime = map_utime;
     core.fillImu(imu_msg);
     lcm.publish(ch::ROBOT_STATE, &state_msg);
     lcm.publish(ch::IMU, &imu_msg);
@@ -215,6 +281,11 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
         toPointCloudMsg(frame, state_msg.utime, core.config().drift_z_mps * core.time(), cloud_msg);
         lcm.publish(ch::POINT_CLOUD, &cloud_msg);
         ++summary.camera_frames;
+        ++summary.clouds_published;
+        if (map_sync) {
+          pending_cloud_utime = cloud_msg.utime;
+          pending_release_s = core.time() + config.map_latency_s;
+        }
       }
     }
 
@@ -260,7 +331,12 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
       }
     }
   }
-  worker.reset();
+  worker.reset();  // joins: a frame being cast is still published
+  if (camera && !config.lockstep) summary.clouds_published = worker_published.load();
+  while (lcm.handleTimeout(0) > 0) {  // maps still queued
+  }
+  summary.maps_received = maps.received;
+  lcm.unsubscribe(map_sub);
   lcm.unsubscribe(sub);
 
   summary.outcome = monitor.outcome();
@@ -313,6 +389,16 @@ app::Json summaryJson(const RunSummary& s) {
   j["ticks"] = s.ticks;
   j["mujoco_warnings"] = s.mujoco_warnings;
   j["mujoco_warning_text"] = s.mujoco_warning_text;
+  j["clouds_published"] = s.clouds_published;
+  j["maps_received"] = s.maps_received;
+  if (s.map_sync) {
+    j["map_sync"] = {{"latency_s", s.map_latency_s},
+                     {"synced", s.maps_synced},
+                     {"missed", s.maps_missed},
+                     {"wait_max_ms", s.map_wait_max_ms}};
+  } else {
+    j["map_sync"] = nullptr;
+  }
   if (s.failure_contact) {
     const auto& c = *s.failure_contact;
     Json feet = Json::array();

@@ -13,6 +13,12 @@
 ///              camera casts its rays on a worker thread from a snapshot of qpos (its own mjData, running
 ///              mj_kinematics), so the 400 Hz loop is never delayed by it; a frame still being cast when
 ///              the next is due is skipped (counted in camera_frames_skipped).
+/// Map synchronisation (lockstep with map_sync, issue #11): when a cloud is published at t_c, the runner
+/// does not publish a state at a time >= t_c + map_latency_s (simulated) before it has received the
+/// ELEVATION_MAP with utime t_c (wall-clock wait, at most map_timeout_s; a map that does not come is
+/// counted in maps_missed, reported on stderr, and the run goes on without it). From that state on,
+/// robot_state_t.map_utime = t_c tells the controller to use that map from that tick on. Otherwise
+/// map_utime is -1. map_latency_s must be below the camera period (at most one cloud is in flight).
 /// Point clouds carry the sensor pose of the capture state with the same odometry drift in z as the
 /// published base position (the sim plays the state estimator for both).
 #include <atomic>
@@ -39,6 +45,9 @@ struct RunConfig {
   DepthCameraConfig camera;
   TrialMonitorConfig monitor;       ///< start/goal/duration; period_s is overwritten with the core's
   StartPose start;                  ///< reported in the summary
+  bool map_sync = false;            ///< lockstep + camera: wait for each cloud's map (file comment)
+  double map_latency_s = 0.03;      ///< simulated mapping latency [s], in [0, camera period)
+  double map_timeout_s = 2.0;       ///< wall-clock wait for one map [s], > 0
 };
 
 /// What the run did (written as JSON by summaryJson).
@@ -48,6 +57,8 @@ struct RunConfig {
 /// down). Its mean velocity excludes the drop and the stand-up.
 struct RunSummary {
   bool lockstep = true;             ///< time mode of the run
+  bool map_sync = false;            ///< map synchronisation was on (lockstep, camera, RunConfig::map_sync)
+  double map_latency_s = 0.0;       ///< its latency [s]
   Outcome outcome = Outcome::kRunning;
   std::string failure_reason;
   double sim_time_s = 0.0;
@@ -65,6 +76,11 @@ struct RunSummary {
   double wall_time_s = 0.0;
   int camera_frames = 0;
   int camera_frames_skipped = 0;
+  int clouds_published = 0;         ///< POINT_CLOUD messages published (real time: by the camera worker)
+  int maps_received = 0;            ///< ELEVATION_MAP messages received (any mode)
+  int maps_synced = 0;              ///< map_sync: maps waited for and received in time
+  int maps_missed = 0;              ///< map_sync: maps that did not arrive within map_timeout_s
+  double map_wait_max_ms = 0.0;     ///< map_sync: longest wall-clock wait for a map [ms]
   int realtime_overruns = 0;        ///< real time: periods whose work ended after their deadline
   std::int64_t ticks = 0;
   int mujoco_warnings = 0;
@@ -82,11 +98,16 @@ struct RunSummary {
 void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
                      perceptive_lcm::point_cloud_t& msg);
 
+/// Lockstep map-sync parameters are consistent: 0 <= map_latency_s < 1 / camera.rate_hz,
+/// 0 < map_timeout_s < lockstep_timeout_s (the controller's own wait for the map ends before the
+/// simulator gives up on its answer). \throws ConfigError naming the parameter otherwise.
+void checkMapSync(const RunConfig& config);
+
 /// Runs the simulation until the monitor ends it, `stop` becomes true (if given; outcome "timeout",
 /// failure_reason "interrupted"), or in lockstep no command arrives in time. Publishes and subscribes on
 /// `lcm` (channels of channels.hpp). Never throws once started (LCM publish errors are ignored like
 /// dropped packets).
-/// \throws ConfigError from the DepthCamera / TrialMonitor constructors before the run starts.
+/// \throws ConfigError from the DepthCamera / TrialMonitor constructors or checkMapSync before the run starts.
 RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
                          const std::atomic<bool>* stop = nullptr);
 
@@ -94,7 +115,9 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
 /// "distance_m", "duration_s", "mean_velocity_mps" (walking phase; null if the robot never walked),
 /// "mean_velocity_overall_mps", "walk_start_s" (null if none), "walk_start_base" ([x, y] or null), "start",
 /// "goal", "final_base", "watchdog_trips", "wall_time_s", "camera_frames"} plus "camera_frames_skipped",
-/// "realtime_overruns" (null in lockstep: no deadline), "ticks", "mujoco_warnings", "mujoco_warning_text".
+/// "realtime_overruns" (null in lockstep: no deadline), "ticks", "mujoco_warnings", "mujoco_warning_text",
+/// "clouds_published", "maps_received", "map_sync" ({"latency_s", "synced", "missed", "wait_max_ms"} or
+/// null when off).
 app::Json summaryJson(const RunSummary& summary);
 
 }  // namespace perceptive::sim

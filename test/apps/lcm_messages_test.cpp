@@ -136,6 +136,7 @@ void fill(Filler& f, msgs::robot_state_t& m) {
   f.reals(m.qd);
   f.reals(m.tau);
   f.booleans(m.contact);
+  m.map_utime = f.integer();
 }
 void expectSame(const msgs::robot_state_t& a, const msgs::robot_state_t& b) {
   EXPECT_SAME_FIELD(a, b, utime);
@@ -148,9 +149,10 @@ void expectSame(const msgs::robot_state_t& a, const msgs::robot_state_t& b) {
   EXPECT_SAME_FIELD(a, b, qd);
   EXPECT_SAME_FIELD(a, b, tau);
   EXPECT_SAME_FIELD(a, b, contact);
+  EXPECT_SAME_FIELD(a, b, map_utime);
 }
 int expectedEncodedSize(const msgs::robot_state_t&) {
-  return 8 + 8 + 8 + 8 * (3 + 4 + 3 + 3 + 12 + 12 + 12) + 4;  // = 420
+  return 8 + 8 + 8 + 8 * (3 + 4 + 3 + 3 + 12 + 12 + 12) + 4 + 8;  // = 428
 }
 
 void fill(Filler& f, msgs::joint_command_t& m) {
@@ -197,19 +199,18 @@ void fill(Filler& f, msgs::point_cloud_t& m) {
   m.utime = f.integer();
   f.reals(m.p_WS);
   f.reals(m.quat_WS);
-  m.num_points = 257;
-  m.points.resize(static_cast<std::size_t>(m.num_points));
-  for (auto& p : m.points) p = f.reals32(3);
+  m.num_values = 3 * 257;
+  m.xyz = f.reals32(m.num_values);
 }
 void expectSame(const msgs::point_cloud_t& a, const msgs::point_cloud_t& b) {
   EXPECT_SAME_FIELD(a, b, utime);
   EXPECT_SAME_FIELD(a, b, p_WS);
   EXPECT_SAME_FIELD(a, b, quat_WS);
-  EXPECT_SAME_FIELD(a, b, num_points);
-  EXPECT_SAME_FIELD(a, b, points);
+  EXPECT_SAME_FIELD(a, b, num_values);
+  EXPECT_SAME_FIELD(a, b, xyz);
 }
 int expectedEncodedSize(const msgs::point_cloud_t& m) {
-  return 8 + 8 + 8 * (3 + 4) + 4 + 4 * 3 * m.num_points;  // = 76 + 12 N
+  return 8 + 8 + 8 * (3 + 4) + 4 + 4 * m.num_values;  // = 76 + 12 N for N points
 }
 
 void fill(Filler& f, msgs::elevation_map_t& m) {
@@ -481,10 +482,10 @@ TEST(ElevationMapMessage, DecodeIntoObjectOfSameSizeDoesNotAllocate) {
   EXPECT_TRUE(std::isnan(received.elevation[2 * 7 + 3]));
 }
 
-// Positive control for the no-allocation tests above: the counter does see decoding allocations. The
-// lcm-gen C++ binding holds a point cloud as std::vector<std::vector<float>>, so decoding into an empty
-// object allocates at least once per point (why point_cloud_t stays off the 400 Hz path).
-TEST(PointCloudMessage, DecodeIntoEmptyObjectAllocatesPerPoint) {
+// Positive control for the no-allocation tests above: the counter does see decoding allocations. With the
+// flat layout (point_cloud_t.lcm: one float xyz[num_values]) decoding into an empty object allocates
+// exactly once, for the one coordinate vector (the nested layout before issue #11 allocated per point).
+TEST(PointCloudMessage, DecodeIntoEmptyObjectAllocatesOnceForTheFlatArray) {
   Filler filler(5);
   msgs::point_cloud_t sent{};
   fill(filler, sent);
@@ -501,8 +502,9 @@ TEST(PointCloudMessage, DecodeIntoEmptyObjectAllocatesPerPoint) {
     allocations = counter.count();
   }
   RecordProperty("allocations", static_cast<int>(allocations));
-  EXPECT_GE(allocations, static_cast<std::size_t>(sent.num_points));
+  EXPECT_EQ(allocations, 1u);
   expectSame(sent, received);
+  ASSERT_EQ(received.xyz.size(), 3u * 257u);
 }
 
 // A reused point cloud object of the same size is decoded into without allocating.

@@ -59,7 +59,9 @@ struct Responder {
   void onImu(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::imu_t* m) { last_imu = *m; }
   void onCloud(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::point_cloud_t* m) {
     cloud_utimes.push_back(m->utime);
-    cloud_sizes.push_back(m->num_points);
+    EXPECT_EQ(m->num_values % 3, 0);
+    EXPECT_EQ(m->xyz.size(), static_cast<std::size_t>(m->num_values));
+    cloud_sizes.push_back(m->num_values / 3);
   }
 };
 
