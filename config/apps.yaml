@@ -26,4 +26,5 @@ receive_buffers:
 # that map (robot_state_t.map_utime).
 lockstep:
   map_latency_s: 0.03   # the paper's 28.9 ms end to end (GPU pipeline), rounded; < the camera period
-  map_timeout_s: 5.0    # wall-clock wait for one map before it is counted lost (the trial goes on)
+  map_timeout_s: 2.0    # wall-clock wait for one map before it is counted lost (the trial goes on);
+                        # below the simulator's --lockstep-timeout (5 s), whose wait for the answer it is in

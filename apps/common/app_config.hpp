@@ -20,7 +20,7 @@ struct AppConfig {
   /// below the camera period).
   double lockstep_map_latency_s = 0.03;
   /// lockstep.map_timeout_s: wall-clock wait for one map before it is counted lost [s], > 0.
-  double lockstep_map_timeout_s = 5.0;
+  double lockstep_map_timeout_s = 2.0;
 };
 
 /// Loads config/apps.yaml (or a file of the same layout).
