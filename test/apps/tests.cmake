@@ -24,3 +24,8 @@ if(TARGET perceptive_app_common AND TARGET run_trial AND TARGET sim_anymal AND T
   perceptive_add_test(apps/trot_integration_test.cpp LABEL integration LIBS perceptive_app_common)
   add_dependencies(test_apps_trot_integration_test run_trial sim_anymal perceptive_controller)
 endif()
+# The elevation map hand-off (apps/common/map_handoff.hpp, lcm_bounds.hpp) and the controller node's
+# lockstep map synchronisation over memq:// (issue #11).
+if(TARGET perceptive_app_common)
+  perceptive_add_test(apps/map_handoff_test.cpp LCM LIBS perceptive_app_common)
+endif()

@@ -1,0 +1,363 @@
+// The elevation map between the wire and the 400 Hz loop (issue #11, apps/common): the wire offsets of
+// lcm_bounds.hpp against encoded messages, GridMap ↔ elevation_map_t (unwrapped from the circular
+// buffer), MapHandoff (size check before decode, no allocation in receive + hand-over + acquire), and the
+// lockstep map synchronisation of ControllerNode over memq:// (a state waits for the map it names).
+#include <perceptive_lcm/elevation_map_t.hpp>
+#include <perceptive_lcm/joint_command_t.hpp>
+#include <perceptive_lcm/point_cloud_t.hpp>
+#include <perceptive_lcm/robot_state_t.hpp>
+
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <thread>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "channels.hpp"
+#include "controller_node.hpp"
+#include "lcm_bounds.hpp"
+#include "map_handoff.hpp"
+
+namespace {
+
+namespace msgs = perceptive_lcm;
+using perceptive::GridConfig;
+using perceptive::GridIndex;
+using perceptive::GridMap;
+using perceptive::app::BoundCheck;
+using perceptive::app::MapFit;
+using perceptive::app::MapHandoff;
+
+template <class Msg>
+std::vector<std::uint8_t> encode(const Msg& m) {
+  std::vector<std::uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
+  EXPECT_EQ(m.encode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size()));
+  return b;
+}
+
+GridConfig smallGrid() {
+  GridConfig g;
+  g.length_x_m = 0.35;  // 10 x 8 cells of 0.035 m
+  g.length_y_m = 0.28;
+  g.resolution_m = 0.035;
+  return g;
+}
+
+// A map message of `grid` centred on a lattice point near (cx, cy): elevation = f(x, y) at the cell
+// centres, one invalid cell, the other layers distinct functions of the cell.
+msgs::elevation_map_t makeMessage(const GridConfig& grid, std::int64_t utime, double cx, double cy) {
+  GridMap geometry(grid, perceptive::app::messageMapLayers(), Eigen::Vector2d(cx, cy));
+  msgs::elevation_map_t m{};
+  perceptive::app::MapMessageSource src;
+  src.elevation = src.measured = geometry.layerIndex("elevation");
+  src.variance = geometry.layerIndex("variance");
+  src.score = geometry.layerIndex("score");
+  src.normal_x = geometry.layerIndex("normal_x");
+  src.normal_y = geometry.layerIndex("normal_y");
+  src.normal_z = geometry.layerIndex("normal_z");
+  for (int ix = 0; ix < geometry.sizeX(); ++ix) {
+    for (int iy = 0; iy < geometry.sizeY(); ++iy) {
+      const GridIndex i{ix, iy};
+      const Eigen::Vector2d p = geometry.position(i);
+      geometry.at(src.elevation, i) = static_cast<float>(0.1 * p.x() - 0.05 * p.y() + 0.2);
+      geometry.at(src.variance, i) = static_cast<float>(1e-4 * (1 + ix));
+      geometry.at(src.score, i) = static_cast<float>(0.01 * iy);
+      geometry.at(src.normal_x, i) = -0.1f;
+      geometry.at(src.normal_y, i) = 0.05f;
+      geometry.at(src.normal_z, i) = 0.99373f;
+    }
+  }
+  geometry.at(src.elevation, GridIndex{3, 2}) = std::numeric_limits<float>::quiet_NaN();
+  perceptive::app::gridMapToMessage(geometry, src, utime, m);
+  return m;
+}
+
+TEST(LcmBounds, OffsetsAgreeWithEncodedMessages) {
+  msgs::point_cloud_t c{};
+  c.utime = 123456789;
+  c.num_values = 3 * 1234;
+  c.xyz.assign(static_cast<std::size_t>(c.num_values), 0.5f);
+  const std::vector<std::uint8_t> cb = encode(c);
+  std::int32_t n = 0;
+  ASSERT_TRUE(perceptive::app::peekInt32(cb.data(), cb.size(), perceptive::app::kPointCloudNumValuesOffset, n));
+  EXPECT_EQ(n, 3 * 1234);
+  EXPECT_TRUE(perceptive::app::fingerprintIs(cb.data(), cb.size(), msgs::point_cloud_t::getHash()));
+  EXPECT_FALSE(perceptive::app::fingerprintIs(cb.data(), cb.size(), msgs::elevation_map_t::getHash()));
+  EXPECT_EQ(perceptive::app::checkPointCloud(cb.data(), cb.size(), 1234), BoundCheck::kOk);
+  EXPECT_EQ(perceptive::app::checkPointCloud(cb.data(), cb.size(), 1233), BoundCheck::kOverBound);
+  EXPECT_EQ(perceptive::app::checkPointCloud(cb.data(), 75, 1234), BoundCheck::kTruncated);
+
+  const msgs::elevation_map_t m = makeMessage(smallGrid(), 987654321, 0.3, -0.2);
+  const std::vector<std::uint8_t> mb = encode(m);
+  std::int64_t utime = 0;
+  std::int32_t rows = 0, cols = 0, cells = 0;
+  ASSERT_TRUE(perceptive::app::peekInt64(mb.data(), mb.size(), perceptive::app::kElevationMapUtimeOffset, utime));
+  ASSERT_TRUE(perceptive::app::peekInt32(mb.data(), mb.size(), perceptive::app::kElevationMapRowsOffset, rows));
+  ASSERT_TRUE(perceptive::app::peekInt32(mb.data(), mb.size(), perceptive::app::kElevationMapColsOffset, cols));
+  ASSERT_TRUE(perceptive::app::peekInt32(mb.data(), mb.size(), perceptive::app::kElevationMapNumCellsOffset, cells));
+  EXPECT_EQ(utime, 987654321);
+  EXPECT_EQ(rows, 10);
+  EXPECT_EQ(cols, 8);
+  EXPECT_EQ(cells, 80);
+  EXPECT_EQ(perceptive::app::checkElevationMap(mb.data(), mb.size(), 10, 8), BoundCheck::kOk);
+  EXPECT_EQ(perceptive::app::checkElevationMap(mb.data(), mb.size(), 8, 10), BoundCheck::kOverBound);
+}
+
+// GridMap → message → GridMap reproduces every cell at its world position, across a circular-buffer
+// offset (the source map was moved, so its storage does not start at the corner).
+TEST(MapConversion, RoundTripThroughTheMessageKeepsEveryCellAtItsPosition) {
+  const GridConfig grid = smallGrid();
+  GridMap src(grid, perceptive::app::messageMapLayers(), Eigen::Vector2d(0.0, 0.0));
+  src.moveTo(Eigen::Vector2d(0.107, -0.071));  // 3 and -2 cells: storage wraps
+  const int e = src.layerIndex("elevation");
+  for (int ix = 0; ix < src.sizeX(); ++ix)
+    for (int iy = 0; iy < src.sizeY(); ++iy) {
+      const GridIndex i{ix, iy};
+      for (int l = 0; l < 6; ++l) src.at(l, i) = static_cast<float>(100 * l + 10 * ix + iy);
+    }
+  src.at(e, GridIndex{0, 5}) = std::numeric_limits<float>::quiet_NaN();
+  perceptive::app::MapMessageSource s{e, e, 1, 2, 3, 4, 5, 0.01f};
+  msgs::elevation_map_t m{};
+  perceptive::app::gridMapToMessage(src, s, 42, m);
+  ASSERT_EQ(m.rows, 10);
+  ASSERT_EQ(m.cols, 8);
+  // Unwrapped, row-major: element r * cols + c is map cell (ix = r, iy = c); x grows with r.
+  EXPECT_EQ(m.elevation[static_cast<std::size_t>(2 * 8 + 7)], 27.0f);
+  EXPECT_NEAR(m.center_x_W + m.resolution_m * (2 - 4.5), src.position(GridIndex{2, 7}).x(), 1e-12);
+  EXPECT_NEAR(m.center_y_W + m.resolution_m * (7 - 3.5), src.position(GridIndex{2, 7}).y(), 1e-12);
+  EXPECT_TRUE(std::isnan(m.score[5]));  // the NaN convention: every layer of an invalid cell
+
+  GridMap dst(grid, perceptive::app::messageMapLayers(), Eigen::Vector2d(-1.0, 2.0));  // elsewhere
+  perceptive::app::MessageMapLayers layers;
+  ASSERT_TRUE(layers.resolve(dst));
+  ASSERT_EQ(perceptive::app::messageToGridMap(m, layers, dst), MapFit::kOk);
+  EXPECT_EQ(dst.cornerCellX(), src.cornerCellX());
+  EXPECT_EQ(dst.cornerCellY(), src.cornerCellY());
+  for (int ix = 0; ix < 10; ++ix)
+    for (int iy = 0; iy < 8; ++iy) {
+      const GridIndex i{ix, iy};
+      if (ix == 0 && iy == 5) {
+        EXPECT_TRUE(std::isnan(dst.at(layers.elevation, i)));
+        continue;
+      }
+      for (int l = 0; l < 6; ++l) ASSERT_EQ(dst.at(l, i), src.at(l, i)) << ix << "," << iy << " layer " << l;
+    }
+  // Geometry that does not fit is refused without writing.
+  msgs::elevation_map_t off = m;
+  off.center_x_W += 0.01;
+  EXPECT_EQ(perceptive::app::messageToGridMap(off, layers, dst), MapFit::kOffLattice);
+  off = m;
+  off.resolution_m = 0.04;
+  EXPECT_EQ(perceptive::app::messageToGridMap(off, layers, dst), MapFit::kWrongResolution);
+}
+
+// The controller's hand-off: receive (size check, decode into the staging message), hand over (convert
+// into the triple buffer's write slot, publish) and the tick's acquire allocate nothing, from the first
+// map on; the acquired terrain holds the message's heights and its utime.
+TEST(MapHandoff, ReceiveHandOverAndAcquireDoNotAllocate) {
+  const GridConfig grid = smallGrid();
+  MapHandoff handoff(grid);
+  EXPECT_EQ(handoff.acquire(), nullptr);
+  EXPECT_EQ(handoff.acquiredUtime(), -1);
+  std::vector<std::vector<std::uint8_t>> wire;
+  for (int k = 0; k < 5; ++k) wire.push_back(encode(makeMessage(grid, 1000 * (k + 1), 0.1 * k, -0.05 * k)));
+  const msgs::elevation_map_t last = makeMessage(grid, 5000, 0.4, -0.2);
+
+  std::size_t allocations = 0;
+  const perceptive::Terrain* terrain = nullptr;
+  {
+    perceptive::test::AllocationCounter counter;
+    for (const auto& b : wire) {
+      ASSERT_TRUE(handoff.receive(b.data(), b.size()));
+      ASSERT_TRUE(handoff.handOver());
+      terrain = handoff.acquire();
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  ASSERT_NE(terrain, nullptr);
+  EXPECT_EQ(handoff.acquiredUtime(), 5000);
+  EXPECT_EQ(handoff.counters().handed_over, 5u);
+  // Heights at the cell centres of the last message: elevation = 0.1 x − 0.05 y + 0.2; the NaN cell invalid.
+  const double r = last.resolution_m;
+  for (int row = 0; row < last.rows; ++row)
+    for (int col = 0; col < last.cols; ++col) {
+      const Eigen::Vector2d p(last.center_x_W + r * (row - 0.5 * (last.rows - 1)),
+                              last.center_y_W + r * (col - 0.5 * (last.cols - 1)));
+      if (row == 3 && col == 2) {
+        EXPECT_FALSE(terrain->isValid(p));
+        continue;
+      }
+      ASSERT_TRUE(terrain->isValid(p)) << row << "," << col;
+      EXPECT_NEAR(terrain->height(p), 0.1 * p.x() - 0.05 * p.y() + 0.2, 1e-6);
+    }
+}
+
+// A map of another grid size is rejected from its counts, before decoding, and counted; the terrain in
+// use stays the previous one.
+TEST(MapHandoff, MapOfAnotherSizeIsRejectedBeforeDecodeAndCounted) {
+  const GridConfig grid = smallGrid();
+  MapHandoff handoff(grid);
+  const std::vector<std::uint8_t> good = encode(makeMessage(grid, 1000, 0.0, 0.0));
+  ASSERT_TRUE(handoff.receive(good.data(), good.size()));
+  ASSERT_TRUE(handoff.handOver());
+  GridConfig big = grid;
+  big.length_x_m = 0.7;  // 20 x 8
+  const std::vector<std::uint8_t> wrong = encode(makeMessage(big, 2000, 0.0, 0.0));
+  // Claims a huge grid but is cut short after its header: decoding would have to resize to 10^9 cells.
+  std::vector<std::uint8_t> hostile(good.begin(), good.begin() + 52);
+  const std::int32_t huge = 1000000000;
+  for (std::size_t off : {perceptive::app::kElevationMapNumCellsOffset}) {
+    for (int b = 0; b < 4; ++b) hostile[off + static_cast<std::size_t>(b)] = static_cast<std::uint8_t>(huge >> (24 - 8 * b));
+  }
+  std::size_t allocations = 0;
+  {
+    perceptive::test::AllocationCounter counter;
+    EXPECT_FALSE(handoff.receive(wrong.data(), wrong.size()));
+    EXPECT_FALSE(handoff.receive(hostile.data(), hostile.size()));
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(handoff.counters().received, 3u);
+  EXPECT_EQ(handoff.counters().rejected_size, 2u);
+  EXPECT_EQ(handoff.counters().decode_errors, 0u);
+  EXPECT_FALSE(handoff.hasStaged());
+  EXPECT_FALSE(handoff.handOver());
+  ASSERT_NE(handoff.acquire(), nullptr);
+  EXPECT_EQ(handoff.acquiredUtime(), 1000);
+}
+
+// ---- lockstep map synchronisation of the controller node ----
+
+// A controller that takes the terrain of every tick from its source and records what it got.
+class TerrainProbe final : public perceptive::Controller {
+ public:
+  explicit TerrainProbe(MapHandoff& source) : source_(source) {}
+  void reset(const perceptive::RobotState&) noexcept override {}
+  perceptive::ControlStatus update(const perceptive::RobotState&, const perceptive::OperatorCommand&,
+                                   perceptive::JointCommand& out) noexcept override {
+    source_.acquire();
+    seen.push_back(source_.acquiredUtime());
+    out.mode = perceptive::JointCommand::Mode::kDamping;
+    return perceptive::ControlStatus::kOk;
+  }
+  std::vector<std::int64_t> seen;  // map utime per tick (-1: none)
+
+ private:
+  MapHandoff& source_;
+};
+
+msgs::robot_state_t stateAt(std::int64_t seq, std::int64_t map_utime) {
+  msgs::robot_state_t s{};
+  s.seq = seq;
+  s.utime = 2500 * seq;
+  s.p_WB[2] = 0.5;
+  s.quat_WB[0] = 1.0;
+  s.map_utime = map_utime;
+  return s;
+}
+
+struct CommandLog {
+  std::vector<std::int64_t> seqs;
+  void on(const lcm::ReceiveBuffer*, const std::string&, const msgs::joint_command_t* m) { seqs.push_back(m->state_seq); }
+};
+
+// Every message published is handled (memq delivers synchronously into a queue).
+void drain(lcm::LCM& lcm) {
+  while (lcm.handleTimeout(0) > 0) {
+  }
+}
+
+// A state naming a map the controller does not have yet is held (no command) until the map arrives;
+// then that very state's tick uses it. A map that arrives early is kept and used only from the state that
+// names it. Staleness is the tick time minus the map utime.
+TEST(ControllerNodeMapSync, LockstepStateWaitsForTheMapItNamesAndTheTickUsesIt) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  MapHandoff handoff(smallGrid());
+  TerrainProbe probe(handoff);
+  perceptive::app::ControllerNode node(lcm, probe, perceptive::OperatorCommand{}, 0.0025,
+                                      perceptive::app::TimeMode::kLockstep);
+  node.setMapHandoff(&handoff, 10.0);
+  node.startLockstep();
+  CommandLog log;
+  lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &CommandLog::on, &log);
+  namespace ch = perceptive::lcm_channels;
+
+  for (std::int64_t k = 0; k < 3; ++k) {  // no map yet
+    const msgs::robot_state_t s = stateAt(k, -1);
+    lcm.publish(ch::ROBOT_STATE, &s);
+    drain(lcm);
+  }
+  // The map of the cloud at t = 0 arrives early (tick 3): not used before the state that names it.
+  const msgs::elevation_map_t map0 = makeMessage(smallGrid(), 0, 0.0, 0.0);
+  lcm.publish(ch::ELEVATION_MAP, &map0);
+  drain(lcm);
+  const msgs::robot_state_t s3 = stateAt(3, -1);
+  lcm.publish(ch::ROBOT_STATE, &s3);
+  drain(lcm);
+  for (std::int64_t k = 4; k < 6; ++k) {  // tick 4 names the map of t = 0
+    const msgs::robot_state_t s = stateAt(k, 0);
+    lcm.publish(ch::ROBOT_STATE, &s);
+    drain(lcm);
+  }
+  // Tick 6 names the map of t = 10 ms, which has not arrived: held, no command.
+  const msgs::robot_state_t s6 = stateAt(6, 10000);
+  lcm.publish(ch::ROBOT_STATE, &s6);
+  drain(lcm);
+  node.poll();  // well within the 10 s timeout: still held
+  EXPECT_EQ(log.seqs.size(), 6u);
+  const msgs::elevation_map_t map1 = makeMessage(smallGrid(), 10000, 0.035, 0.0);
+  lcm.publish(ch::ELEVATION_MAP, &map1);
+  drain(lcm);  // the map handler runs the held tick and publishes its command
+  node.stop();
+
+  ASSERT_EQ(log.seqs, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(probe.seen, (std::vector<std::int64_t>{-1, -1, -1, -1, 0, 0, 10000}));
+  EXPECT_EQ(node.mapsMissing(), 0u);
+  EXPECT_EQ(node.mapWaits(), 1u);
+  // Staleness at ticks 4, 5, 6: 10 ms, 12.5 ms, 5 ms.
+  EXPECT_EQ(node.mapStaleness().count(), 3u);
+  EXPECT_DOUBLE_EQ(node.mapStaleness().max(), 12500.0);
+  EXPECT_DOUBLE_EQ(node.mapStaleness().percentile(50.0), 10000.0);
+  const perceptive::app::Json j = node.mapJson();
+  EXPECT_EQ(j.at("handed_over").get<int>(), 2);
+  EXPECT_DOUBLE_EQ(j.at("staleness_s").at("max").get<double>(), 0.0125);
+}
+
+// A map that never comes: the held tick runs from poll() once map_timeout_s has passed, without that map
+// (counted), and later states naming the same map do not wait again.
+TEST(ControllerNodeMapSync, LockstepMapThatNeverComesIsCountedAndTheTickRunsWithoutIt) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  MapHandoff handoff(smallGrid());
+  TerrainProbe probe(handoff);
+  perceptive::app::ControllerNode node(lcm, probe, perceptive::OperatorCommand{}, 0.0025,
+                                      perceptive::app::TimeMode::kLockstep);
+  node.setMapHandoff(&handoff, 0.02);
+  node.startLockstep();
+  CommandLog log;
+  lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &CommandLog::on, &log);
+  const msgs::robot_state_t s0 = stateAt(0, 7000);
+  lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s0);
+  drain(lcm);
+  EXPECT_TRUE(log.seqs.empty());
+  std::this_thread::sleep_for(std::chrono::milliseconds(40));  // > the 20 ms timeout
+  node.poll();
+  drain(lcm);
+  const msgs::robot_state_t s1 = stateAt(1, 7000);
+  lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s1);
+  drain(lcm);
+  node.stop();
+  EXPECT_EQ(log.seqs, (std::vector<std::int64_t>{0, 1}));
+  EXPECT_EQ(probe.seen, (std::vector<std::int64_t>{-1, -1}));
+  EXPECT_EQ(node.mapsMissing(), 1u);
+  EXPECT_EQ(node.mapStaleness().count(), 0u);
+}
+
+}  // namespace
