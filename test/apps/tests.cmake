@@ -29,3 +29,8 @@ endif()
 if(TARGET perceptive_app_common)
   perceptive_add_test(apps/map_handoff_test.cpp LCM LIBS perceptive_app_common)
 endif()
+# elevation_mapper's node: bound before decode, no allocation in the cloud hand-off, latest cloud wins,
+# feet from the state's kinematics vs MuJoCo and not mapped (issue #11).
+if(TARGET elevation_mapper_core AND TARGET sim_anymal_core)
+  perceptive_add_test(apps/mapper_node_test.cpp MUJOCO LCM LIBS elevation_mapper_core sim_anymal_core)
+endif()
