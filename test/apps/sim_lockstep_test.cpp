@@ -13,12 +13,14 @@
 #include <vector>
 
 #include <lcm/lcm-cpp.hpp>
+#include <perceptive_lcm/elevation_map_t.hpp>
 #include <perceptive_lcm/imu_t.hpp>
 #include <perceptive_lcm/joint_command_t.hpp>
 #include <perceptive_lcm/point_cloud_t.hpp>
 #include <perceptive_lcm/robot_state_t.hpp>
 
 #include "channels.hpp"
+#include "perceptive/common/errors.hpp"
 #include "sim_runner.hpp"
 
 namespace {
@@ -236,6 +238,110 @@ TEST(SimLockstep, BodyContactWithTerrainEndsTheRunAsFall) {
   EXPECT_EQ(s.camera_frames, 0);
   std::printf("[ info ] damped robot: %s (%s) at t = %.4f s\n", outcomeName(s.outcome), s.failure_reason.c_str(),
               s.sim_time_s);
+}
+
+// ---- map synchronisation (issue #11) ----
+
+// Answers states with PD commands (Responder) and, if `answer_maps`, each cloud with an (empty)
+// elevation map stamped with the cloud's capture time, as the mapper would; records map_utime per state.
+struct MapResponder {
+  Responder pd;
+  bool answer_maps = true;
+  std::vector<std::int64_t> map_utimes;  // robot_state_t.map_utime per state
+  void onState(const lcm::ReceiveBuffer* b, const std::string& c, const perceptive_lcm::robot_state_t* s) {
+    map_utimes.push_back(s->map_utime);
+    pd.onState(b, c, s);
+  }
+  void onCloud(const lcm::ReceiveBuffer* b, const std::string& c, const perceptive_lcm::point_cloud_t* m) {
+    pd.onCloud(b, c, m);
+    if (!answer_maps) return;
+    perceptive_lcm::elevation_map_t map{};
+    map.utime = m->utime;
+    pd.lcm->publish(ch::ELEVATION_MAP, &map);
+  }
+};
+
+RunSummary runMapSync(MapResponder& responder, double duration_s, double map_timeout_s) {
+  StartPose start;
+  start.p_WB = Eigen::Vector3d(0.0, 0.0, kStandingZ);
+  SimCoreConfig core_cfg;
+  core_cfg.watchdog_enabled = false;
+  SimCore core(loadScene(SceneConfig{}, kRepo), start, core_cfg);
+  RunConfig run;
+  run.start = start;
+  run.camera.width = 64;  // small frames: the test is about timing, not points
+  run.camera.height = 48;
+  run.monitor.start_xy = start.p_WB.head<2>();
+  run.monitor.goal_xy = Eigen::Vector2d(5.0, 0.0);
+  run.monitor.duration_s = duration_s;
+  run.map_sync = true;
+  run.map_latency_s = 0.03;
+  run.map_timeout_s = map_timeout_s;
+  lcm::LCM lcm("memq://");
+  responder.pd.lcm = &lcm;
+  responder.pd.q_ref = core.index().standing_q;
+  auto* a = lcm.subscribe(ch::ROBOT_STATE, &MapResponder::onState, &responder);
+  auto* b = lcm.subscribe(ch::POINT_CLOUD, &MapResponder::onCloud, &responder);
+  const RunSummary s = runSimulation(core, lcm, run);
+  lcm.unsubscribe(a);
+  lcm.unsubscribe(b);
+  return s;
+}
+
+// With the maps answered, state k carries the capture time of the newest cloud whose capture tick + 12
+// (30 ms of 2.5 ms ticks) is <= k, else -1: the controller switches maps at the same tick in every run.
+TEST(SimLockstepMapSync, StatesAnnounceEachMapExactlyTheLatencyAfterItsCloud) {
+  MapResponder r;
+  const RunSummary s = runMapSync(r, 1.0, 2.0);
+  ASSERT_EQ(s.outcome, Outcome::kTimeout);
+  ASSERT_EQ(r.map_utimes.size(), 400u);
+  ASSERT_EQ(r.pd.cloud_utimes.size(), 6u);  // clouds at ticks 0, 67, 134, 200, 267, 334
+  for (std::size_t k = 0; k < r.map_utimes.size(); ++k) {
+    std::int64_t expected = -1;
+    for (const std::int64_t c : r.pd.cloud_utimes) {
+      if (static_cast<std::int64_t>(k) * 2500 >= c + 30000) expected = c;
+    }
+    ASSERT_EQ(r.map_utimes[k], expected) << "state " << k;
+  }
+  EXPECT_EQ(r.map_utimes[11], -1);
+  EXPECT_EQ(r.map_utimes[12], 0);
+  EXPECT_EQ(r.map_utimes[67 + 11], 0);
+  EXPECT_EQ(r.map_utimes[67 + 12], r.pd.cloud_utimes[1]);
+  EXPECT_EQ(s.clouds_published, 6);
+  EXPECT_EQ(s.maps_received, 6);
+  EXPECT_EQ(s.maps_synced, 6);
+  EXPECT_EQ(s.maps_missed, 0);
+  const app::Json j = summaryJson(s);
+  EXPECT_EQ(j.at("map_sync").at("synced"), 6);
+  EXPECT_EQ(j.at("clouds_published"), 6);
+}
+
+// No mapper: each map is waited for map_timeout_s, counted missed, and the run goes on to its end with
+// map_utime = -1 throughout (it never hangs).
+TEST(SimLockstepMapSync, MapsThatNeverComeAreCountedAndTheRunGoesOn) {
+  MapResponder r;
+  r.answer_maps = false;
+  const RunSummary s = runMapSync(r, 0.5, 0.02);
+  EXPECT_EQ(s.outcome, Outcome::kTimeout);
+  EXPECT_EQ(s.failure_reason, "timeout");
+  EXPECT_EQ(s.ticks, 200);
+  EXPECT_EQ(s.clouds_published, 3);  // ticks 0, 67, 134
+  EXPECT_EQ(s.maps_missed, 3);
+  EXPECT_EQ(s.maps_synced, 0);
+  EXPECT_GE(s.wall_time_s, 3 * 0.02);
+  for (const std::int64_t m : r.map_utimes) ASSERT_EQ(m, -1);
+}
+
+TEST(SimLockstepMapSync, LatencyMustBeBelowTheCameraPeriodAndTimeoutBelowTheLockstepTimeout) {
+  RunConfig run;
+  run.map_sync = true;
+  run.map_latency_s = 1.0 / 6.0;
+  EXPECT_THROW(checkMapSync(run), ConfigError);
+  run.map_latency_s = 0.03;
+  run.map_timeout_s = run.lockstep_timeout_s;
+  EXPECT_THROW(checkMapSync(run), ConfigError);
+  run.map_timeout_s = 2.0;
+  EXPECT_NO_THROW(checkMapSync(run));
 }
 
 }  // namespace
