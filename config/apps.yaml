@@ -13,9 +13,10 @@ message_bounds:
 # Kernel UDP receive buffers in the private network namespace of a trial (run_trial). A 424 x 240 cloud
 # is ~1 MB on the wire (~86 000 points x 12 bytes, in 64 kB LCM fragments).
 receive_buffers:
-  # LCM URL option recv_buf_size of the elevation mapper, bytes (the kernel doubles it for bookkeeping
-  # and caps the request at net.core.rmem_max).
-  mapper_recv_buf_bytes: 4194304
+  # LCM URL option recv_buf_size of every process of the trial, bytes (the kernel doubles it for
+  # bookkeeping and caps the request at net.core.rmem_max). All of them: every socket on the multicast
+  # group receives every cloud, and with the default 208 KiB a cloud burst made the controller lose maps.
+  lcm_recv_buf_bytes: 4194304
   # net.core.rmem_max that run_trial writes inside its namespace after unshare, bytes, where the kernel
   # lets it (see apps/run_trial/README.md: on the kernels measured it is a global, read-only setting there).
   netns_rmem_max_bytes: 8388608

@@ -12,7 +12,7 @@ AppConfig loadAppConfig(const std::string& path) {
   c.max_point_cloud_points = bounds.integer("max_point_cloud_points", ValueRange::closed(1.0, 715827882.0));
   const YamlSection buffers = root.section("receive_buffers");
   // int32 socket option values (SO_RCVBUF, rmem_max): at most 2^31 - 1.
-  c.mapper_recv_buf_bytes = buffers.integer("mapper_recv_buf_bytes", ValueRange::closed(1.0, 2147483647.0));
+  c.lcm_recv_buf_bytes = buffers.integer("lcm_recv_buf_bytes", ValueRange::closed(1.0, 2147483647.0));
   c.netns_rmem_max_bytes = buffers.integer("netns_rmem_max_bytes", ValueRange::closed(1.0, 2147483647.0));
   const YamlSection lockstep = root.section("lockstep");
   c.lockstep_map_latency_s = lockstep.number("map_latency_s", ValueRange::nonNegative());

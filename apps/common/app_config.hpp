@@ -12,8 +12,8 @@ namespace perceptive::app {
 struct AppConfig {
   /// message_bounds.max_point_cloud_points: a point_cloud_t with more points is dropped before decode.
   std::int64_t max_point_cloud_points = 4 * 424 * 240;
-  /// receive_buffers.mapper_recv_buf_bytes: recv_buf_size of the mapper's LCM URL [bytes], > 0.
-  std::int64_t mapper_recv_buf_bytes = 4 << 20;
+  /// receive_buffers.lcm_recv_buf_bytes: recv_buf_size of every trial process's LCM URL [bytes], > 0.
+  std::int64_t lcm_recv_buf_bytes = 4 << 20;
   /// receive_buffers.netns_rmem_max_bytes: net.core.rmem_max to set in the trial's namespace [bytes].
   std::int64_t netns_rmem_max_bytes = 8 << 20;
   /// lockstep.map_latency_s: simulated mapping latency [s], >= 0 (the simulator also requires it to be

@@ -293,7 +293,9 @@ int main(int argc, char** argv) {
     std::cerr << "run_trial: " << ns_error << "\n";
     return 3;
   }
-  setenv("LCM_DEFAULT_URL", kTrialLcmUrl, 1);
+  // Every process gets the enlarged receive buffer (each socket on the group receives every ~1 MB cloud).
+  const std::string trial_url = std::string(kTrialLcmUrl) + "&recv_buf_size=" + std::to_string(apps.lcm_recv_buf_bytes);
+  setenv("LCM_DEFAULT_URL", trial_url.c_str(), 1);
   // Room for whole ~1 MB clouds in the mapper's socket: net.core.rmem_max of the namespace (where the
   // kernel keeps it per namespace and lets us write it) and the mapper's recv_buf_size.
   const RmemMaxResult rmem = setNamespaceRmemMax(apps.netns_rmem_max_bytes);
@@ -325,10 +327,8 @@ int main(int argc, char** argv) {
   // Mapper and controller first: both must be subscribed before the simulator publishes its first state.
   pid_t mapper_pid = -1;
   if (with_mapper) {
-    const std::string mapper_url =
-        std::string(kTrialLcmUrl) + "&recv_buf_size=" + std::to_string(apps.mapper_recv_buf_bytes);
-    std::vector<std::string> margs = {mapper_exe, "--lcm-url", mapper_url, "--summary", mapper_path, "--repo", repo,
-                                      "--recv-buf-check", std::to_string(apps.mapper_recv_buf_bytes)};
+    std::vector<std::string> margs = {mapper_exe, "--lcm-url", trial_url, "--summary", mapper_path, "--repo", repo,
+                                      "--recv-buf-check", std::to_string(apps.lcm_recv_buf_bytes)};
     margs.insert(margs.end(), mapper_extra.begin(), mapper_extra.end());
     std::string why;
     mapper_pid = spawnAndWaitReady(margs, why);
@@ -340,7 +340,7 @@ int main(int argc, char** argv) {
   }
   std::vector<std::string> cargs = {controller_exe, realtime ? "--realtime" : "--lockstep", "--controller", pipeline,
                                     "--controller-kind", kind, "--impedance", impedance, "--velocity", vel,
-                                    "--stats", stats_path, "--lcm-url", kTrialLcmUrl, "--repo", repo};
+                                    "--stats", stats_path, "--lcm-url", trial_url, "--repo", repo};
   cargs.insert(cargs.end(), controller_extra.begin(), controller_extra.end());
   std::string why;
   const pid_t controller_pid = spawnAndWaitReady(cargs, why);
@@ -353,7 +353,7 @@ int main(int argc, char** argv) {
   }
 
   std::vector<std::string> sargs = {sim_exe, realtime ? "--realtime" : "--lockstep", "--seed", std::to_string(seed),
-                                    "--summary", summary_path, "--lcm-url", kTrialLcmUrl, "--repo", repo,
+                                    "--summary", summary_path, "--lcm-url", trial_url, "--repo", repo,
                                     "--scenarios-file", scenarios_file, "--map-sync",
                                     with_mapper && !realtime ? "on" : "off"};
   if (!scenario.empty()) {

@@ -66,10 +66,19 @@ TEST(RunTrialIntegrationTest, FlatStandLockstepReportsAStandingRobot) {
   EXPECT_FALSE(cs.contains("overruns"));
   EXPECT_EQ(rep.at("ticks_over_period"), cs.at("ticks_over_period"));
   EXPECT_TRUE(rep.at("ticks_over_period").is_number());
-  // Stages that do not run yet have no figures: null, not 0.
+  // Stages that do not run yet have no figures: null, not 0 (the foothold search is issue #12).
   EXPECT_TRUE(rep.at("foothold_search_us").is_null());
-  EXPECT_TRUE(rep.at("map_update_ms").is_null());
   EXPECT_TRUE(cs.at("foothold_search_us").is_null());
+  // --controller perceptive (the default) runs the elevation mapper as a third process, whatever the
+  // controller kind: 18 clouds in 3 s at 6 Hz, all mapped. The stand controller takes no map.
+  ASSERT_TRUE(rep.at("map_update_ms").is_object()) << rep.dump(2);
+  EXPECT_GT(rep.at("map_update_ms").at("p50").get<double>(), 0.0);
+  EXPECT_EQ(rep.at("clouds").at("published").get<int>(), 18);
+  EXPECT_EQ(rep.at("clouds").at("received").get<int>(), 18);
+  EXPECT_EQ(rep.at("map_updates").get<int>(), 18);
+  EXPECT_EQ(rep.at("maps").at("received_by_sim").get<int>(), 18);
+  EXPECT_TRUE(rep.at("map_staleness_s").is_null());
+  EXPECT_EQ(rep.at("mapper_exit").get<std::string>(), "exit status 0");
   // The stand controller never lifts a foot: no walking phase, so no walking-phase velocity.
   EXPECT_TRUE(rep.at("walk_start_s").is_null());
   EXPECT_TRUE(rep.at("mean_velocity_mps").is_null());

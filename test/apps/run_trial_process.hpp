@@ -17,6 +17,7 @@ inline const std::string kBuildDir = PERCEPTIVE_BINARY_DIR;
 inline const std::string kRunTrial = kBuildDir + "/apps/run_trial/run_trial";
 inline const std::string kSim = kBuildDir + "/apps/sim_anymal/sim_anymal";
 inline const std::string kController = kBuildDir + "/apps/perceptive_controller/perceptive_controller";
+inline const std::string kMapper = kBuildDir + "/apps/elevation_mapper/elevation_mapper";
 
 struct TrialResult {
   int exit_code = -1;
@@ -62,10 +63,10 @@ inline TrialResult runCommand(const std::string& command) {
   return r;
 }
 
-/// True when run_trial, sim_anymal and perceptive_controller are built in this build tree.
+/// True when run_trial, sim_anymal, perceptive_controller and elevation_mapper are built in this build tree.
 inline bool haveTrialBinaries() {
   return access(kRunTrial.c_str(), X_OK) == 0 && access(kSim.c_str(), X_OK) == 0 &&
-         access(kController.c_str(), X_OK) == 0;
+         access(kController.c_str(), X_OK) == 0 && access(kMapper.c_str(), X_OK) == 0;
 }
 
 }  // namespace perceptive::test

@@ -145,11 +145,13 @@ std::string firstDifference(const Json& a, const Json& b, const std::string& pat
   return a == b ? "" : path + ": " + a.dump() + " vs " + b.dump();
 }
 
-// Lockstep is deterministic for a seed with the planner in the loop (the plan of tick k usable at tick
-// k + L, solved between ticks): two trials on the blocks scene, camera on (its noise is seeded), give the
-// same report up to the wall-clock figures: same distance to the last bit, same plan and touch-down counts.
+// Lockstep is deterministic for a seed with the planner and the elevation mapper in the loop (the plan
+// of tick k usable at tick k + L, solved between ticks; each map used from exactly its cloud's capture
+// time + the configured latency, issue #11): two trials on the blocks scene, camera on (its noise is
+// seeded), three processes, give the same report up to the wall-clock figures: same distance to the last
+// bit, same plan and touch-down counts, same map counts and staleness.
 TEST(TrotIntegrationTest, TwoLockstepTrialsWithTheSameSeedGiveIdenticalReports) {
-  if (!haveBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+  if (!haveBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal, perceptive_controller and elevation_mapper";
   const std::string args =
       "--scenario blocks --controller perceptive --controller-kind trot --velocity 0.3 --duration 6 --seed 7";
   Json rep[2];
@@ -157,6 +159,34 @@ TEST(TrotIntegrationTest, TwoLockstepTrialsWithTheSameSeedGiveIdenticalReports) 
     const Result r = runTrial(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     rep[run] = Json::parse(r.out);
+    // The map figures, before the wall-clock ones are dropped: the mapper ran as a third process and
+    // mapped every cloud the simulator published; none was lost on the way (enlarged receive buffer).
+    const Json& q = rep[run];
+    EXPECT_EQ(q.at("mapper_exit").get<std::string>(), "exit status 0") << r.err;
+    ASSERT_TRUE(q.at("map_update_ms").is_object()) << q.dump(2);
+    EXPECT_GT(q.at("map_update_ms").at("p50").get<double>(), 0.0);
+    EXPECT_GE(q.at("map_update_ms").at("max").get<double>(), q.at("map_update_ms").at("p50").get<double>());
+    const Json& clouds = q.at("clouds");
+    EXPECT_EQ(clouds.at("published").get<int>(), 36);  // 6 Hz from t = 0 for 6 s
+    EXPECT_EQ(clouds.at("received").get<int>(), clouds.at("published").get<int>());
+    EXPECT_EQ(clouds.at("lost").get<int>(), 0);
+    EXPECT_EQ(clouds.at("over_bound").get<int>(), 0);
+    EXPECT_EQ(clouds.at("superseded").get<int>(), 0);  // lockstep: one cloud in flight at a time
+    EXPECT_EQ(q.at("map_updates").get<int>(), 36);
+    const Json& maps = q.at("maps");
+    for (const char* k : {"published", "received_by_sim", "received_by_controller", "handed_over"}) {
+      EXPECT_EQ(maps.at(k).get<int>(), 36) << k;
+    }
+    EXPECT_EQ(maps.at("missed_by_sim").get<int>(), 0);
+    EXPECT_EQ(maps.at("missing_in_controller").get<int>(), 0);
+    // Staleness in simulated time: at least the 30 ms latency, at most latency + one camera period
+    // (1/6 s, rounded up to the 2.5 ms tick).
+    const Json& st = q.at("map_staleness_s");
+    EXPECT_GE(st.at("p50").get<double>(), 0.03);
+    EXPECT_LE(st.at("max").get<double>(), 0.03 + 1.0 / 6.0 + 0.0025 + 1e-9);
+    // Every balance tick (after the 1 s stand-up) had a map: the first one is used from t = 30 ms.
+    const Json& loco = q.at("controller_stats").at("locomotion");
+    EXPECT_EQ(loco.at("terrain_ticks").get<double>(), loco.at("ticks").get<double>() - loco.at("stand_up_ticks").get<double>());
     dropWallClockFigures(rep[run]);
   }
   EXPECT_EQ(firstDifference(rep[0], rep[1]), "");
