@@ -1,6 +1,9 @@
 #include "sim_runner.hpp"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -87,6 +90,11 @@ class CameraWorker {
 
  private:
   void run() {
+    // Lowest CFS weight for the ray casting (nice 19 on this thread only; Linux nice is per thread): on a
+    // busy machine the physics thread wins the CPU, so a cloud is late rather than a physics period
+    // (measured: with the worker at the default priority the overruns clustered in the 20 ms after each
+    // capture request; docs/results.md).
+    nice_ok_ = setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19) == 0;
     std::vector<double> qpos(qpos_.size());
     for (;;) {
       double t;
@@ -121,6 +129,7 @@ class CameraWorker {
   bool pending_ = false;
   bool busy_ = false;
   bool quit_ = false;
+  std::atomic<bool> nice_ok_{false};
   DepthFrame frame_;
   perceptive_lcm::point_cloud_t msg_{};
   std::mutex mutex_;
@@ -209,6 +218,7 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   const std::int64_t period_ns = std::llround(core.controlPeriod() * 1e9);
   bool interrupted = false;
   bool all_feet_down_seen = false;
+  std::int64_t last_capture_tick = -1;
 
   for (;;) {
     const std::int64_t k = core.tick();
@@ -266,10 +276,17 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
     core.fillRobotState(state_msg);
     state_msg.map_utime = map_utime;
     core.fillImu(imu_msg);
+    const Clock::time_point publish0 = Clock::now();
     lcm.publish(ch::ROBOT_STATE, &state_msg);
     lcm.publish(ch::IMU, &imu_msg);
+    if (!config.lockstep) {
+      const double publish_ms = 1e3 * std::chrono::duration<double>(Clock::now() - publish0).count();
+      summary.state_publish_max_ms = std::max(summary.state_publish_max_ms, publish_ms);
+      if (publish_ms > 1.0) ++summary.state_publish_over_1ms;
+    }
     if (camera && core.time() + 1e-9 >= static_cast<double>(next_capture) * camera_period) {
       ++next_capture;
+      last_capture_tick = k;
       if (worker) {
         if (worker->request(core.data())) {
           ++summary.camera_frames;
@@ -326,6 +343,10 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
       clock_gettime(CLOCK_MONOTONIC, &now);
       if (now.tv_sec > deadline.tv_sec || (now.tv_sec == deadline.tv_sec && now.tv_nsec > deadline.tv_nsec)) {
         ++summary.realtime_overruns;  // this period's work ended after its deadline
+        if (last_capture_tick >= 0) {
+          const std::int64_t since = std::min<std::int64_t>(k - last_capture_tick, 8);
+          ++summary.overruns_since_capture[static_cast<std::size_t>(since)];
+        }
       }
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &deadline, nullptr) != 0) {
       }
@@ -390,6 +411,13 @@ app::Json summaryJson(const RunSummary& s) {
   j["mujoco_warnings"] = s.mujoco_warnings;
   j["mujoco_warning_text"] = s.mujoco_warning_text;
   j["clouds_published"] = s.clouds_published;
+  if (s.lockstep) {
+    j["realtime_diagnostics"] = nullptr;
+  } else {
+    j["realtime_diagnostics"] = {{"overruns_since_capture", s.overruns_since_capture},
+                                 {"state_publish_max_ms", s.state_publish_max_ms},
+                                 {"state_publish_over_1ms", s.state_publish_over_1ms}};
+  }
   j["maps_received"] = s.maps_received;
   if (s.map_sync) {
     j["map_sync"] = {{"latency_s", s.map_latency_s},

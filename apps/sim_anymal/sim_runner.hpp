@@ -82,6 +82,14 @@ struct RunSummary {
   int maps_missed = 0;              ///< map_sync: maps that did not arrive within map_timeout_s
   double map_wait_max_ms = 0.0;     ///< map_sync: longest wall-clock wait for a map [ms]
   int realtime_overruns = 0;        ///< real time: periods whose work ended after their deadline
+  /// Real time, camera on: overruns by the number of ticks since the last capture request (0..7, and
+  /// the rest in the last bin), to tell overruns caused by a camera frame from the others.
+  std::array<int, 9> overruns_since_capture{};
+  /// Real time: longest wall-clock duration of the ROBOT_STATE + IMU publish of one tick [ms], and the
+  /// number of ticks where it took more than 1 ms (LCM serialises publishers: a cloud being sent by the
+  /// camera worker holds the state publish up).
+  double state_publish_max_ms = 0.0;
+  int state_publish_over_1ms = 0;
   std::int64_t ticks = 0;
   int mujoco_warnings = 0;
   std::string mujoco_warning_text;  ///< e.g. "mjWARN_CONTACTFULL x3"; "" if none
@@ -116,7 +124,8 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
 /// "mean_velocity_overall_mps", "walk_start_s" (null if none), "walk_start_base" ([x, y] or null), "start",
 /// "goal", "final_base", "watchdog_trips", "wall_time_s", "camera_frames"} plus "camera_frames_skipped",
 /// "realtime_overruns" (null in lockstep: no deadline), "ticks", "mujoco_warnings", "mujoco_warning_text",
-/// "clouds_published", "maps_received", "map_sync" ({"latency_s", "synced", "missed", "wait_max_ms"} or
+/// "clouds_published", "maps_received", "realtime_diagnostics" (null in lockstep: overruns_since_capture,
+/// state_publish_max_ms, state_publish_over_1ms), "map_sync" ({"latency_s", "synced", "missed", "wait_max_ms"} or
 /// null when off).
 app::Json summaryJson(const RunSummary& summary);
 
