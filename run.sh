@@ -23,7 +23,8 @@ case "$mode" in
   main)
     configure_release
     # The main job: the simulated ANYmal trotting across the default scenario (flat) with the perceptive
-    # controller (which equals the blind trot until the elevation map and foothold search land), lockstep.
+    # controller on the elevation map of the third process, elevation_mapper (footholds stay nominal until
+    # the foothold search lands), lockstep.
     if [ $# -eq 0 ]; then set -- --scenario flat; fi
     exec build/release/apps/run_trial/run_trial "$@"
     ;;
