@@ -87,6 +87,8 @@ class CameraWorker {
     cv_.notify_one();
     return true;
   }
+  /// The worker thread runs at nice 19 (setpriority succeeded).
+  bool niced() const { return nice_ok_.load(); }
 
  private:
   void run() {
@@ -352,6 +354,7 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
       }
     }
   }
+  if (worker) summary.camera_worker_niced = worker->niced();
   worker.reset();  // joins: a frame being cast is still published
   if (camera && !config.lockstep) summary.clouds_published = worker_published.load();
   while (lcm.handleTimeout(0) > 0) {  // maps still queued
@@ -414,7 +417,8 @@ app::Json summaryJson(const RunSummary& s) {
   if (s.lockstep) {
     j["realtime_diagnostics"] = nullptr;
   } else {
-    j["realtime_diagnostics"] = {{"overruns_since_capture", s.overruns_since_capture},
+    j["realtime_diagnostics"] = {{"camera_worker_niced", s.camera_worker_niced},
+                                 {"overruns_since_capture", s.overruns_since_capture},
                                  {"state_publish_max_ms", s.state_publish_max_ms},
                                  {"state_publish_over_1ms", s.state_publish_over_1ms}};
   }

@@ -12,7 +12,8 @@
 ///              until the absolute deadline t_start + (k+1)·T (clock_nanosleep, CLOCK_MONOTONIC). The
 ///              camera casts its rays on a worker thread from a snapshot of qpos (its own mjData, running
 ///              mj_kinematics), so the 400 Hz loop is never delayed by it; a frame still being cast when
-///              the next is due is skipped (counted in camera_frames_skipped).
+///              the next is due is skipped (counted in camera_frames_skipped). The worker runs at nice 19
+///              so that on a busy machine it, not the physics thread, waits for the CPU.
 /// Map synchronisation (lockstep with map_sync, issue #11): when a cloud is published at t_c, the runner
 /// does not publish a state at a time >= t_c + map_latency_s (simulated) before it has received the
 /// ELEVATION_MAP with utime t_c (wall-clock wait, at most map_timeout_s; a map that does not come is
@@ -90,6 +91,7 @@ struct RunSummary {
   /// camera worker holds the state publish up).
   double state_publish_max_ms = 0.0;
   int state_publish_over_1ms = 0;
+  bool camera_worker_niced = false;  ///< real time, camera on: the worker thread got nice 19
   std::int64_t ticks = 0;
   int mujoco_warnings = 0;
   std::string mujoco_warning_text;  ///< e.g. "mjWARN_CONTACTFULL x3"; "" if none
@@ -124,8 +126,8 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
 /// "mean_velocity_overall_mps", "walk_start_s" (null if none), "walk_start_base" ([x, y] or null), "start",
 /// "goal", "final_base", "watchdog_trips", "wall_time_s", "camera_frames"} plus "camera_frames_skipped",
 /// "realtime_overruns" (null in lockstep: no deadline), "ticks", "mujoco_warnings", "mujoco_warning_text",
-/// "clouds_published", "maps_received", "realtime_diagnostics" (null in lockstep: overruns_since_capture,
-/// state_publish_max_ms, state_publish_over_1ms), "map_sync" ({"latency_s", "synced", "missed", "wait_max_ms"} or
+/// "clouds_published", "maps_received", "realtime_diagnostics" (null in lockstep: camera_worker_niced,
+/// overruns_since_capture, state_publish_max_ms, state_publish_over_1ms), "map_sync" ({"latency_s", "synced", "missed", "wait_max_ms"} or
 /// null when off).
 app::Json summaryJson(const RunSummary& summary);
 
