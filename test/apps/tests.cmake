@@ -31,3 +31,13 @@ if(TARGET map_render_core)
   perceptive_add_test(apps/map_render_test.cpp MUJOCO LIBS map_render_core)
   add_dependencies(test_apps_map_render_test map_render)
 endif()
+# The elevation map hand-off (apps/common/map_handoff.hpp, lcm_bounds.hpp) and the controller node's
+# lockstep map synchronisation over memq:// (issue #11).
+if(TARGET perceptive_app_common)
+  perceptive_add_test(apps/map_handoff_test.cpp LCM LIBS perceptive_app_common)
+endif()
+# elevation_mapper's node: bound before decode, no allocation in the cloud hand-off, latest cloud wins,
+# feet from the state's kinematics vs MuJoCo and not mapped (issue #11).
+if(TARGET elevation_mapper_core AND TARGET sim_anymal_core)
+  perceptive_add_test(apps/mapper_node_test.cpp MUJOCO LCM LIBS elevation_mapper_core sim_anymal_core)
+endif()
