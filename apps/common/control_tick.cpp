@@ -103,11 +103,13 @@ Json LoopStats::toJson() const {
   j["stale_state_ticks"] = stale_state_ticks_;
   j["no_state_ticks"] = no_state_ticks_;
   Json stages = Json::object();
-  for (std::size_t i = 0; i < stages_.size(); ++i) stages[names_[i]] = percentiles(stages_[i], true);
+  j["foothold_search_us"] = nullptr;  // no foothold search ran (blind, or no provider): no figure, not 0
+  for (std::size_t i = 0; i < stages_.size(); ++i) {
+    stages[names_[i]] = percentiles(stages_[i], true);
+    if (names_[i] == "foothold_search" && stages_[i].count() > 0) j["foothold_search_us"] = stages[names_[i]];
+  }
   j["stages_us"] = std::move(stages);
-  // No foothold search and no mapper run yet: their figures do not exist (null, not 0).
-  j["foothold_search_us"] = nullptr;
-  j["map_update_ms"] = nullptr;
+  j["map_update_ms"] = nullptr;  // the mapper's figure (run_trial takes it from the mapper)
   Json counts = Json::object();
   counts["ok"] = statusCount(ControlStatus::kOk);
   counts["solver_failed"] = statusCount(ControlStatus::kSolverFailed);

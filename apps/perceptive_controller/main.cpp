@@ -36,6 +36,7 @@
 #include "perceptive/config/robot_config.hpp"
 #include "perceptive/control/locomotion_controller.hpp"
 #include "perceptive/control/stand_controller.hpp"
+#include "perceptive/foothold/foothold_optimizer.hpp"
 #include "perceptive/model/robot_model.hpp"
 
 namespace {
@@ -127,6 +128,7 @@ int main(int argc, char** argv) {
   std::int64_t lockstep_latency_ticks = 1;
   double plan_deadline_s = 0.02;
   std::unique_ptr<MapHandoff> map_handoff;
+  std::unique_ptr<FootholdSearchProvider> foothold_search;
   double map_timeout_s = 2.0;
   try {
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
@@ -159,6 +161,16 @@ int main(int argc, char** argv) {
         map_timeout_s = apps.lockstep_map_timeout_s;
         map_handoff = std::make_unique<MapHandoff>(mapping.grid);  // three GridMaps + staging, once
         loco->setTerrainSource(map_handoff.get());
+        // The paper's batch foothold search (Sec. IV) on that map, every tick, for every leg; a leg it
+        // cannot serve (no map there, no feasible cell) keeps its nominal foothold.
+        FootholdOptimizerParams fp;
+        fp.foothold = fcfg;
+        fp.l_nom_m = ccfg.torso.l_nom_m;
+        fp.kappa = ccfg.torso.kappa;
+        fp.k_v_s = ccfg.torso.k_v;
+        fp.unmeasured_variance_m2 = mapping.variance.max_m2;  // the mapper's mark of in-painted cells
+        foothold_search = std::make_unique<FootholdSearchProvider>(fp, mapping.grid.resolution_m, lp.foot_point_height_m);
+        loco->setFootholdProvider(foothold_search.get());
       }
       lockstep_latency_ticks = ccfg.zmp.lockstep_latency_ticks;
       plan_deadline_s = ccfg.zmp.max_wall_time_s;
@@ -294,6 +306,17 @@ int main(int argc, char** argv) {
       l["plan_latency_ticks"] = lat;
       l["terrain_ticks"] = c.terrain_ticks;
       l["foothold_provider_calls"] = c.foothold_provider_calls;
+      Json fs = Json::object();
+      const char* status_names[kNumFootholdStatus] = {"ok", "not_requested", "no_terrain", "no_feasible_cell", "failed"};
+      for (std::size_t k = 0; k < kNumFootholdStatus; ++k) fs[status_names[k]] = c.foothold_status_counts[k];
+      l["foothold_status_counts"] = fs;
+      // Touch-downs whose foothold the search moved off the nominal of eq. (12) (horizontal distance).
+      Json disp = Json::object();
+      disp["touchdowns"] = c.touchdowns;
+      disp["displaced_over_2cm"] = c.displaced_touchdowns;
+      disp["mean_m"] = c.touchdowns > 0 ? Json(c.sum_foothold_displacement_m / static_cast<double>(c.touchdowns)) : Json(nullptr);
+      disp["max_m"] = c.touchdowns > 0 ? Json(c.max_foothold_displacement_m) : Json(nullptr);
+      l["foothold_displacement"] = disp;
       j["locomotion"] = l;
       Json pl = Json::object();
       if (planner) {

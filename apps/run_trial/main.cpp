@@ -449,6 +449,9 @@ int main(int argc, char** argv) {
     report["late_starts"] = statsFigure(controller_stats, "late_starts");
   }
   report["foothold_search_us"] = statsFigure(controller_stats, "foothold_search_us");
+  // Touch-downs whose foothold the search moved off the nominal of eq. (12): {touchdowns,
+  // displaced_over_2cm, mean_m, max_m} (null without a locomotion controller).
+  report["foothold_displacement"] = nestedFigure(controller_stats, "locomotion", "foothold_displacement");
   // Elevation map figures (null without the mapper). map_update_ms: the mapper's ElevationMapping::update
   // + TerrainLayers::compute per cloud (wall clock); map_staleness_s: tick time − map utime at each
   // controller tick that had a map (simulated time).
