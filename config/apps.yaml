@@ -27,5 +27,11 @@ receive_buffers:
 # that map (robot_state_t.map_utime).
 lockstep:
   map_latency_s: 0.03   # the paper's 28.9 ms end to end (GPU pipeline), rounded; < the camera period
-  map_timeout_s: 2.0    # wall-clock wait for one map before it is counted lost (the trial goes on);
-                        # below the simulator's --lockstep-timeout (5 s), whose wait for the answer it is in
+  # Simulator: wall-clock wait for the map of a cloud before it is counted lost (the trial goes on without
+  # it). Long: a slow mapper (a Debug + ASan build maps a 424 x 240 cloud in ~4 s) must slow the trial
+  # down, not break its determinism; only a lost message should run into it.
+  map_wait_timeout_s: 30.0
+  # Controller: wall-clock hold of a state whose map the simulator already has but the controller not
+  # (a map lost on the way to the controller). Below the simulator's --lockstep-timeout (5 s), inside
+  # whose wait for the answer it runs.
+  controller_map_timeout_s: 2.0

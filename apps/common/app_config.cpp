@@ -16,7 +16,8 @@ AppConfig loadAppConfig(const std::string& path) {
   c.netns_rmem_max_bytes = buffers.integer("netns_rmem_max_bytes", ValueRange::closed(1.0, 2147483647.0));
   const YamlSection lockstep = root.section("lockstep");
   c.lockstep_map_latency_s = lockstep.number("map_latency_s", ValueRange::nonNegative());
-  c.lockstep_map_timeout_s = lockstep.number("map_timeout_s", ValueRange::positive());
+  c.lockstep_map_wait_timeout_s = lockstep.number("map_wait_timeout_s", ValueRange::positive());
+  c.lockstep_controller_map_timeout_s = lockstep.number("controller_map_timeout_s", ValueRange::positive());
   file.checkNoUnknownKeys();
   return c;
 }

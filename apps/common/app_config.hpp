@@ -19,8 +19,11 @@ struct AppConfig {
   /// lockstep.map_latency_s: simulated mapping latency [s], >= 0 (the simulator also requires it to be
   /// below the camera period).
   double lockstep_map_latency_s = 0.03;
-  /// lockstep.map_timeout_s: wall-clock wait for one map before it is counted lost [s], > 0.
-  double lockstep_map_timeout_s = 2.0;
+  /// lockstep.map_wait_timeout_s: the simulator's wall-clock wait for the map of a cloud [s], > 0.
+  double lockstep_map_wait_timeout_s = 30.0;
+  /// lockstep.controller_map_timeout_s: the controller's wall-clock hold of a state whose map has not
+  /// reached it [s], > 0; must stay below the simulator's lockstep timeout (5 s by default).
+  double lockstep_controller_map_timeout_s = 2.0;
 };
 
 /// Loads config/apps.yaml (or a file of the same layout).

@@ -137,8 +137,8 @@ class MapperNode {
   std::uint64_t mapped_seq_ = 0;
   perceptive_lcm::elevation_map_t out_{};
   std::vector<std::uint8_t> out_buffer_;
-  LatencyHistogram update_us_{10.0, 1.0e6};
-  LatencyHistogram cycle_us_{10.0, 1.0e6};
+  LatencyHistogram update_us_{50.0, 3.0e7};  // 50 µs bins up to 30 s (a Debug + ASan build takes ~4 s)
+  LatencyHistogram cycle_us_{50.0, 3.0e7};
   std::atomic<std::uint64_t> clouds_received_{0}, clouds_over_bound_{0}, clouds_decode_errors_{0};
   std::atomic<std::uint64_t> states_received_{0}, state_exact_{0}, state_older_{0}, state_none_{0};
   std::uint64_t clouds_superseded_ = 0, map_updates_ = 0, maps_published_ = 0, publish_errors_ = 0;

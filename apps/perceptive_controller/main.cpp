@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
         // The map's grid (rows x cols exactly; any other size is rejected) and the lockstep wait.
         const MappingConfig mapping = loadMappingConfig(config_dir + "/mapping.yaml");
         const AppConfig apps = loadAppConfig(config_dir + "/apps.yaml");
-        map_timeout_s = apps.lockstep_map_timeout_s;
+        map_timeout_s = apps.lockstep_controller_map_timeout_s;
         map_handoff = std::make_unique<MapHandoff>(mapping.grid);  // three GridMaps + staging, once
         loco->setTerrainSource(map_handoff.get());
       }

@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
                           ->default_str("config/apps.yaml lockstep.map_latency_s");
   auto* map_timeout_opt = app.add_option("--map-timeout", run.map_timeout_s, "map sync: wall-clock wait for one map [s]")
                               ->check(cli::positive())
-                              ->default_str("config/apps.yaml lockstep.map_timeout_s");
+                              ->default_str("config/apps.yaml lockstep.map_wait_timeout_s");
   app.add_option("--config-dir", config_dir, "directory of apps.yaml (map sync)")->default_str("<repo>/config");
   app.add_option("--summary", summary_file, "write the run summary as JSON there")->default_str("none");
   app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
@@ -183,7 +183,7 @@ int main(int argc, char** argv) {
     if (run.map_sync) {
       const app::AppConfig apps = app::loadAppConfig(config_dir + "/apps.yaml");
       if (latency_opt->count() == 0) run.map_latency_s = apps.lockstep_map_latency_s;
-      if (map_timeout_opt->count() == 0) run.map_timeout_s = apps.lockstep_map_timeout_s;
+      if (map_timeout_opt->count() == 0) run.map_timeout_s = apps.lockstep_map_wait_timeout_s;
       checkMapSync(run);
     }
     SimScene sim_scene = loadScene(scene, repo);

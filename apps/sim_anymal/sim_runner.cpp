@@ -174,9 +174,8 @@ void checkMapSync(const RunConfig& c) {
     throw ConfigError("map sync: map_latency_s: expected a value in [0, " + std::to_string(period) +
                       ") s (below the camera period 1 / rate_hz), got " + std::to_string(c.map_latency_s));
   }
-  if (!(c.map_timeout_s > 0.0 && c.map_timeout_s < c.lockstep_timeout_s)) {
-    throw ConfigError("map sync: map_timeout_s: expected a value in (0, lockstep_timeout_s = " +
-                      std::to_string(c.lockstep_timeout_s) + ") s, got " + std::to_string(c.map_timeout_s));
+  if (!(c.map_timeout_s > 0.0)) {
+    throw ConfigError("map sync: map_timeout_s: expected a value > 0 s, got " + std::to_string(c.map_timeout_s));
   }
 }
 

@@ -48,7 +48,7 @@ struct RunConfig {
   StartPose start;                  ///< reported in the summary
   bool map_sync = false;            ///< lockstep + camera: wait for each cloud's map (file comment)
   double map_latency_s = 0.03;      ///< simulated mapping latency [s], in [0, camera period)
-  double map_timeout_s = 2.0;       ///< wall-clock wait for one map [s], > 0
+  double map_timeout_s = 30.0;      ///< wall-clock wait for one map [s], > 0
 };
 
 /// What the run did (written as JSON by summaryJson).
@@ -108,9 +108,8 @@ struct RunSummary {
 void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
                      perceptive_lcm::point_cloud_t& msg);
 
-/// Lockstep map-sync parameters are consistent: 0 <= map_latency_s < 1 / camera.rate_hz,
-/// 0 < map_timeout_s < lockstep_timeout_s (the controller's own wait for the map ends before the
-/// simulator gives up on its answer). \throws ConfigError naming the parameter otherwise.
+/// Lockstep map-sync parameters are consistent: 0 <= map_latency_s < 1 / camera.rate_hz (one cloud in
+/// flight), map_timeout_s > 0. \throws ConfigError naming the parameter otherwise.
 void checkMapSync(const RunConfig& config);
 
 /// Runs the simulation until the monitor ends it, `stop` becomes true (if given; outcome "timeout",

@@ -29,7 +29,9 @@ bool haveBinaries() { return perceptive::test::haveTrialBinaries(); }
 TEST(RunTrialIntegrationTest, FlatStandLockstepReportsAStandingRobot) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
   const std::string report_path = "/tmp/run_trial_test_report_" + std::to_string(getpid()) + ".json";
-  const Result r = runTrial("--scenario flat --controller-kind stand --duration 3 --seed 3 --report " + report_path);
+  // Camera at 212 x 120: the mapper runs (--controller perceptive), a Debug + ASan build at ~1 s a cloud.
+  const Result r = runTrial("--scenario flat --controller-kind stand --duration 3 --seed 3 --sim-arg --camera-width "
+                            "--sim-arg 212 --sim-arg --camera-height --sim-arg 120 --report " + report_path);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json rep = Json::parse(r.out);
   // The file holds the same report as stdout.
@@ -116,7 +118,8 @@ TEST(RunTrialIntegrationTest, FlatStandLockstepReportsAStandingRobot) {
 TEST(RunTrialIntegrationTest, FallIsReportedWithExitZero) {
   if (!haveBinaries()) GTEST_SKIP() << "needs " << kRunTrial << " and " << kSim;
   // 3 kN sideways on the base for 0.3 s from t = 1 s (sim option passed through).
-  const Result r = runTrial("--scenario flat --controller-kind stand --duration 3 --sim-arg --push --sim-arg 1.0,0.3,0,3000,0");
+  const Result r = runTrial("--scenario flat --controller-kind stand --duration 3 --sim-arg --push --sim-arg 1.0,0.3,0,3000,0 "
+                            "--sim-arg --camera --sim-arg off");  // no camera: no mapping to wait for
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Json rep = Json::parse(r.out);
   EXPECT_FALSE(rep.at("success").get<bool>());

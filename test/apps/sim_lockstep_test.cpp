@@ -332,15 +332,18 @@ TEST(SimLockstepMapSync, MapsThatNeverComeAreCountedAndTheRunGoesOn) {
   for (const std::int64_t m : r.map_utimes) ASSERT_EQ(m, -1);
 }
 
-TEST(SimLockstepMapSync, LatencyMustBeBelowTheCameraPeriodAndTimeoutBelowTheLockstepTimeout) {
+TEST(SimLockstepMapSync, LatencyMustBeBelowTheCameraPeriodAndTimeoutPositive) {
   RunConfig run;
   run.map_sync = true;
   run.map_latency_s = 1.0 / 6.0;
   EXPECT_THROW(checkMapSync(run), ConfigError);
   run.map_latency_s = 0.03;
-  run.map_timeout_s = run.lockstep_timeout_s;
+  run.map_timeout_s = 0.0;
   EXPECT_THROW(checkMapSync(run), ConfigError);
   run.map_timeout_s = 2.0;
+  EXPECT_NO_THROW(checkMapSync(run));
+  run.map_sync = false;
+  run.map_latency_s = 1.0;  // not checked when off
   EXPECT_NO_THROW(checkMapSync(run));
 }
 

@@ -152,8 +152,11 @@ std::string firstDifference(const Json& a, const Json& b, const std::string& pat
 // bit, same plan and touch-down counts, same map counts and staleness.
 TEST(TrotIntegrationTest, TwoLockstepTrialsWithTheSameSeedGiveIdenticalReports) {
   if (!haveBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal, perceptive_controller and elevation_mapper";
+  // The camera at a quarter of its pixels (212 x 120): the map plumbing and its determinism are under
+  // test, and a Debug + ASan mapper takes ~4 s per full 424 x 240 cloud (~1 s at this size).
   const std::string args =
-      "--scenario blocks --controller perceptive --controller-kind trot --velocity 0.3 --duration 6 --seed 7";
+      "--scenario blocks --controller perceptive --controller-kind trot --velocity 0.3 --duration 6 --seed 7 "
+      "--sim-arg --camera-width --sim-arg 212 --sim-arg --camera-height --sim-arg 120";
   Json rep[2];
   for (int run = 0; run < 2; ++run) {
     const Result r = runTrial(args);
