@@ -77,7 +77,10 @@ struct RunSummary {
   double wall_time_s = 0.0;
   int camera_frames = 0;
   int camera_frames_skipped = 0;
-  int clouds_published = 0;         ///< POINT_CLOUD messages published (real time: by the camera worker)
+  /// POINT_CLOUD messages published (real time: by the camera worker; camera_frames counts the frames
+  /// requested, and a frame requested but not yet started when the run ends is dropped, so
+  /// camera_frames − 1 <= clouds_published <= camera_frames).
+  int clouds_published = 0;
   int maps_received = 0;            ///< ELEVATION_MAP messages received (any mode)
   int maps_synced = 0;              ///< map_sync: maps waited for and received in time
   int maps_missed = 0;              ///< map_sync: maps that did not arrive within map_timeout_s

@@ -85,7 +85,11 @@ TEST(SimRealtime, WatchdogTripsOnceWhenCommandsStopAndTheDampedRobotFalls) {
   EXPECT_LT(s.sim_time_s, 3.0);
   EXPECT_GE(s.camera_frames, 1);
   EXPECT_EQ(s.camera_frames + s.camera_frames_skipped, static_cast<int>(std::floor(s.sim_time_s * 6.0 - 1e-9)) + 1);
-  EXPECT_EQ(responder.clouds, s.camera_frames);  // the runner joins the worker before it returns
+  // The runner joins the worker before it returns: every cloud it published arrived. A frame requested but
+  // not yet started when the run ends is dropped (the worker runs at nice 19), at most the last one.
+  EXPECT_EQ(responder.clouds, s.clouds_published);
+  EXPECT_LE(s.clouds_published, s.camera_frames);
+  EXPECT_GE(s.clouds_published, s.camera_frames - 1);
   std::printf("[ info ] real time: %s (%s) after %.3f s simulated, %.3f s wall, %d frames (%d skipped)\n",
               outcomeName(s.outcome), s.failure_reason.c_str(), s.sim_time_s, s.wall_time_s, s.camera_frames,
               s.camera_frames_skipped);
