@@ -48,7 +48,7 @@ struct RunConfig {
   StartPose start;                  ///< reported in the summary
   bool map_sync = false;            ///< lockstep + camera: wait for each cloud's map (file comment)
   double map_latency_s = 0.03;      ///< simulated mapping latency [s], in [0, camera period)
-  double map_timeout_s = 2.0;       ///< wall-clock wait for one map [s], > 0
+  double map_timeout_s = 30.0;      ///< wall-clock wait for one map [s], > 0
 };
 
 /// What the run did (written as JSON by summaryJson).
@@ -77,7 +77,10 @@ struct RunSummary {
   double wall_time_s = 0.0;
   int camera_frames = 0;
   int camera_frames_skipped = 0;
-  int clouds_published = 0;         ///< POINT_CLOUD messages published (real time: by the camera worker)
+  /// POINT_CLOUD messages published (real time: by the camera worker; camera_frames counts the frames
+  /// requested, and a frame requested but not yet started when the run ends is dropped, so
+  /// camera_frames − 1 <= clouds_published <= camera_frames).
+  int clouds_published = 0;
   int maps_received = 0;            ///< ELEVATION_MAP messages received (any mode)
   int maps_synced = 0;              ///< map_sync: maps waited for and received in time
   int maps_missed = 0;              ///< map_sync: maps that did not arrive within map_timeout_s
@@ -108,9 +111,8 @@ struct RunSummary {
 void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
                      perceptive_lcm::point_cloud_t& msg);
 
-/// Lockstep map-sync parameters are consistent: 0 <= map_latency_s < 1 / camera.rate_hz,
-/// 0 < map_timeout_s < lockstep_timeout_s (the controller's own wait for the map ends before the
-/// simulator gives up on its answer). \throws ConfigError naming the parameter otherwise.
+/// Lockstep map-sync parameters are consistent: 0 <= map_latency_s < 1 / camera.rate_hz (one cloud in
+/// flight), map_timeout_s > 0. \throws ConfigError naming the parameter otherwise.
 void checkMapSync(const RunConfig& config);
 
 /// Runs the simulation until the monitor ends it, `stop` becomes true (if given; outcome "timeout",
