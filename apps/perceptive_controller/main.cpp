@@ -168,7 +168,6 @@ int main(int argc, char** argv) {
         fp.l_nom_m = ccfg.torso.l_nom_m;
         fp.kappa = ccfg.torso.kappa;
         fp.k_v_s = ccfg.torso.k_v;
-        fp.unmeasured_variance_m2 = mapping.variance.max_m2;  // the mapper's mark of in-painted cells
         foothold_search = std::make_unique<FootholdSearchProvider>(fp, mapping.grid.resolution_m, lp.foot_point_height_m);
         loco->setFootholdProvider(foothold_search.get());
       }

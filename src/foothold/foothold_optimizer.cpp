@@ -60,7 +60,7 @@ struct FootholdOptimizer::LegSetup {
   Eigen::Vector3d p_nom;          // eq. (12)
   std::array<Eigen::Vector3d, kNumLegs - 1> others;  // p̂_j, j ≠ i
   bool push_over = false;         // eq. (6) active
-  int elevation = -1, score = -1, variance = -1;
+  int elevation = -1, score = -1;
 };
 
 FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, double map_resolution_m)
@@ -129,7 +129,6 @@ bool FootholdOptimizer::setup(const FootholdQuery& q, const GridMap& map, std::s
   s.push_over = lq.swinging && lq.has_previous;
   s.elevation = map.layerIndex("elevation");
   s.score = map.layerIndex("score");
-  s.variance = std::isfinite(params_.unmeasured_variance_m2) ? map.layerIndex("variance") : -1;
   if (std::abs(map.resolution() - resolution_) > 1e-9 * resolution_) return false;  // kFailed
   GridIndex c;
   out.status = FootholdStatus::kNoTerrain;
@@ -152,9 +151,6 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
   const FootholdWeights& w = f.weights;
   const float* elev = map.data(s.elevation);
   const float* score = map.data(s.score);
-  const float* variance = s.variance >= 0 ? map.data(s.variance) : nullptr;
-  // Compared in float: the layer holds the threshold rounded to float (0.01f < 0.01).
-  const float unmeasured = static_cast<float>(params_.unmeasured_variance_m2);
   const double r2 = f.search_radius_m * f.search_radius_m;
   const double dmin = f.min_foot_distance_m;
   const double hmax = f.max_step_height_m;
@@ -177,8 +173,7 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
     ++out.cells_visited;
     const CellKey key{map.cornerCellX() + idx.ix, map.cornerCellY() + idx.iy};
     const float sf = score[si];
-    const bool measured = variance == nullptr || !(variance[si] >= unmeasured);
-    const double s_cell = std::isfinite(sf) && measured ? static_cast<double>(sf) : 1.0;
+    const double s_cell = std::isfinite(sf) ? static_cast<double>(sf) : 1.0;
 
     if (!prune) {
       // Reference, in the paper's order: constraints (eq. (10), eq. (11)), then every objective.

@@ -13,9 +13,7 @@
 ///       eq. (11)  ‖p̂_j − p‖ > d_min for every other foot j.
 ///   objectives (Sec. IV-C), all ≥ 0, cost = Σ w_k J_k:
 ///       eq. (2)  J_dlc  = ‖p̃_lo + d − p‖ + ‖p̃_td + d − p‖
-///       eq. (5)  J_score = s_f(p) (the map's "score" layer; an unknown score counts as 1, and so does the
-///                score of a cell the sensor never measured — known only by in-painting, marked by a
-///                "variance" layer value >= unmeasured_variance_m2 — since its height is a guess)
+///       eq. (5)  J_score = s_f(p) (the map's "score" layer; an unknown score counts as 1)
 ///       eq. (6)  J_push = max s_f on the segment p*_prev – p if the leg swings and has a previous optimum,
 ///                else 0
 ///       eq. (7)  J_support = (Σ_{j≠i} ‖p̂_j − p‖)^−1
@@ -39,7 +37,6 @@
 /// After construction nothing allocates and nothing throws.
 #include <array>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -109,9 +106,6 @@ struct FootholdOptimizerParams {
   double l_nom_m = 0.52;  ///< eq. (3)
   double kappa = 0.5;     ///< eq. (3)
   double k_v_s = 0.1;     ///< eq. (4)
-  /// Cells whose "variance" layer is at least this [m²] were never measured (the mapper's in-painted
-  /// cells carry mapping.yaml's variance.max_m2): their score counts as 1. +inf (default): off.
-  double unmeasured_variance_m2 = std::numeric_limits<double>::infinity();
 };
 
 class FootholdOptimizer {
