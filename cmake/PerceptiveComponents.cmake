@@ -32,7 +32,7 @@ set(PERCEPTIVE_STAGE_USES_map common config)         # LatestValue (terrain_sour
 set(PERCEPTIVE_STAGE_PUBLIC_DEPS_map eigen)
 set(PERCEPTIVE_STAGE_PRIVATE_DEPS_map opencv)       # terrain_layers.cpp: inpaint, Sobel, box filters
 
-set(PERCEPTIVE_STAGE_USES_foothold common config map)
+set(PERCEPTIVE_STAGE_USES_foothold common config model map)  # model: leg IK of the optional constraints
 set(PERCEPTIVE_STAGE_PUBLIC_DEPS_foothold eigen)
 set(PERCEPTIVE_STAGE_PRIVATE_DEPS_foothold "")
 

@@ -22,3 +22,11 @@ score:
 max_step_height_m: 0.25    # h_max, eq. (10); also normalises the roughness term of eq. (5)
 min_foot_distance_m: 0.10  # d_min, eq. (11)
 k_o: 0.5                   # obstacle gain, eq. (14) [s/m]
+
+# Optional constraints of the search (beyond the paper; its stated failure causes, Sec. VI-E), from the
+# analytic leg IK at the predicted base pose of touch-down. Off by default.
+constraints:
+  reachability: false      # the candidate within the joint limits
+  shank_clearance: false   # the knee-foot segment above the map ...
+  shank_clearance_m: 0.03  # ... by this much (shank radius 0.0175 m + margin)
+  shank_skip_m: 0.05       # the part next to the foot that is not checked

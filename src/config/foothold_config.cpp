@@ -40,6 +40,14 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
   c.max_step_height_m = root.number("max_step_height_m", ValueRange::positive());      // eq. (10)
   c.min_foot_distance_m = root.number("min_foot_distance_m", ValueRange::positive());  // eq. (11)
   c.k_o = root.number("k_o", ValueRange::nonNegative());  // eq. (14)
+  if (root.has("constraints")) {  // optional: the search's optional constraints, all off by default
+    const YamlSection k = root.section("constraints");
+    FootholdOptionalConstraints& o = c.constraints;
+    o.reachability = k.booleanOr("reachability", o.reachability);
+    o.shank_clearance = k.booleanOr("shank_clearance", o.shank_clearance);
+    o.shank_clearance_m = k.numberOr("shank_clearance_m", o.shank_clearance_m, ValueRange::nonNegative());
+    o.shank_skip_m = k.numberOr("shank_skip_m", o.shank_skip_m, ValueRange::nonNegative());
+  }
 
   file.checkNoUnknownKeys();
   return c;

@@ -550,6 +550,12 @@ void LocomotionController::stageFootholds(const RobotState& state) noexcept {
     }
     query.t_liftoff_s[i] = in.t_liftoff_s;
     query.t_touchdown_s[i] = in.t_touchdown_s;
+    // The base at touch-down under the desired twist (Sec. IV-A projection), for the search's optional IK
+    // constraints.
+    const double t_td = std::fmin(std::fmax(in.t_touchdown_s, 0.0), foothold_params_.max_prediction_s);
+    query.p_W_base_touchdown[i] = predictThigh(state.p_WB, state.p_WB, R_WC, in.v_C_des, in.wz_des_radps, t_td);
+    query.R_W_base_touchdown[i] = Eigen::AngleAxisd(in.wz_des_radps * t_td, Eigen::Vector3d::UnitZ()) * data_.R_WB;
+    query.q_leg[i] = state.q_j.segment<3>(kJointsPerLeg * i);
     NominalFoothold nom = computeNominalFoothold(foothold_params_, in, terrain_);
     if (nom.height_from_terrain) {
       nom.p_W.z() += params_.foot_point_height_m;

@@ -5,8 +5,11 @@
 #include <limits>
 #include <sstream>
 
+#include <Eigen/Geometry>
+
 #include "perceptive/common/errors.hpp"
 #include "perceptive/foothold/default_foot_vector.hpp"
+#include "perceptive/model/leg_kinematics.hpp"
 
 namespace perceptive {
 
@@ -81,6 +84,12 @@ FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, doub
   check(positive(params_.l_nom_m), "l_nom_m", "a finite number > 0 [m]", params_.l_nom_m);
   check(params_.kappa >= 0.0 && params_.kappa <= 1.0, "kappa", "a number in [0, 1]", params_.kappa);
   check(nonNegative(params_.k_v_s), "k_v_s", "a finite number >= 0 [s]", params_.k_v_s);
+  if (f.constraints.reachability || f.constraints.shank_clearance) {
+    for (const LegGeometry& g : params_.legs) {
+      check(g.p_HFE_KFE.norm() > 0.0 && g.p_KFE_FOOT.norm() > 0.0, "legs",
+            "the leg geometry (RobotModel::legGeometry) with an optional constraint on; thigh length", g.p_HFE_KFE.norm());
+    }
+  }
 
   // Offsets of every cell whose centre can lie within the radius of a nominal anywhere in its own cell,
   // sorted by the lower bound of their horizontal distance from the nominal.
@@ -192,6 +201,7 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
       c.leg_over_extension = w.leg_over_extension * ((s.thigh_lo - p).norm() + (s.thigh_td - p).norm());  // (9)
       c.support_area = w.support_area / dist_sum;                                                      // (7)
       c.push_over = s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;         // (6)
+      feasible = feasible && optionalConstraintsHold(lq, map, elev, i, p);
       if (!feasible) {
         ++out.cells_infeasible;
         return;
@@ -241,6 +251,10 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
     c.push_over = s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;
     partial += c.push_over;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
+    if (!optionalConstraintsHold(lq, map, elev, i, p)) {
+      ++out.cells_infeasible;
+      return;
+    }
     best.cost = partial;
     best.key = key;
     best_cost = c;
@@ -273,6 +287,37 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
   out.cost = best_cost;
 }
 
+bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev,
+                                                std::size_t i, const Eigen::Vector3d& p) const noexcept {
+  const FootholdOptionalConstraints& k = params_.foothold.constraints;
+  if (!k.reachability && !k.shank_clearance) return true;
+  const LegGeometry& g = params_.legs[i];
+  const Eigen::Vector3d p_foot = p + params_.foot_point_height_m * Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d& R = lq.R_base_touchdown;
+  const LegIkResult ik = solveLegIk(g, R.transpose() * (p_foot - lq.p_base_touchdown), lq.q_leg);
+  if (k.reachability && ik.status != LegIkStatus::kOk) return false;
+  if (!k.shank_clearance) return true;
+  // Knee (KFE) and foot of the IK solution in W: p_B_HAA + R_x(q_HAA) (a + R_y(q_HFE) b).
+  const Eigen::Vector3d knee_B =
+      g.p_B_HAA + Eigen::AngleAxisd(ik.q.x(), Eigen::Vector3d::UnitX()) *
+                      (g.p_HAA_HFE + Eigen::AngleAxisd(ik.q.y(), Eigen::Vector3d::UnitY()) * g.p_HFE_KFE);
+  const Eigen::Vector3d knee = lq.p_base_touchdown + R * knee_B;
+  const Eigen::Vector3d foot = lq.p_base_touchdown + R * ik.p_B_foot_reached;
+  const Eigen::Vector3d d = knee - foot;
+  const double length = d.norm();
+  if (!(length > 0.0)) return true;
+  const Eigen::Vector3d u = d / length;
+  const double step = 0.5 * map.resolution();
+  for (double t = k.shank_skip_m; t <= length; t += step) {
+    const Eigen::Vector3d q = foot + t * u;
+    GridIndex c;
+    if (!map.index(q.head<2>(), c)) continue;
+    const float h = elev[map.storageIndex(c)];
+    if (std::isfinite(h) && static_cast<double>(h) + k.shank_clearance_m > q.z()) return false;
+  }
+  return true;
+}
+
 void FootholdOptimizer::search(const FootholdQuery& query, const GridMap& map,
                                FootholdSearchResult& result) const noexcept {
   for (std::size_t i = 0; i < kNumLegs; ++i) searchLeg(query, map, i, true, result.legs[i]);
@@ -285,7 +330,14 @@ void FootholdOptimizer::bruteForce(const FootholdQuery& query, const GridMap& ma
 
 FootholdSearchProvider::FootholdSearchProvider(const FootholdOptimizerParams& params, double map_resolution_m,
                                                double foot_point_height_m)
-    : optimizer_(params, map_resolution_m), foot_point_height_m_(foot_point_height_m) {}
+    : optimizer_(
+          [&] {
+            FootholdOptimizerParams p = params;
+            p.foot_point_height_m = foot_point_height_m;
+            return p;
+          }(),
+          map_resolution_m),
+      foot_point_height_m_(foot_point_height_m) {}
 
 void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
                                              FootholdBatchResult& result) noexcept {
@@ -303,6 +355,9 @@ void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
     l.p_stance = query.p_W_stance[i] - up;
     l.p_previous = query.p_W_previous[i] - up;
     l.has_previous = query.has_previous[i];
+    l.p_base_touchdown = query.p_W_base_touchdown[i];
+    l.R_base_touchdown = query.R_W_base_touchdown[i];
+    l.q_leg = query.q_leg[i];
     q_.p_feet_measured[i] = query.p_W_foot_measured[i] - up;
   }
   q_.n_plane = query.n_plane_W;

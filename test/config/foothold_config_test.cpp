@@ -28,6 +28,31 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_EQ(c.max_step_height_m, 0.25);
   EXPECT_EQ(c.min_foot_distance_m, 0.10);
   EXPECT_EQ(c.k_o, 0.5);
+  EXPECT_FALSE(c.constraints.reachability);  // optional constraints off by default
+  EXPECT_FALSE(c.constraints.shank_clearance);
+  EXPECT_EQ(c.constraints.shank_clearance_m, 0.03);
+  EXPECT_EQ(c.constraints.shank_skip_m, 0.05);
+}
+
+TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
+  // Without the section: the defaults (all off).
+  const std::string without = mutatedConfig(
+      "foothold.yaml",
+      "constraints:\n  reachability: false      # the candidate within the joint limits\n"
+      "  shank_clearance: false   # the knee-foot segment above the map ...\n"
+      "  shank_clearance_m: 0.03  # ... by this much (shank radius 0.0175 m + margin)\n"
+      "  shank_skip_m: 0.05       # the part next to the foot that is not checked",
+      "");
+  const FootholdConfig c = loadFootholdConfig(without);
+  EXPECT_FALSE(c.constraints.reachability);
+  EXPECT_EQ(c.constraints.shank_clearance_m, 0.03);
+  // Inside it, unknown keys and out-of-range values fail loudly.
+  const std::string unknown = mutatedConfig("foothold.yaml", "  reachability: false", "  reachable: false");
+  EXPECT_NE(configError([&] { loadFootholdConfig(unknown); }).find("key 'constraints.reachable': unknown key"),
+            std::string::npos);
+  const std::string bad = mutatedConfig("foothold.yaml", "  shank_clearance_m: 0.03", "  shank_clearance_m: -0.01");
+  EXPECT_EQ(configError([&] { loadFootholdConfig(bad); }),
+            bad + ": key 'constraints.shank_clearance_m': expected a number >= 0, got -0.01");
 }
 
 TEST(FootholdConfig, ShippedWeightsFollowThePapersOrder) {
@@ -66,7 +91,7 @@ TEST(FootholdConfig, UnknownTopLevelKey) {
                                       "search_radius: 0.35\nsearch_radius_m: 0.35");
   EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
             p + ": key 'search_radius': unknown key (allowed: search_radius_m, weights, score, "
-                "max_step_height_m, min_foot_distance_m, k_o)");
+                "max_step_height_m, min_foot_distance_m, k_o, constraints)");
 }
 
 TEST(FootholdConfig, NegativeWeight) {

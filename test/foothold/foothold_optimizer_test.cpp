@@ -15,6 +15,8 @@
 #include "perceptive/config/mapping_config.hpp"
 #include "perceptive/map/analytic_terrain.hpp"
 #include "perceptive/map/terrain_layers.hpp"
+#include "perceptive/model/leg_kinematics.hpp"
+#include "perceptive/model/robot_model.hpp"
 
 namespace perceptive {
 namespace {
@@ -391,6 +393,130 @@ TEST(FootholdOptimizer, SearchAndProviderDoNotAllocate) {
     provider.selectFootholds(bq, br);
   }
   EXPECT_EQ(counter.count(), 0u);
+}
+
+}  // namespace
+}  // namespace perceptive
+
+// ---------------------------------------------------------------------------------------------------
+// Optional constraints (reachability, shank clearance) with the ANYmal C legs.
+
+namespace perceptive {
+namespace {
+
+const RobotModel& anymal() {
+  static const RobotModel m = RobotModel::fromUrdfFile(std::string(PERCEPTIVE_SOURCE_DIR) + "/models/anymal_c/anymal_c.urdf");
+  return m;
+}
+
+FootholdOptimizerParams constrainedParams(bool reach, bool shank) {
+  FootholdOptimizerParams p = defaultParams();
+  for (std::size_t i = 0; i < kNumLegs; ++i) p.legs[i] = anymal().legGeometry(static_cast<Leg>(i));
+  p.foothold.constraints.reachability = reach;
+  p.foothold.constraints.shank_clearance = shank;
+  return p;
+}
+
+/// The standing robot: base `base_height` above flat ground at the origin, thighs at the HFE joints.
+FootholdQuery robotQuery(double base_height, double vx = 0.0) {
+  FootholdQuery q;
+  const Vector3d base(0.0, 0.0, base_height);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    const LegGeometry& g = anymal().legGeometry(static_cast<Leg>(i));
+    const bool front = i < 2;
+    FootholdLegQuery& l = q.legs[i];
+    l.search = true;
+    const Vector3d thigh = base + g.p_B_HAA + g.p_HAA_HFE;
+    l.p_thigh_touchdown = thigh + Vector3d(vx * 0.2, 0, 0);
+    l.p_thigh_liftoff = thigh + Vector3d(vx * 0.6, 0, 0);
+    l.v_thigh_measured = l.v_thigh_desired = Vector3d(vx, 0, 0);
+    l.p_stance = Vector3d(thigh.x(), thigh.y(), 0.0);
+    l.p_base_touchdown = base + Vector3d(vx * 0.2, 0, 0);
+    l.q_leg = front ? Vector3d(0.0, 0.6, -0.9) : Vector3d(0.0, -0.6, 0.9);
+    q.p_feet_measured[i] = l.p_stance;
+  }
+  return q;
+}
+
+TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
+  const FootholdOptimizer opt(constrainedParams(true, true), 0.035);
+  GridMap m = makeMap(0.035);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int cases = 0, infeasible_cells = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const double a = 0.02 + 0.12 * u(rng), x0 = 0.2 + 0.3 * u(rng);
+    fill(m, [&](const Vector2d& p) { return trial % 2 ? (std::abs(p.x()) > x0 ? a : 0.0) : a * std::sin(9 * p.x() + p.y()); });
+    FootholdQuery q = robotQuery(0.45 + 0.2 * u(rng), 0.5 * u(rng));
+    for (auto& l : q.legs) {
+      l.swinging = u(rng) < 0.5;
+      l.has_previous = u(rng) < 0.5;
+      l.p_previous = l.p_stance + Vector3d(0.2 * u(rng), 0.0, 0.0);
+    }
+    FootholdSearchResult pruned, brute;
+    opt.search(q, m, pruned);
+    opt.bruteForce(q, m, brute);
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      expectSameResult(pruned.legs[i], brute.legs[i], "trial " + std::to_string(trial) + " leg " + std::to_string(i));
+      ++cases;
+      infeasible_cells += static_cast<int>(brute.legs[i].cells_infeasible);
+    }
+    if (HasFatalFailure()) return;
+  }
+  EXPECT_EQ(cases, 1200);
+  EXPECT_GT(infeasible_cells, 1000);  // the constraints did reject cells
+}
+
+TEST(FootholdOptimizerConstraints, ReachabilityRejectsCellsTheLegCannotReach) {
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdSearchResult r;
+  // Base 0.75 m above the ground: the stretched leg (HFE to foot 0.64 m) cannot reach it anywhere.
+  const FootholdQuery high = robotQuery(0.75);
+  FootholdOptimizer(constrainedParams(false, false), 0.035).search(high, m, r);
+  EXPECT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  FootholdOptimizer(constrainedParams(true, false), 0.035).search(high, m, r);
+  for (std::size_t i = 0; i < kNumLegs; ++i) EXPECT_EQ(r.legs[i].status, FootholdStatus::kNoFeasibleCell) << i;
+  // Walking fast from a nearly stretched stance: the chosen cells are reachable (IK kOk).
+  const FootholdOptimizer reach(constrainedParams(true, false), 0.035);
+  const FootholdQuery q = robotQuery(0.6, 0.6);
+  reach.search(q, m, r);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    ASSERT_EQ(r.legs[i].status, FootholdStatus::kOk) << i;
+    const LegGeometry& g = anymal().legGeometry(static_cast<Leg>(i));
+    const Vector3d p_B = r.legs[i].p + Vector3d(0, 0, 0.0075) - q.legs[i].p_base_touchdown;
+    EXPECT_EQ(solveLegIk(g, p_B, q.legs[i].q_leg).status, LegIkStatus::kOk) << i;
+  }
+}
+
+TEST(FootholdOptimizerConstraints, ShankClearanceKeepsAFrontFootAwayFromTheBlockBehindIt) {
+  GridMap m = makeMap(0.035);
+  const FootholdQuery q = robotQuery(0.52);
+  FootholdSearchResult r;
+  FootholdOptimizer(constrainedParams(false, false), 0.035).search(q, m, r);  // unknown map: nominal only
+  const double x_nom = r.legs[0].p_nom.x();
+  // A 0.3 m wall (above h_max: no foothold on it) ending 2 cm behind LF's nominal; the score layer is zero
+  // everywhere (no edge term), so only the clearance can move the foot. LF's shank rises backward from the
+  // foot toward the knee, over the wall.
+  const double face = x_nom - 0.02;
+  const int e = m.layerIndex("elevation"), s = m.layerIndex("score");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) {
+      const Vector2d p = m.position({ix, iy});
+      m.at(e, {ix, iy}) = p.x() < face && p.x() > face - 0.2 && p.y() > 0.0 ? 0.3f : 0.0f;
+      m.at(s, {ix, iy}) = 0.0f;
+    }
+  }
+  FootholdOptimizer(constrainedParams(false, false), 0.035).search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  const double free_x = r.legs[0].p.x();
+  FootholdOptimizer(constrainedParams(false, true), 0.035).search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_LT(free_x - face, 0.04);            // unconstrained: right in front of the face
+  EXPECT_GT(r.legs[0].p.x(), free_x);        // constrained: moved forward, away from the block
+  EXPECT_GT(r.legs[0].cells_infeasible, 0u);
+  EXPECT_EQ(r.legs[0].p.z(), 0.0);
+  RecordProperty("clearance_moved_m", std::to_string(r.legs[0].p.x() - free_x));
 }
 
 }  // namespace

@@ -26,6 +26,17 @@ struct FootholdScoreConfig {
 };
 
 /// Immutable foothold optimisation parameters.
+/// Optional constraints of the search, off by default (the paper's stated failure causes, Sec. VI-E:
+/// knee collisions going up, leg over-extension going down). Both use the analytic leg IK from the
+/// predicted base pose at touch-down.
+struct FootholdOptionalConstraints {
+  bool reachability = false;     ///< the candidate must be reachable within the joint limits
+  bool shank_clearance = false;  ///< the knee–foot segment must stay clearance_m above the map
+  double shank_clearance_m = 0.03;  ///< [m], >= 0 (shank radius 0.0175 + margin)
+  /// Part of the shank next to the foot that is not checked (the foot itself touches the ground) [m].
+  double shank_skip_m = 0.05;
+};
+
 struct FootholdConfig {
   double search_radius_m = 0.35;  ///< radius of the search area S_i about the nominal foothold [m], > 0
   FootholdWeights weights;
@@ -34,6 +45,8 @@ struct FootholdConfig {
   double max_step_height_m = 0.25;
   double min_foot_distance_m = 0.1;  ///< d_min of eq. (11): min distance to another foot [m], > 0
   double k_o = 0.5;                  ///< k_o of eq. (14): swing time added per metre of h_max [s/m], >= 0
+  /// Optional section `constraints` {reachability, shank_clearance, shank_clearance_m, shank_skip_m}.
+  FootholdOptionalConstraints constraints;
 };
 
 /// Loads config/foothold.yaml (or a file of the same layout):

@@ -31,6 +31,11 @@
 ///      costs at least 2 w_dlc ρ. Cells are visited in order of increasing ρ (offsets sorted once at
 ///      construction) and the search stops when 2 w_dlc ρ exceeds the best cost (with a relative margin
 ///      of 1e-9 for rounding).
+/// Optional constraints (config `constraints`, off by default; checked last): with the analytic leg IK
+/// (model/leg_kinematics.hpp) of the foot point p + foot_point_height_m e_z from the predicted base pose
+/// at touch-down, `reachability` rejects a candidate the leg cannot reach within its joint limits, and
+/// `shank_clearance` rejects one whose knee–foot segment (beyond shank_skip_m from the foot, sampled every
+/// half cell) passes less than shank_clearance_m above the map: a shank resting on a step's edge.
 /// Fallbacks (Sec. IV-F): nominal foothold off the map, no map, or no known cell in S_i → kNoTerrain, the
 /// nominal is the result; known cells but none feasible → kNoFeasibleCell, the nominal is the result.
 ///
@@ -45,6 +50,7 @@
 #include "perceptive/config/foothold_config.hpp"
 #include "perceptive/foothold/foothold_provider.hpp"
 #include "perceptive/map/grid_map.hpp"
+#include "perceptive/model/leg_geometry.hpp"
 
 namespace perceptive {
 
@@ -60,6 +66,11 @@ struct FootholdLegQuery {
   Eigen::Vector3d p_stance = Eigen::Vector3d::Zero();  ///< current or previous stance foot (eq. (10)) [m]
   Eigen::Vector3d p_previous = Eigen::Vector3d::Zero();  ///< previous optimum p*_prev (eqs. (6), (8)) [m]
   bool has_previous = false;
+  /// For the optional constraints only (FootholdConfig::constraints): the predicted base pose at
+  /// touch-down and the leg's current joint angles (HAA, HFE, KFE) [rad] (the IK keeps their knee branch).
+  Eigen::Vector3d p_base_touchdown = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_base_touchdown = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d q_leg = Eigen::Vector3d::Zero();
 };
 
 /// The four-leg query of one search.
@@ -93,7 +104,7 @@ struct FootholdLegResult {
   /// fell to the ring bound).
   std::uint32_t cells_visited = 0;
   std::uint32_t cells_pruned = 0;    ///< visited cells abandoned by the early exit
-  std::uint32_t cells_infeasible = 0;  ///< visited cells rejected by eq. (10) or (11)
+  std::uint32_t cells_infeasible = 0;  ///< visited cells rejected by eq. (10), (11) or an optional constraint
 };
 
 struct FootholdSearchResult {
@@ -106,6 +117,10 @@ struct FootholdOptimizerParams {
   double l_nom_m = 0.52;  ///< eq. (3)
   double kappa = 0.5;     ///< eq. (3)
   double k_v_s = 0.1;     ///< eq. (4)
+  /// For the optional constraints: the legs (RobotModel::legGeometry) and the foot point's height above
+  /// the surface it stands on [m].
+  std::array<LegGeometry, kNumLegs> legs{};
+  double foot_point_height_m = 0.0075;
 };
 
 class FootholdOptimizer {
@@ -132,6 +147,9 @@ class FootholdOptimizer {
              FootholdLegResult& out) const noexcept;
   void searchLeg(const FootholdQuery& query, const GridMap& map, std::size_t leg, bool prune,
                  FootholdLegResult& out) const noexcept;
+  /// The optional constraints for candidate p (terrain point) of leg i; true if none is enabled.
+  bool optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev, std::size_t i,
+                               const Eigen::Vector3d& p) const noexcept;
 
   FootholdOptimizerParams params_;
   double resolution_;

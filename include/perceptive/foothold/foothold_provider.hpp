@@ -40,6 +40,11 @@ struct FootholdBatchQuery {
   /// Previous optimum p*_i,prev [m] (the foothold used on the previous tick), valid if has_previous.
   std::array<Eigen::Vector3d, kNumLegs> p_W_previous{};
   std::array<bool, kNumLegs> has_previous{};
+  /// Predicted base pose at each leg's touch-down (the desired twist applied for t_touchdown_s) and the
+  /// measured joint angles of each leg (HAA, HFE, KFE) [rad]: the optional IK constraints of the search.
+  std::array<Eigen::Vector3d, kNumLegs> p_W_base_touchdown{};
+  std::array<Eigen::Matrix3d, kNumLegs> R_W_base_touchdown{};
+  std::array<Eigen::Vector3d, kNumLegs> q_leg{};
   Eigen::Vector3d n_plane_W = Eigen::Vector3d::UnitZ();  ///< unit normal of the local terrain plane
   const Terrain* terrain = nullptr;  ///< the terrain snapshot of this tick; null: no map (blind)
 };
