@@ -44,6 +44,13 @@ foreach(stage IN LISTS PERCEPTIVE_STAGES)
 endforeach()
 set(PERCEPTIVE_LIBRARY_COMPONENTS "${PERCEPTIVE_LIBRARY_COMPONENTS}" PARENT_SCOPE)
 
+# The pruned foothold search must sum its terms to the same bits as the brute-force reference: no fused
+# multiply-add contraction there (GCC contracts by default when the target has FMA, e.g. -march=native).
+if(TARGET perceptive_foothold AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/foothold/foothold_optimizer.cpp
+    TARGET_DIRECTORY perceptive_foothold PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+endif()
+
 add_library(perceptive INTERFACE)
 add_library(perceptive::perceptive ALIAS perceptive)
 set_target_properties(perceptive PROPERTIES EXPORT_NAME perceptive)
