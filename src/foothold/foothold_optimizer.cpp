@@ -171,8 +171,33 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
   FootholdCost best_cost;
   Eigen::Vector3d best_p = Eigen::Vector3d::Zero();
 
-  // Evaluates one cell; returns nothing, updates best. The sums are formed in one fixed order in both
-  // modes, so equal cells give bit-identical totals.
+  // One definition per objective and constraint, used by both modes: the same expressions in the same
+  // order give bit-identical terms and totals.
+  const auto defaultLegConfiguration = [&](const Eigen::Vector3d& p) {  // eq. (2)
+    return w.default_leg_configuration * ((s.A - p).norm() + (s.B - p).norm());
+  };
+  const auto previousFoothold = [&](const Eigen::Vector3d& p) {  // eq. (8)
+    return lq.has_previous ? w.previous_foothold * (lq.p_previous - p).norm() : 0.0;
+  };
+  const auto legOverExtension = [&](const Eigen::Vector3d& p) {  // eq. (9)
+    return w.leg_over_extension * ((s.thigh_lo - p).norm() + (s.thigh_td - p).norm());
+  };
+  const auto pushOver = [&](const Eigen::Vector2d& xy) {  // eq. (6)
+    return s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;
+  };
+  const auto stepHeightHolds = [&](const Eigen::Vector2d& xy, const Eigen::Vector3d& p) {  // eq. (10)
+    const double h_obs =
+        std::max(maxOnLine(map, elev, xy, stance_xy, -kInf), std::max(p.z(), lq.p_stance.z()));
+    return h_obs - p.z() < hmax && h_obs - lq.p_stance.z() < hmax;
+  };
+  const auto take = [&](double total, const CellKey& key, const FootholdCost& c, const Eigen::Vector3d& p) {
+    best.cost = total;
+    best.key = key;
+    best_cost = c;
+    best_p = p;
+  };
+
+  // Evaluates one cell and updates the best.
   const auto evaluate = [&](const GridIndex& idx) {
     const int si = map.storageIndex(idx);
     const float hf = elev[si];
@@ -183,24 +208,23 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
     const CellKey key{map.cornerCellX() + idx.ix, map.cornerCellY() + idx.iy};
     const float sf = score[si];
     const double s_cell = std::isfinite(sf) ? static_cast<double>(sf) : 1.0;
+    FootholdCost c;
 
     if (!prune) {
       // Reference, in the paper's order: constraints (eq. (10), eq. (11)), then every objective.
-      const double h_obs = std::max(maxOnLine(map, elev, xy, stance_xy, -kInf), std::max(p.z(), lq.p_stance.z()));
-      bool feasible = h_obs - p.z() < hmax && h_obs - lq.p_stance.z() < hmax;  // eq. (10)
+      bool feasible = stepHeightHolds(xy, p);
       double dist_sum = 0.0;
       for (const Eigen::Vector3d& o : s.others) {
         const double dj = (o - p).norm();
         feasible = feasible && dj > dmin;  // eq. (11)
         dist_sum += dj;
       }
-      FootholdCost c;
-      c.default_leg_configuration = w.default_leg_configuration * ((s.A - p).norm() + (s.B - p).norm());  // (2)
-      c.foothold_score = w.foothold_score * s_cell;                                                    // (5)
-      c.previous_foothold = lq.has_previous ? w.previous_foothold * (lq.p_previous - p).norm() : 0.0;  // (8)
-      c.leg_over_extension = w.leg_over_extension * ((s.thigh_lo - p).norm() + (s.thigh_td - p).norm());  // (9)
-      c.support_area = w.support_area / dist_sum;                                                      // (7)
-      c.push_over = s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;         // (6)
+      c.default_leg_configuration = defaultLegConfiguration(p);
+      c.foothold_score = w.foothold_score * s_cell;  // eq. (5)
+      c.previous_foothold = previousFoothold(p);
+      c.leg_over_extension = legOverExtension(p);
+      c.support_area = w.support_area / dist_sum;  // eq. (7)
+      c.push_over = pushOver(xy);
       feasible = feasible && optionalConstraintsHold(lq, map, elev, i, p);
       if (!feasible) {
         ++out.cells_infeasible;
@@ -208,12 +232,7 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
       }
       const double total = c.default_leg_configuration + c.foothold_score + c.previous_foothold +
                            c.leg_over_extension + c.support_area + c.push_over;
-      if (best.beatenBy(total, key)) {
-        best.cost = total;
-        best.key = key;
-        best_cost = c;
-        best_p = p;
-      }
+      if (best.beatenBy(total, key)) take(total, key, c, p);
       return;
     }
 
@@ -227,38 +246,33 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
       }
       dist_sum += dj;
     }
-    FootholdCost c;
-    c.default_leg_configuration = w.default_leg_configuration * ((s.A - p).norm() + (s.B - p).norm());
+    c.default_leg_configuration = defaultLegConfiguration(p);
     double partial = c.default_leg_configuration;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
     c.foothold_score = w.foothold_score * s_cell;
     partial += c.foothold_score;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
-    c.previous_foothold = lq.has_previous ? w.previous_foothold * (lq.p_previous - p).norm() : 0.0;
+    c.previous_foothold = previousFoothold(p);
     partial += c.previous_foothold;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
-    c.leg_over_extension = w.leg_over_extension * ((s.thigh_lo - p).norm() + (s.thigh_td - p).norm());
+    c.leg_over_extension = legOverExtension(p);
     partial += c.leg_over_extension;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
     c.support_area = w.support_area / dist_sum;
     partial += c.support_area;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
-    const double h_obs = std::max(maxOnLine(map, elev, xy, stance_xy, -kInf), std::max(p.z(), lq.p_stance.z()));
-    if (!(h_obs - p.z() < hmax && h_obs - lq.p_stance.z() < hmax)) {  // eq. (10)
+    if (!stepHeightHolds(xy, p)) {
       ++out.cells_infeasible;
       return;
     }
-    c.push_over = s.push_over ? w.push_over * maxOnLine(map, score, prev_xy, xy, 1.0) : 0.0;
+    c.push_over = pushOver(xy);
     partial += c.push_over;
     if (!best.beatenBy(partial, key)) return void(++out.cells_pruned);
     if (!optionalConstraintsHold(lq, map, elev, i, p)) {
       ++out.cells_infeasible;
       return;
     }
-    best.cost = partial;
-    best.key = key;
-    best_cost = c;
-    best_p = p;
+    take(partial, key, c, p);
   };
 
   if (prune) {
@@ -342,6 +356,14 @@ FootholdSearchProvider::FootholdSearchProvider(const FootholdOptimizerParams& pa
 void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
                                              FootholdBatchResult& result) noexcept {
   const auto* map = dynamic_cast<const GridMap*>(query.terrain);
+  if (map == nullptr) {
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      result.status[i] = query.requested[i] ? FootholdStatus::kNoTerrain : FootholdStatus::kNotRequested;
+      last_.legs[i] = FootholdLegResult{};
+      last_.legs[i].status = result.status[i];
+    }
+    return;
+  }
   const Eigen::Vector3d up = foot_point_height_m_ * Eigen::Vector3d::UnitZ();
   for (std::size_t i = 0; i < kNumLegs; ++i) {
     FootholdLegQuery& l = q_.legs[i];
@@ -361,14 +383,6 @@ void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
     q_.p_feet_measured[i] = query.p_W_foot_measured[i] - up;
   }
   q_.n_plane = query.n_plane_W;
-  if (map == nullptr) {
-    for (std::size_t i = 0; i < kNumLegs; ++i) {
-      result.status[i] = query.requested[i] ? FootholdStatus::kNoTerrain : FootholdStatus::kNotRequested;
-      last_.legs[i] = FootholdLegResult{};
-      last_.legs[i].status = result.status[i];
-    }
-    return;
-  }
   optimizer_.search(q_, *map, last_);
   for (std::size_t i = 0; i < kNumLegs; ++i) {
     result.status[i] = last_.legs[i].status;
