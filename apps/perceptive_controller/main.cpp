@@ -307,8 +307,9 @@ int main(int argc, char** argv) {
       l["terrain_ticks"] = c.terrain_ticks;
       l["foothold_provider_calls"] = c.foothold_provider_calls;
       Json fs = Json::object();
-      const char* status_names[kNumFootholdStatus] = {"ok", "not_requested", "no_terrain", "no_feasible_cell", "failed"};
-      for (std::size_t k = 0; k < kNumFootholdStatus; ++k) fs[status_names[k]] = c.foothold_status_counts[k];
+      for (std::size_t k = 0; k < kNumFootholdStatus; ++k) {
+        fs[footholdStatusName(static_cast<FootholdStatus>(k))] = c.foothold_status_counts[k];
+      }
       l["foothold_status_counts"] = fs;
       // Touch-downs whose foothold the search moved off the nominal of eq. (12) (horizontal distance).
       Json disp = Json::object();

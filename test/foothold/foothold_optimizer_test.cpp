@@ -329,6 +329,15 @@ TEST(FootholdOptimizer, FallbacksNominalOffTheMapNoFeasibleCellAndNotRequested) 
   EXPECT_EQ(r.legs[2].status, FootholdStatus::kFailed);
 }
 
+TEST(FootholdStatus, NamesForReports) {
+  EXPECT_STREQ(footholdStatusName(FootholdStatus::kOk), "ok");
+  EXPECT_STREQ(footholdStatusName(FootholdStatus::kNotRequested), "not_requested");
+  EXPECT_STREQ(footholdStatusName(FootholdStatus::kNoTerrain), "no_terrain");
+  EXPECT_STREQ(footholdStatusName(FootholdStatus::kNoFeasibleCell), "no_feasible_cell");
+  EXPECT_STREQ(footholdStatusName(FootholdStatus::kFailed), "failed");
+  EXPECT_STREQ(footholdStatusName(static_cast<FootholdStatus>(kNumFootholdStatus)), "unknown");
+}
+
 TEST(FootholdOptimizer, InvalidParametersThrow) {
   FootholdOptimizerParams p = defaultParams();
   p.foothold.weights.support_area = -1.0;

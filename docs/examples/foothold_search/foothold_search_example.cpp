@@ -83,13 +83,12 @@ int main(int argc, char** argv) {
   std::nth_element(us.begin(), us.begin() + us.size() / 2, us.end());
 
   const char* names[4] = {"LF", "RF", "LH", "RH"};
-  const char* status[5] = {"ok", "not_requested", "no_terrain", "no_feasible_cell", "failed"};
   std::printf("leg status            x       y       z   |p-p_nom|  dlc    score  push   support prev   ext    total  visited pruned\n");
   for (std::size_t i = 0; i < perceptive::kNumLegs; ++i) {
     const perceptive::FootholdLegResult& l = r.legs[i];
     const perceptive::FootholdCost& c = l.cost;
     std::printf("%-3s %-16s %7.3f %7.3f %7.3f %8.3f  %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %7u %6u\n", names[i],
-                status[static_cast<int>(l.status)], l.p.x(), l.p.y(), l.p.z(), (l.p - l.p_nom).head<2>().norm(),
+                perceptive::footholdStatusName(l.status), l.p.x(), l.p.y(), l.p.z(), (l.p - l.p_nom).head<2>().norm(),
                 c.default_leg_configuration, c.foothold_score, c.push_over, c.support_area, c.previous_foothold,
                 c.leg_over_extension, c.total(), l.cells_visited, l.cells_pruned);
   }

@@ -61,6 +61,15 @@ enum class FootholdStatus : std::uint8_t {
 /// Number of FootholdStatus values (for counters indexed by status).
 inline constexpr std::size_t kNumFootholdStatus = 5;
 
+/// Name of a status for reports: "ok", "not_requested", "no_terrain", "no_feasible_cell", "failed"
+/// ("unknown" for a value out of range).
+inline const char* footholdStatusName(FootholdStatus status) noexcept {
+  constexpr const char* kNames[kNumFootholdStatus] = {"ok", "not_requested", "no_terrain", "no_feasible_cell",
+                                                      "failed"};
+  const auto k = static_cast<std::size_t>(status);
+  return k < kNumFootholdStatus ? kNames[k] : "unknown";
+}
+
 /// What the provider returns per leg.
 struct FootholdBatchResult {
   std::array<Eigen::Vector3d, kNumLegs> p_W{};  ///< foothold (foot point in W [m]) where status == kOk
