@@ -1,7 +1,10 @@
 #include "app_util.hpp"
 
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <climits>
 #include <cstdlib>
@@ -55,6 +58,24 @@ std::string defaultRepoRoot() {
   std::string root = exe.empty() ? "" : findRepoRoot(dirName(exe));
   if (root.empty()) root = findRepoRoot(".");
   return root;
+}
+
+std::string repoPath(const std::string& repo, const std::string& path) {
+  return (!path.empty() && path[0] == '/') ? path : repo + "/" + path;
+}
+
+void installStopHandler(void (*handler)(int)) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::int64_t monotonicNs() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
 }  // namespace perceptive::app

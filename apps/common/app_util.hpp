@@ -2,6 +2,7 @@
 /// \file
 /// Small helpers shared by the apps: the LCM URL, locating the repository and the executables.
 /// (Command-line helpers: cli.hpp; JSON files: json_file.hpp.)
+#include <cstdint>
 #include <string>
 
 namespace perceptive::app {
@@ -24,5 +25,11 @@ bool pathExists(const std::string& path);
 std::string findRepoRoot(const std::string& start_dir);
 /// findRepoRoot from the executable's directory, then from the current directory; "" if neither.
 std::string defaultRepoRoot();
+/// `path` itself if absolute, else `repo`/`path` (config files name repository-relative paths).
+std::string repoPath(const std::string& repo, const std::string& path);
+/// Installs `handler` for SIGINT and SIGTERM (sigaction, empty mask): the apps' stop request.
+void installStopHandler(void (*handler)(int));
+/// CLOCK_MONOTONIC in nanoseconds (the apps' wall-clock timing).
+std::int64_t monotonicNs() noexcept;
 
 }  // namespace perceptive::app

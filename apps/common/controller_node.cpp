@@ -11,17 +11,12 @@
 #include <future>
 #include <sstream>
 
+#include "app_util.hpp"
 #include "channels.hpp"
 
 namespace perceptive::app {
 
 namespace {
-
-std::int64_t monotonicNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
 
 timespec toTimespec(std::int64_t ns) {
   timespec ts{};

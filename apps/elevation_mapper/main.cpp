@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
     const AppConfig apps = loadAppConfig(config_dir + "/apps.yaml");
     if (max_points == 0) max_points = apps.max_point_cloud_points;
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
-    const std::string urdf = (!robot.urdf.empty() && robot.urdf[0] == '/') ? robot.urdf : repo + "/" + robot.urdf;
+    const std::string urdf = repoPath(repo, robot.urdf);
     model = std::make_unique<RobotModel>(RobotModel::fromUrdfFile(urdf));
   } catch (const std::exception& e) {
     std::cerr << "elevation_mapper: " << e.what() << "\n";
@@ -146,11 +146,7 @@ int main(int argc, char** argv) {
     std::cerr << "elevation_mapper: cannot start LCM on '" << lcm_url << "'\n";
     return 3;
   }
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  installStopHandler(onSignal);
 
   MapperNode node(lcm, mapping, foothold, *model, max_points);
   node.start();

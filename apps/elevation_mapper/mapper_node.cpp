@@ -7,18 +7,13 @@
 #include <chrono>
 #include <cmath>
 
+#include "app_util.hpp"
 #include "channels.hpp"
 #include "lcm_bounds.hpp"
 
 namespace perceptive::app {
 
 namespace {
-
-std::int64_t nowNs() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
-}
 
 void onCloudRaw(const lcm::ReceiveBuffer* rbuf, const std::string&, MapperNode* node) {
   node->receiveCloud(rbuf->data, rbuf->data_size);
@@ -165,7 +160,7 @@ bool MapperNode::mapLatest() noexcept {
   mapped_seq_ = slot.seq;
   const perceptive_lcm::point_cloud_t& c = slot.cloud;
 
-  const std::int64_t t0 = nowNs();
+  const std::int64_t t0 = monotonicNs();
   PointCloudInput in;
   in.t_s = 1e-6 * static_cast<double>(c.utime);
   in.p_WS = Eigen::Vector3d(c.p_WS[0], c.p_WS[1], c.p_WS[2]);
@@ -182,7 +177,7 @@ bool MapperNode::mapLatest() noexcept {
   }
   const ElevationUpdateStats st = mapping_.update(in);
   layers_.compute(mapping_.map());  // in-painting, normals, slope, eq. (5) score
-  const std::int64_t t1 = nowNs();
+  const std::int64_t t1 = monotonicNs();
   update_us_.add(1e-3 * static_cast<double>(t1 - t0));
   ++map_updates_;
   points_received_ += st.points;
@@ -200,7 +195,7 @@ bool MapperNode::mapLatest() noexcept {
   } else {
     ++maps_published_;
   }
-  cycle_us_.add(1e-3 * static_cast<double>(nowNs() - t0));
+  cycle_us_.add(1e-3 * static_cast<double>(monotonicNs() - t0));
   return true;
 }
 

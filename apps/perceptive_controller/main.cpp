@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
     ControllerConfig ccfg = loadControllerConfig(config_dir + "/controller.yaml");
     period_s = 1.0 / ccfg.control_rate_hz;
-    const std::string urdf = (!robot.urdf.empty() && robot.urdf[0] == '/') ? robot.urdf : repo + "/" + robot.urdf;
+    const std::string urdf = repoPath(repo, robot.urdf);
     RobotModelOptions mopt;
     mopt.armature = JointArmature::fromPerType(robot.armature_kgm2);  // one per joint, as configured
     const RobotModel model = RobotModel::fromUrdfFile(urdf, mopt);
@@ -188,11 +188,7 @@ int main(int argc, char** argv) {
     return 3;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  installStopHandler(onSignal);
 
   ControllerNode node(lcm, *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
   if (map_handoff) node.setMapHandoff(map_handoff.get(), map_timeout_s);

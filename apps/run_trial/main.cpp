@@ -314,11 +314,7 @@ int main(int argc, char** argv) {
   const std::string stats_path = tmp + "/controller_stats.json";
   const std::string mapper_path = tmp + "/mapper_summary.json";
 
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  installStopHandler(onSignal);
 
   char vel[128];
   std::snprintf(vel, sizeof vel, "%.17g,%.17g,%.17g", command[0], command[1], command[2]);
