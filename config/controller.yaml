@@ -32,6 +32,20 @@ swing:
   apex_height_m: 0.10
   obstacle_clearance_m: 0.05
   touchdown_velocity_mps: 0.05   # downward foot speed at touch-down
+  # Shaped swings next to mapped obstacles (perceptive only, locomotion.swing_clearance;
+  # include/perceptive/gait/swing_clearance.hpp): the least shaped swing, between the nominal splines and
+  # a "box" (rise, move at the apex, descend), whose foot stays clearance_m above the terrain within
+  # window_m of it. Lift first in front of a riser, land last past an edge.
+  path_clearance:
+    clearance_m: 0.03            # foot's lowest point above nearby terrain
+    window_m: 0.06               # terrain this close to the foot centre counts (foot radius 0.03 + 0.03)
+    lateral_m: 0.03              # half-width of the sampled corridor (the foot radius)
+    endpoint_tolerance_m: 0.02   # next to an end point, terrain this little above its ground is ground
+    xy_begin_max: 0.2            # boxiest shape, fractions of the swing: horizontal motion from 0.2 ...
+    xy_end_min: 0.8              # ... to 0.8,
+    apex_begin_min: 0.3          # apex reached at 0.3 ...
+    apex_end_max: 0.7            # ... and left at 0.7
+    levels: 4                    # shapes per side between nominal and boxiest
 
 # Torso and default leg configuration, eqs. (3)-(4).
 torso:
@@ -73,6 +87,7 @@ locomotion:
   # tasks and no gait adaptation).
   terrain_normals: true          # friction cones along the terrain normal at each foot
   gait_adaptation: true          # eqs. (13)-(14): swing extension from the swing-over heights
+  swing_clearance: true          # shaped swings next to mapped obstacles (swing.path_clearance)
   early_touchdown: true          # a measured contact late in the swing ends it
   early_touchdown_min_phase: 0.6
   late_touchdown: false          # keep swinging down when no contact at the scheduled touch-down

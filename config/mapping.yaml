@@ -40,3 +40,13 @@ visibility_cleanup:
   clearance_m: 0.03
   ray_stride: 8
   skip_cells: 2
+
+# Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| above the
+# threshold: an edge, not a plane or a slope), in-painted cells near the bend take the nearer of the max
+# and the min of their 7 x 7 neighbourhood. In-painting across an occluded step edge leaves a ramp; this
+# turns it back into a step between the measured levels. Measured cells are never changed.
+edge_sharpening:
+  enabled: true     # off: in-painted ramps across occluded edges stay ramps
+  laplacian_threshold_m: 0.005   # 4-neighbour Laplacian of the smoothed layer [m]
+  blur_sigma_cells: 1.0
+  window_radius_cells: 3         # strips up to ~6 cells wide

@@ -62,7 +62,7 @@ MapperNode::MapperNode(lcm::LCM& lcm, const MappingConfig& mapping, const Footho
     : lcm_(lcm),
       max_points_(max_points),
       mapping_(mapping),
-      layers_(mapping_.map(), foothold),
+      layers_(mapping_.map(), foothold, mapping.edge_sharpening),
       body_(model),
       clouds_(makeSlot(max_points)) {
   const GridMap& map = mapping_.map();

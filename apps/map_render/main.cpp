@@ -133,7 +133,9 @@ int main(int argc, char** argv) {
         if (map.layerIndex("elevation") < 0) {
           throw ConfigError(map_in + ": key 'layers': expected an 'elevation' layer (or score and normals), got none");
         }
-        TerrainLayers(map, loadFootholdConfig(repo + "/config/foothold.yaml")).compute(map);
+        TerrainLayers(map, loadFootholdConfig(repo + "/config/foothold.yaml"),
+                      loadMappingConfig(repo + "/config/mapping.yaml").edge_sharpening)
+            .compute(map);
       }
       std::cout << "map_render: " << map_in << ", " << map.sizeX() << " x " << map.sizeY() << " cells of "
                 << map.resolution() << " m\n";

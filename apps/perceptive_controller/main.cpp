@@ -44,6 +44,89 @@ namespace {
 using namespace perceptive;
 using namespace perceptive::app;
 
+/// Diagnostic trace (--trace FILE): after every tick of a LocomotionController, the measured foot points
+/// (forward kinematics of the state), the swing references and the footholds, into rows preallocated for
+/// max_rows ticks (later ticks are dropped, nothing allocates in the tick); written as CSV at exit.
+class TracingController final : public Controller {
+ public:
+  static constexpr std::size_t kCols = 1 + 4 * (1 + 3 + 3 + 3) + 12;
+  TracingController(Controller& inner, const LocomotionController& loco, const RobotModel& model,
+                    std::size_t max_rows)
+      : inner_(inner), loco_(loco), model_(model), data_(model) {
+    rows_.reserve(max_rows * kCols);
+    max_rows_ = max_rows;
+  }
+  void reset(const RobotState& state) noexcept override { inner_.reset(state); }
+  ControlStatus update(const RobotState& state, const OperatorCommand& command, JointCommand& out) noexcept override {
+    const ControlStatus st = inner_.update(state, command, out);
+    if (rows_.size() / kCols < max_rows_) {
+      Vector19d q;
+      q.head<3>() = state.p_WB;
+      q(3) = state.q_WB.w();
+      q(4) = state.q_WB.x();
+      q(5) = state.q_WB.y();
+      q(6) = state.q_WB.z();
+      q.tail<12>() = state.q_j;
+      forwardKinematics(model_, data_, q);
+      rows_.push_back(state.t_s);
+      for (std::size_t i = 0; i < kNumLegs; ++i) {
+        rows_.push_back(loco_.contactState()[i] ? 1.0 : 0.0);
+        for (int k = 0; k < 3; ++k) rows_.push_back(data_.p_WF[i](k));
+        for (int k = 0; k < 3; ++k) rows_.push_back(loco_.wbcInput().p_WF_des[i](k));
+        for (int k = 0; k < 3; ++k) rows_.push_back(loco_.footholds()[i](k));
+      }
+      // The total joint torque the actuators apply for this command at this state (eq. (15)).
+      for (int j = 0; j < 12; ++j) {
+        rows_.push_back(out.tau_ff(j) + out.kp(j) * (out.q_des(j) - state.q_j(j)) + out.kd(j) * (out.qd_des(j) - state.qd_j(j)));
+      }
+    }
+    return st;
+  }
+  void write(const std::string& path) const {
+    FILE* f = std::fopen(path.c_str(), "w");
+    if (f == nullptr) {
+      std::cerr << "perceptive_controller: --trace " << path << ": " << std::strerror(errno) << "\n";
+      return;
+    }
+    std::fprintf(f, "t");
+    for (const char* leg : {"LF", "RF", "LH", "RH"}) {
+      std::fprintf(f, ",%s_contact,%s_x,%s_y,%s_z,%s_xdes,%s_ydes,%s_zdes,%s_xfh,%s_yfh,%s_zfh", leg, leg, leg, leg,
+                   leg, leg, leg, leg, leg, leg);
+    }
+    for (const char* leg : {"LF", "RF", "LH", "RH"}) {
+      for (const char* jn : {"HAA", "HFE", "KFE"}) std::fprintf(f, ",%s_%s_tau", leg, jn);
+    }
+    std::fprintf(f, "\n");
+    for (std::size_t r = 0; r + kCols <= rows_.size(); r += kCols) {
+      for (std::size_t c = 0; c < kCols; ++c) std::fprintf(f, c == 0 ? "%.4f" : ",%.4f", rows_[r + c]);
+      std::fprintf(f, "\n");
+    }
+    std::fclose(f);
+    // The terrain of the last tick, sampled every 1 cm over 1.6 m x 1.6 m around the last LF foot position.
+    const Terrain* terrain = loco_.terrain();
+    if (terrain == nullptr || rows_.size() < kCols) return;
+    FILE* g = std::fopen((path + ".terrain.csv").c_str(), "w");
+    if (g == nullptr) return;
+    const double cx = rows_[rows_.size() - kCols + 2], cy = rows_[rows_.size() - kCols + 3];  // LF foot
+    std::fprintf(g, "x,y,h\n");
+    for (int i = -80; i <= 80; ++i) {
+      for (int j = -80; j <= 80; ++j) {
+        const Eigen::Vector2d p(cx + 0.01 * i, cy + 0.01 * j);
+        if (terrain->isValid(p)) std::fprintf(g, "%.3f,%.3f,%.4f\n", p.x(), p.y(), terrain->height(p));
+      }
+    }
+    std::fclose(g);
+  }
+
+ private:
+  Controller& inner_;
+  const LocomotionController& loco_;
+  const RobotModel& model_;
+  RobotData data_;
+  std::vector<double> rows_;
+  std::size_t max_rows_ = 0;
+};
+
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop.store(true); }
 
@@ -88,6 +171,9 @@ int main(int argc, char** argv) {
   app.add_option("--config-dir", config_dir, "configuration directory")->default_str("<repo>/config");
   app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
   app.add_option("--stats", stats_path, "write the loop statistics as JSON at exit")->default_str("none");
+  std::string trace_path;
+  app.add_option("--trace", trace_path, "diagnostics: write per-tick feet, swing references and footholds "
+                 "(CSV, first 60 s) at exit")->default_str("none");
   app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
   app.add_option("--planner-poll-us", planner_poll_us,
                  "realtime: the planner thread checks for a new plan request this often [us]")
@@ -152,6 +238,7 @@ int main(int argc, char** argv) {
         // The paper's blind trot (footnote 4): no map-dependent tasks and no gait adaptation.
         lp.terrain_normals = false;
         lp.gait_adaptation = false;
+        lp.swing_clearance = false;
       }
       auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, lp);
       if (pipeline == "perceptive" && map_arg == "on") {
@@ -190,7 +277,14 @@ int main(int argc, char** argv) {
 
   installStopHandler(onSignal);
 
-  ControllerNode node(lcm, *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
+  std::unique_ptr<TracingController> tracer;
+  std::unique_ptr<RobotModel> trace_model;
+  if (!trace_path.empty() && locomotion != nullptr) {
+    trace_model = std::make_unique<RobotModel>(locomotion->model());
+    tracer = std::make_unique<TracingController>(*controller, *locomotion, *trace_model,
+                                                 static_cast<std::size_t>(60.0 / period_s));
+  }
+  ControllerNode node(lcm, tracer ? static_cast<Controller&>(*tracer) : *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
   if (map_handoff) node.setMapHandoff(map_handoff.get(), map_timeout_s);
   std::string scheduling = "lockstep (event driven in the LCM thread)";
   std::unique_ptr<LockstepPlanner> lockstep_planner;
@@ -236,6 +330,7 @@ int main(int argc, char** argv) {
   }
   node.stop();
   if (planner) planner->stop();
+  if (tracer) tracer->write(trace_path);
 
   const LoopStats& stats = node.stats();
   std::cerr << "perceptive_controller: stopped after " << stats.ticks() << " ticks ("
@@ -314,6 +409,11 @@ int main(int argc, char** argv) {
       disp["mean_m"] = c.touchdowns > 0 ? Json(c.sum_foothold_displacement_m / static_cast<double>(c.touchdowns)) : Json(nullptr);
       disp["max_m"] = c.touchdowns > 0 ? Json(c.max_foothold_displacement_m) : Json(nullptr);
       l["foothold_displacement"] = disp;
+      // Shaped swings (swing.path_clearance): lift first / land last next to mapped obstacles.
+      l["swings"] = {{"started", c.swings_started},
+                     {"lift_first", c.swings_lift_first},
+                     {"land_last", c.swings_land_last},
+                     {"ticks_unclear", c.swing_ticks_unclear}};
       j["locomotion"] = l;
       Json pl = Json::object();
       if (planner) {

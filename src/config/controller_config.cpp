@@ -50,6 +50,19 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   c.swing.obstacle_clearance_m = swing.number("obstacle_clearance_m", ValueRange::nonNegative());
   c.swing.touchdown_velocity_mps =
       swing.numberOr("touchdown_velocity_mps", c.swing.touchdown_velocity_mps, ValueRange::nonNegative());
+  if (swing.has("path_clearance")) {
+    const YamlSection pc = swing.section("path_clearance");
+    auto& q = c.swing.path_clearance;
+    q.clearance_m = pc.numberOr("clearance_m", q.clearance_m, ValueRange::nonNegative());
+    q.window_m = pc.numberOr("window_m", q.window_m, ValueRange::positive());
+    q.lateral_m = pc.numberOr("lateral_m", q.lateral_m, ValueRange::nonNegative());
+    q.endpoint_tolerance_m = pc.numberOr("endpoint_tolerance_m", q.endpoint_tolerance_m, ValueRange::nonNegative());
+    q.xy_begin_max = pc.numberOr("xy_begin_max", q.xy_begin_max, ValueRange{0.0, 1.0, true, false});
+    q.apex_begin_min = pc.numberOr("apex_begin_min", q.apex_begin_min, ValueRange{0.0, 1.0, false, false});
+    q.xy_end_min = pc.numberOr("xy_end_min", q.xy_end_min, ValueRange{0.0, 1.0, false, true});
+    q.apex_end_max = pc.numberOr("apex_end_max", q.apex_end_max, ValueRange{0.0, 1.0, false, false});
+    q.levels = static_cast<int>(pc.integerOr("levels", q.levels, ValueRange::closed(1, 20)));
+  }
 
   const YamlSection torso = root.section("torso");
   c.torso.nominal_height_m = torso.number("nominal_height_m", ValueRange::positive());
@@ -84,6 +97,7 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   l.max_yaw_lead_rad = loco.number("max_yaw_lead_rad", ValueRange::positive());
   l.terrain_normals = loco.boolean("terrain_normals");
   l.gait_adaptation = loco.boolean("gait_adaptation");
+  l.swing_clearance = loco.booleanOr("swing_clearance", l.swing_clearance);
   l.early_touchdown = loco.boolean("early_touchdown");
   l.early_touchdown_min_phase = loco.number("early_touchdown_min_phase", ValueRange::unitInterval());
   l.late_touchdown = loco.boolean("late_touchdown");

@@ -40,6 +40,15 @@ MappingConfig loadMappingConfig(const std::string& path) {
   c.visibility_cleanup.ray_stride = vis.integer("ray_stride", ValueRange::atLeast(1));
   c.visibility_cleanup.skip_cells = vis.integer("skip_cells", ValueRange::atLeast(0));
 
+  if (root.has("edge_sharpening")) {
+    const YamlSection es = root.section("edge_sharpening");
+    auto& e = c.edge_sharpening;
+    e.enabled = es.booleanOr("enabled", e.enabled);
+    e.laplacian_threshold_m = es.numberOr("laplacian_threshold_m", e.laplacian_threshold_m, ValueRange::positive());
+    e.blur_sigma_cells = es.numberOr("blur_sigma_cells", e.blur_sigma_cells, ValueRange::closed(0.1, 5.0));
+    e.window_radius_cells = es.integerOr("window_radius_cells", e.window_radius_cells, ValueRange::closed(1, 20));
+  }
+
   file.checkNoUnknownKeys();
   return c;
 }

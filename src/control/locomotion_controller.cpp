@@ -82,6 +82,23 @@ SwingTrajectoryParams swingParams(const SwingConfig& c, double apex_fraction) {
   return p;
 }
 
+SwingClearanceParams clearanceParams(const SwingConfig& c, const LocomotionControllerParams& l) {
+  SwingClearanceParams p;
+  const auto& q = c.path_clearance;
+  p.path_clearance_m = q.clearance_m;
+  p.window_m = q.window_m;
+  p.lateral_m = q.lateral_m;
+  p.endpoint_tolerance_m = q.endpoint_tolerance_m;
+  p.foot_bottom_m = std::max(0.0, l.foot_point_height_m);
+  p.xy_begin_max = q.xy_begin_max;
+  p.apex_begin_min = q.apex_begin_min;
+  p.xy_end_min = q.xy_end_min;
+  p.apex_end_max = q.apex_end_max;
+  p.levels = q.levels;
+  validateSwingClearanceParams(p, l.swing_apex_fraction);
+  return p;
+}
+
 ContactScheduleParams scheduleParams(const FootholdConfig& f) {
   ContactScheduleParams p;
   p.obstacle_gain_s_per_m = f.k_o;  // eq. (14)
@@ -138,6 +155,7 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
       schedule_(scheduleParams(foothold)),
       swing_{{SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)),
               SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction))}},
+      clearance_(clearanceParams(config.swing, params)),
       wbc_(model_, makeWbcParams(config, robot)),
       impedance_(model_, makeJointImpedanceParams(config.impedance)),
       planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp))),
@@ -639,10 +657,28 @@ void LocomotionController::stageSwing(double t) noexcept {
     }
     const double t_td = schedule_.nextTouchdownTime(leg);
     const Eigen::Vector3d aim = target - params_.touchdown_penetration_m * Eigen::Vector3d::UnitZ();
-    if (schedule_.liftedOff(leg)) {
-      swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, aim, h_obstacle);
+    SwingShape shape = SwingShape::nominal(params_.swing_apex_fraction);
+    const bool lifted_off = schedule_.liftedOff(leg);
+    if (terrain_ != nullptr && params_.swing_clearance) {
+      // Lift first / land last next to mapped obstacles (swing_clearance.hpp).
+      sampleSwingEnvelope(*terrain_, p_stance.head<2>(), target.head<2>(), clearance_, envelope_);
+      const double fph = params_.foot_point_height_m;
+      const double z_lo = p_stance.z();  // the lift-off point (the stance foot of this swing)
+      const SwingShapeChoice c =
+          chooseSwingShape(envelope_, params_.swing_apex_fraction, z_lo, swing_[i].apexHeightFor(z_lo, aim.z(), h_obstacle),
+                           aim.z(), p_stance.z() - fph, target.z() - fph, clearance_);
+      shape = c.shape;
+      if (!c.clear) ++counters_.swing_ticks_unclear;
+      if (lifted_off) {
+        counters_.swings_lift_first += c.lift_level > 0 ? 1 : 0;
+        counters_.swings_land_last += c.land_level > 0 ? 1 : 0;
+      }
+    }
+    if (lifted_off) {
+      ++counters_.swings_started;
+      swing_[i].start(schedule_.lastLiftoffTime(leg), t_td, p_stance, aim, h_obstacle, shape);
     } else {
-      swing_[i].replan(t, t_td, aim, h_obstacle);
+      swing_[i].replan(t, t_td, aim, h_obstacle, shape);
     }
     swing_[i].evaluate(t, wbc_in_.p_WF_des[i], wbc_in_.v_WF_des[i], wbc_in_.a_WF_des[i]);
   }

@@ -17,12 +17,13 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 struct TerrainLayers::Images {
   cv::Mat h_, unknown_mask_, filled_, gx_, gy_, s_, mean_s_, mean_s2_, mean_h_, tmp_;
   cv::Mat h16_, out16_;  // 16-bit images for cv::inpaint
+  cv::Mat blur_, lap_, dil_, ero_, edge_, edge_near_;  // edge sharpening
 };
 
 TerrainLayers::~TerrainLayers() = default;
 
-TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold)
-    : score_(foothold.score), max_step_m_(foothold.max_step_height_m) {
+TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold, const EdgeSharpeningConfig& sharpening)
+    : score_(foothold.score), sharpening_(sharpening), max_step_m_(foothold.max_step_height_m) {
   elevation_ = map.layerIndex("elevation");
   if (elevation_ < 0) throw std::invalid_argument("TerrainLayers: the map has no 'elevation' layer");
   inpainted_ = map.addLayer("elevation_inpainted");
@@ -36,10 +37,13 @@ TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold)
   const int rows = map.sizeY(), cols = map.sizeX();
   im_ = std::make_unique<Images>();
   Images& I = *im_;
-  for (cv::Mat* m : {&I.h_, &I.filled_, &I.gx_, &I.gy_, &I.s_, &I.mean_s_, &I.mean_s2_, &I.mean_h_, &I.tmp_}) {
+  for (cv::Mat* m : {&I.h_, &I.filled_, &I.gx_, &I.gy_, &I.s_, &I.mean_s_, &I.mean_s2_, &I.mean_h_, &I.tmp_,
+                     &I.blur_, &I.lap_, &I.dil_, &I.ero_}) {
     m->create(rows, cols, CV_32F);
   }
   I.unknown_mask_.create(rows, cols, CV_8U);
+  I.edge_.create(rows, cols, CV_8U);
+  I.edge_near_.create(rows, cols, CV_8U);
   I.h16_.create(rows, cols, CV_16U);
   I.out16_.create(rows, cols, CV_16U);
 }
@@ -96,6 +100,40 @@ void TerrainLayers::compute(GridMap& map) noexcept {
       }
     } else {
       h_.copyTo(filled_);
+    }
+    // 1b. Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| >
+    //     threshold: an edge, not a plane or a slope), the in-painted cells within the window of such a
+    //     bend take the nearer of the maximum and the minimum of their window (ties: the maximum), so a
+    //     ramp in-painted across an occluded step edge becomes a step between the measured levels.
+    if (sharpening_.enabled && known < rows * cols) {
+      const float thr = static_cast<float>(sharpening_.laplacian_threshold_m);
+      // OpenCV's Gaussian kernel for a given sigma (CV_32F) has radius round(4 sigma); + 1 for the Laplacian.
+      const int border = static_cast<int>(std::lround(4.0 * sharpening_.blur_sigma_cells)) + 1;
+      const int w = 2 * static_cast<int>(sharpening_.window_radius_cells) + 1;
+      const cv::Mat kernel = cv::Mat::ones(w, w, CV_8U);
+      cv::GaussianBlur(filled_, I.blur_, cv::Size(0, 0), sharpening_.blur_sigma_cells, 0.0, cv::BORDER_REPLICATE);
+      cv::Laplacian(I.blur_, I.lap_, CV_32F, 1, 1.0, 0.0, cv::BORDER_REPLICATE);
+      // Cells within the smoothing kernel of the map border are no edge: the replicated border bends a slope.
+      const int b = std::min({border, rows / 2, cols / 2});
+      I.edge_.setTo(0);
+      for (int iy = b; iy < rows - b; ++iy) {
+        const float* l = I.lap_.ptr<float>(iy);
+        unsigned char* em = I.edge_.ptr<unsigned char>(iy);
+        for (int ix = b; ix < cols - b; ++ix) em[ix] = std::abs(l[ix]) > thr ? 255 : 0;
+      }
+      cv::dilate(I.edge_, I.edge_near_, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+      cv::dilate(filled_, I.dil_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+      cv::erode(filled_, I.ero_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+      for (int iy = 0; iy < rows; ++iy) {
+        float* f = filled_.ptr<float>(iy);
+        const float* d = I.dil_.ptr<float>(iy);
+        const float* e = I.ero_.ptr<float>(iy);
+        const unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
+        const unsigned char* en = I.edge_near_.ptr<unsigned char>(iy);
+        for (int ix = 0; ix < cols; ++ix) {
+          if (um[ix] != 0 && en[ix] != 0) f[ix] = d[ix] - f[ix] <= f[ix] - e[ix] ? d[ix] : e[ix];
+        }
+      }
     }
     const double r = map.resolution();
     // 2. Normals from Sobel gradients (a 3x3 Sobel of a plane is 8 r times its slope).

@@ -155,7 +155,16 @@ TEST(ControllerConfig, UnknownNestedKey) {
                                       "  apex_height_m: 0.10\n  apex_time: 0.5\n");
   EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
             p + ": key 'swing.apex_time': unknown key (allowed: apex_height_m, obstacle_clearance_m, "
-                "touchdown_velocity_mps)");
+                "touchdown_velocity_mps, path_clearance)");
+}
+
+TEST(ControllerConfig, SwingPathClearanceIsReadAndChecked) {
+  const ControllerConfig c = loadControllerConfig(std::string(PERCEPTIVE_SOURCE_DIR) + "/config/controller.yaml");
+  EXPECT_DOUBLE_EQ(c.swing.path_clearance.window_m, 0.06);
+  EXPECT_EQ(c.swing.path_clearance.levels, 4);
+  EXPECT_TRUE(c.locomotion.swing_clearance);
+  const std::string p = mutatedConfig("controller.yaml", "    window_m: 0.06", "    window_m: 0.0");
+  EXPECT_NE(configError([&] { loadControllerConfig(p); }).find("key 'swing.path_clearance.window_m'"), std::string::npos);
 }
 
 }  // namespace

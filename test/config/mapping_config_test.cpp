@@ -35,6 +35,16 @@ TEST(MappingConfig, ShippedFileLoads) {
   EXPECT_EQ(c.visibility_cleanup.clearance_m, 0.03);
   EXPECT_EQ(c.visibility_cleanup.ray_stride, 8);
   EXPECT_EQ(c.visibility_cleanup.skip_cells, 2);
+  EXPECT_TRUE(c.edge_sharpening.enabled);
+  EXPECT_EQ(c.edge_sharpening.laplacian_threshold_m, 0.005);
+  EXPECT_EQ(c.edge_sharpening.blur_sigma_cells, 1.0);
+  EXPECT_EQ(c.edge_sharpening.window_radius_cells, 3);
+}
+
+TEST(MappingConfig, EdgeSharpeningWindowMustBeAtLeastOneCell) {
+  const std::string p = test::mutatedConfig("mapping.yaml", "  window_radius_cells: 3", "  window_radius_cells: 0");
+  EXPECT_NE(test::configError([&] { loadMappingConfig(p); }).find("key 'edge_sharpening.window_radius_cells'"),
+            std::string::npos);
 }
 
 TEST(MappingConfig, DriftCompensationEnabledDefaultsToTrue) {

@@ -1,3 +1,4 @@
 perceptive_add_test(gait/contact_schedule_test.cpp)
 perceptive_add_test(gait/swing_trajectory_test.cpp)
 perceptive_add_test(gait/terrain_adaptation_test.cpp)
+perceptive_add_test(gait/swing_clearance_test.cpp)

@@ -115,6 +115,94 @@ TEST(TerrainLayersTest, AnOccludedStripIsInpaintedFromItsSurroundings) {
   EXPECT_TRUE(std::isnan(m.at(m.layerIndex("score"), {5, 5})));
 }
 
+// Edge sharpening (Sec. III): a 0.17 m step whose edge lies in a 3-cell occluded strip. In-painting alone
+// leaves a ramp across the strip; the shock filter turns it back into a step (every cell on one of the
+// two levels), and leaves the measured cells, a sharp step and a 20° slope as they were.
+TEST(TerrainLayersTest, EdgeSharpeningTurnsTheInpaintedRampAcrossAnOccludedStepBackIntoAStep) {
+  const double edge = 0.0175;  // between columns 23 and 24
+  int ramp_cells = 0, strips = 0;
+  // Occluded strips of 2 to 5 cells, the edge at each position inside them (the shadow behind a step
+  // edge or of a leg), steps up of 0.08 and 0.17 m.
+  for (const double rise : {0.08, 0.17}) {
+    for (int width = 2; width <= 5; ++width) {
+      for (int before = 0; before < width; ++before) {
+        GridMap m = sampled([&](const Eigen::Vector2d& p) { return p.x() < edge ? 0.0 : rise; });
+        const int e = m.layerIndex("elevation");
+        GridIndex at;
+        ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.001, 0.0), at));  // first cell of the high side
+        const int first = at.ix - 1 - before, last = first + width - 1;
+        for (int iy = 0; iy < m.sizeY(); ++iy) {
+          for (int ix = first; ix <= last; ++ix) m.at(e, {ix, iy}) = std::numeric_limits<float>::quiet_NaN();
+        }
+        EdgeSharpeningConfig off;
+        off.enabled = false;
+        GridMap ramp = m;
+        TerrainLayers(ramp, foothold(), off).compute(ramp);
+        const MappingConfig shipped = loadMappingConfig(std::string(PERCEPTIVE_SOURCE_DIR) + "/config/mapping.yaml");
+        TerrainLayers layers(m, foothold(), shipped.edge_sharpening);
+        layers.compute(m);
+        const int ip = m.layerIndex("elevation_inpainted");
+        const int iy = m.sizeY() / 2;
+        ++strips;
+        for (int ix = first; ix <= last; ++ix) {
+          const float v_ramp = ramp.at(ip, {ix, iy}), v = m.at(ip, {ix, iy});
+          if (v_ramp > 0.01f && v_ramp < rise - 0.01f) ++ramp_cells;
+          EXPECT_TRUE(std::abs(v) < 1e-3f || std::abs(v - rise) < 1e-3f)
+              << "rise " << rise << " strip " << first << ".." << last << " column " << ix << ": in-painted "
+              << v_ramp << ", sharpened " << v;
+        }
+        // Away from the strip the map is unchanged.
+        for (int ix = 0; ix < m.sizeX(); ++ix) {
+          if (ix >= first && ix <= last) continue;
+          ASSERT_NEAR(m.at(ip, {ix, iy}), m.at(e, {ix, iy}), 1e-6f) << ix;
+        }
+      }
+    }
+  }
+  EXPECT_GE(ramp_cells, strips);  // without the filter every strip holds a ramp
+  std::printf("edge sharpening: %d strips, %d ramp cells without the filter, all on a level with it\n", strips,
+              ramp_cells);
+  // Idempotent on a sharp step and on a 20° and a 30° slope.
+  for (const auto& h : std::vector<std::function<double(const Eigen::Vector2d&)>>{
+           [&](const Eigen::Vector2d& p) { return p.x() < edge ? 0.0 : 0.17; },
+           [](const Eigen::Vector2d& p) { return std::tan(20.0 * M_PI / 180.0) * p.x(); },
+           [](const Eigen::Vector2d& p) { return std::tan(30.0 * M_PI / 180.0) * (p.x() + 0.3 * p.y()); }}) {
+    GridMap g = sampled(h);
+    TerrainLayers(g, foothold(), EdgeSharpeningConfig{}).compute(g);
+    const int gi = g.layerIndex("elevation_inpainted"), ge = g.layerIndex("elevation");
+    float worst = 0.0f;
+    for (int y = 0; y < g.sizeY(); ++y) {
+      for (int x = 0; x < g.sizeX(); ++x) worst = std::max(worst, std::abs(g.at(gi, {x, y}) - g.at(ge, {x, y})));
+    }
+    EXPECT_LT(worst, 1e-6f);
+  }
+  // An occluded strip on a 20° slope is in-painted as the slope, not snapped into a step.
+  {
+    const double k = std::tan(20.0 * M_PI / 180.0);
+    GridMap g = sampled([&](const Eigen::Vector2d& p) { return k * p.x(); });
+    const int ge = g.layerIndex("elevation");
+    for (int y = 0; y < g.sizeY(); ++y) {
+      for (int x = 21; x <= 24; ++x) g.at(ge, {x, y}) = std::numeric_limits<float>::quiet_NaN();
+    }
+    GridMap g_off = g;
+    EdgeSharpeningConfig off;
+    off.enabled = false;
+    TerrainLayers(g_off, foothold(), off).compute(g_off);
+    TerrainLayers(g, foothold(), EdgeSharpeningConfig{}).compute(g);
+    const int gi = g.layerIndex("elevation_inpainted");
+    float worst = 0.0f, worst_off = 0.0f;
+    for (int x = 21; x <= 24; ++x) {
+      const float truth = static_cast<float>(k * g.position({x, 23}).x());
+      worst = std::max(worst, std::abs(g.at(gi, {x, 23}) - truth));
+      worst_off = std::max(worst_off, std::abs(g_off.at(gi, {x, 23}) - truth));
+    }
+    EXPECT_LE(worst, worst_off + 1e-6f);  // the filter does not make Telea's in-painting of a slope worse
+    EXPECT_LT(worst, 0.02f);
+    std::printf("in-painted 4-cell strip on a 20 deg slope: worst error %.4f m (%.4f without sharpening)\n", worst,
+                worst_off);
+  }
+}
+
 // OpenCV allocates inside its filters (filter engines, inpaint's work images) on every call: this runs on
 // the mapping thread, never in the 400 Hz loop (which reads the finished map through the terrain seam),
 // and ElevationMapping::update itself is allocation free. What is required here: the count per call is

@@ -47,6 +47,20 @@ struct SwingConfig {
   double obstacle_clearance_m = 0.05;    ///< margin of the apex over h_obstacle along the path [m], >= 0
   /// Downward foot speed at touch-down [m/s], >= 0. Optional key, default 0.
   double touchdown_velocity_mps = 0.0;
+  /// Shaped swings that clear terrain next to the lift-off point and the foothold (gait/swing_clearance.hpp;
+  /// used with a terrain when locomotion.swing_clearance is on). Optional section `swing.path_clearance`,
+  /// every key optional with these defaults.
+  struct PathClearance {
+    double clearance_m = 0.03;           ///< foot's lowest point above nearby terrain [m], >= 0
+    double window_m = 0.06;              ///< terrain this close (horizontally) to the foot centre counts [m], > 0
+    double lateral_m = 0.03;             ///< half-width of the sampled corridor [m], >= 0
+    double endpoint_tolerance_m = 0.02;  ///< near an end point, terrain this little above its ground is ground [m]
+    double xy_begin_max = 0.2;           ///< boxiest shape: horizontal motion starts (fraction of the swing)
+    double apex_begin_min = 0.3;         ///< boxiest shape: apex reached
+    double xy_end_min = 0.8;             ///< boxiest shape: horizontal motion ends
+    double apex_end_max = 0.7;           ///< boxiest shape: descent starts
+    int levels = 4;                      ///< shapes per side between nominal and boxiest, >= 1
+  } path_clearance;
 };
 
 /// Torso height and the default foothold of eqs. (3)–(4).
@@ -92,6 +106,9 @@ struct LocomotionConfig {
   /// normal at each foot instead of world z, and the eq. (13)–(14) swing adaptation to the terrain.
   bool terrain_normals = true;
   bool gait_adaptation = true;
+  /// Perceptive pipeline only: shaped swings that lift first / land last next to mapped obstacles
+  /// (swing.path_clearance). Optional key, default true.
+  bool swing_clearance = true;
   bool early_touchdown = true;             ///< use measured contact flags for early touch-down
   double early_touchdown_min_phase = 0.6;  ///< swing phase after which a contact flag counts, in [0, 1]
   /// Late touch-down: a leg without a measured contact at its scheduled touch-down keeps swinging straight

@@ -52,6 +52,20 @@ struct VisibilityCleanupConfig {
   std::int64_t skip_cells = 2;  ///< cells next to the point's cell that are not checked [-], >= 0
 };
 
+/// Edge sharpening (paper Sec. III) of the in-painted layer (TerrainLayers), on the cells that in-painting
+/// filled: where the Gaussian-smoothed layer bends (|Laplacian| > laplacian_threshold_m: an edge, not a
+/// plane or a constant slope), each in-painted cell within window_radius_cells of such a bend takes the
+/// nearer of the maximum and the minimum of its (2 window_radius_cells + 1)² neighbourhood (ties: the
+/// maximum). The ramp that in-painting leaves across an occluded step edge (the strip behind an edge, a
+/// leg's shadow) becomes a step between the two measured levels. Measured cells are never changed.
+/// Optional section; keys optional with these defaults.
+struct EdgeSharpeningConfig {
+  bool enabled = true;
+  double laplacian_threshold_m = 0.005;   ///< |Δh| (4-neighbour, of the smoothed layer) that marks an edge [m], > 0
+  double blur_sigma_cells = 1.0;          ///< Gaussian smoothing before the Laplacian [cells], > 0
+  std::int64_t window_radius_cells = 3;   ///< neighbourhood of the max / min [cells], >= 1 (the widest strip / 2)
+};
+
 /// Immutable elevation mapping parameters.
 struct MappingConfig {
   GridConfig grid;
@@ -59,11 +73,12 @@ struct MappingConfig {
   HeightVarianceConfig variance;
   DriftCompensationConfig drift_compensation;
   VisibilityCleanupConfig visibility_cleanup;
+  EdgeSharpeningConfig edge_sharpening;
 };
 
 /// Loads config/mapping.yaml (or a file of the same layout: sections grid, sensor, variance,
-/// drift_compensation, visibility_cleanup whose keys mirror the fields above). Optional key:
-/// `drift_compensation.enabled` (default true). Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
+/// drift_compensation, visibility_cleanup, edge_sharpening whose keys mirror the fields above). Optional:
+/// `drift_compensation.enabled` (default true) and the section `edge_sharpening` and each of its keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
 /// `variance.min_m2`.
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown.

@@ -33,7 +33,9 @@
 ///     (the early touch-down rule then stands it). With gait_adaptation, the eq. (13) swing-over heights
 ///     (from the terrain, or without one from the two end points' heights) extend the swing by eq. (14)
 ///     (ContactSchedule::adaptSwing); the blind trot (footnote 4) has no gait adaptation. Without a
-///     terrain the apex clears an assumed blind_obstacle_height_m; with one, h_obstacle of eq. (13).
+///     terrain the apex clears an assumed blind_obstacle_height_m; with one, h_obstacle of eq. (13), and
+///     with swing_clearance the swing's shape (lift first / land last, gait/swing_clearance.hpp) is chosen
+///     every tick from the terrain next to the path (swing.path_clearance).
 ///  5. "wbc": torso reference (plan COM + measured COM→base offset in xy; base height nominal_height_m
 ///     above the control plane; orientation from the torso plane of Sec. V-C with the yaw of the integrated
 ///     command) and the WholeBodyController (friction cones along the terrain normal at each foot when
@@ -72,6 +74,7 @@
 #include "perceptive/foothold/nominal_foothold.hpp"
 #include "perceptive/gait/contact_schedule.hpp"
 #include "perceptive/gait/gait_pattern.hpp"
+#include "perceptive/gait/swing_clearance.hpp"
 #include "perceptive/gait/swing_trajectory.hpp"
 #include "perceptive/map/terrain.hpp"
 #include "perceptive/map/terrain_source.hpp"
@@ -136,6 +139,13 @@ struct LocomotionCounters {
   double sum_foothold_displacement_m = 0.0;
   double max_foothold_displacement_m = 0.0;
   std::uint64_t displaced_touchdowns = 0;
+  /// Shaped swings (swing_clearance with a terrain): swings whose shape at lift-off was not the nominal
+  /// one, split by side (a swing can count on both), and swing-ticks on which no shape of the family
+  /// cleared the sampled terrain (the one with the largest margin was flown).
+  std::uint64_t swings_started = 0;
+  std::uint64_t swings_lift_first = 0;
+  std::uint64_t swings_land_last = 0;
+  std::uint64_t swing_ticks_unclear = 0;
 };
 
 /// The locomotion controller (see the file comment).
@@ -209,6 +219,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   const WbcInput& wbcInput() const { return wbc_in_; }
   const WbcOutput& wbcOutput() const { return wbc_out_; }
   const LocomotionControllerParams& params() const { return params_; }
+  const RobotModel& model() const { return model_; }
   const GaitPattern& gait() const { return gait_; }
 
  private:
@@ -252,6 +263,8 @@ class LocomotionController final : public Controller, public StageTimedControlle
   StandController stand_;
   ContactSchedule schedule_;
   std::array<SwingTrajectory, kNumLegs> swing_;
+  SwingClearanceParams clearance_;
+  SwingEnvelope envelope_;  // scratch of stageSwing
   TerrainPlaneEstimator planes_;
   WholeBodyController wbc_;
   JointImpedance impedance_;

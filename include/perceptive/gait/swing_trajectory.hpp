@@ -19,7 +19,14 @@
 /// Below min_replan_time_s before touch-down the target is frozen (a quintic over a vanishing
 /// horizon would demand unbounded acceleration); likewise the apex height is frozen within
 /// min_replan_time_s before the apex (the descent still re-targets).
+/// Shaped swings (SwingShape, chosen by chooseSwingShape of swing_clearance.hpp): the apex may be held
+/// for part of the swing and the horizontal motion confined to a sub-interval, so that the foot rises
+/// before it moves toward an obstacle next to its lift-off (a riser in front of it) and stops moving
+/// before it descends past one next to its foothold (the edge it steps down from). The nominal shape
+/// (xy over the whole swing, no hold) is the trajectory described above, bit for bit.
 /// Every call after construction is allocation free and never throws.
+#include <algorithm>
+
 #include <Eigen/Core>
 
 #include "perceptive/map/terrain.hpp"
@@ -95,6 +102,23 @@ struct SwingTrajectoryParams {
 /// Throws ConfigError if a parameter is out of range (see SwingTrajectoryParams).
 void validateSwingTrajectoryParams(const SwingTrajectoryParams& params);
 
+/// Timing of a swing as fractions of its duration T = t_td − t_lo: the foot rises to the apex over
+/// [0, apex_begin], holds the apex height over [apex_begin, apex_end] and descends over [apex_end, 1];
+/// it moves horizontally over [xy_begin, xy_end] and rests at the lift-off point before and above the
+/// foothold after. Valid: 0 <= xy_begin < xy_end <= 1 and 0 < apex_begin <= apex_end < 1.
+struct SwingShape {
+  double xy_begin = 0.0;
+  double xy_end = 1.0;
+  double apex_begin = 0.5;
+  double apex_end = 0.5;
+  /// The paper's conjoined splines: xy over the whole swing, apex knot at apex_fraction, no hold.
+  static SwingShape nominal(double apex_fraction) { return {0.0, 1.0, apex_fraction, apex_fraction}; }
+  bool isValid() const {
+    return xy_begin >= 0.0 && xy_begin < xy_end && xy_end <= 1.0 && apex_begin > 0.0 &&
+           apex_begin <= apex_end && apex_end < 1.0;
+  }
+};
+
 enum class SwingStatus {
   kOk,
   kTargetFrozen,   ///< replan(): within min_replan_time_s of touch-down; nothing changed
@@ -111,6 +135,9 @@ class SwingTrajectory {
   /// t_td_s > t_lo_s on p_W_target (dim 3, [m]); h_obstacle_m as in the file comment.
   SwingStatus start(double t_lo_s, double t_td_s, const Eigen::Vector3d& p_W_liftoff,
                     const Eigen::Vector3d& p_W_target, double h_obstacle_m);
+  /// Same with a shaped swing (kInvalidInput, nothing changed, if !shape.isValid()).
+  SwingStatus start(double t_lo_s, double t_td_s, const Eigen::Vector3d& p_W_liftoff,
+                    const Eigen::Vector3d& p_W_target, double h_obstacle_m, const SwingShape& shape);
 
   /// Same, with h_obstacle = terrain.maxHeightAlongSegment(lift-off xy, target xy). If no point of
   /// the segment is valid, the higher endpoint is used.
@@ -124,6 +151,12 @@ class SwingTrajectory {
   /// meaningful: the executed past is not kept (evaluate() before t_now_s is clamped per segment).
   SwingStatus replan(double t_now_s, double t_td_s, const Eigen::Vector3d& p_W_target,
                      double h_obstacle_m);
+  /// Same with a shaped swing. Parts of the shape already executed keep their timing: once the foot
+  /// moves horizontally xy_begin no longer applies, once it holds the apex apex_begin no longer does,
+  /// once it descends apex_end no longer does. Within min_replan_time_s of the end of the horizontal
+  /// motion the foothold's (x, y) is frozen (its height still re-targets the descent).
+  SwingStatus replan(double t_now_s, double t_td_s, const Eigen::Vector3d& p_W_target,
+                     double h_obstacle_m, const SwingShape& shape);
   SwingStatus replan(double t_now_s, double t_td_s, const Eigen::Vector3d& p_W_target,
                      const Terrain& terrain);
 
@@ -135,18 +168,25 @@ class SwingTrajectory {
 
   double liftoffTime() const { return t_lo_; }
   double touchdownTime() const { return t_td_; }
-  double apexTime() const { return t_apex_; }
+  double apexTime() const { return t_apex_; }       ///< the foot reaches the apex height
+  double descentTime() const { return t_descent_; } ///< the foot leaves the apex height (>= apexTime)
+  double horizontalStartTime() const { return t_xy0_; }
+  double horizontalEndTime() const { return t_xy1_; }
+  /// The apex height a swing from height z_liftoff to z_target over h_obstacle gets (file comment).
+  double apexHeightFor(double z_liftoff, double z_target, double h_obstacle) const {
+    return std::max(h_obstacle + params_.clearance_m, std::max(z_liftoff, z_target) + params_.apex_height_m);
+  }
   double apexHeight() const { return z_apex_; }
   const Eigen::Vector3d& liftoffPosition() const { return p_lo_; }
   const Eigen::Vector3d& target() const { return p_td_; }
   const SwingTrajectoryParams& params() const { return params_; }
 
  private:
-  double apexHeightFor(const Eigen::Vector3d& p_target, double h_obstacle) const;
   double obstacleHeight(const Eigen::Vector3d& p_target, const Terrain& terrain) const;
 
   SwingTrajectoryParams params_;
-  double t_lo_ = 0.0, t_apex_ = 0.5, t_td_ = 1.0, z_apex_ = 0.0;
+  double t_lo_ = 0.0, t_apex_ = 0.5, t_descent_ = 0.5, t_td_ = 1.0, z_apex_ = 0.0;
+  double t_xy0_ = 0.0, t_xy1_ = 1.0;  // horizontal motion
   Eigen::Vector3d p_lo_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d p_td_ = Eigen::Vector3d::Zero();
   QuinticSegment<2> xy_;

@@ -5,7 +5,10 @@
 /// preallocated image first):
 ///  1. In-painting: unknown cells (occlusions behind step edges, the shadows of the legs) are filled from
 ///     their known surroundings (cv::inpaint, Telea's method) into the layer "elevation_inpainted"; known
-///     cells keep their height. The in-painted layer feeds 2.–4.; "elevation" stays the measured map.
+///     cells keep their height. Then edge sharpening (Sec. III; EdgeSharpeningConfig, a shock filter with
+///     cv::GaussianBlur, cv::Laplacian, cv::dilate and cv::erode) turns the ramps that in-painting leaves
+///     across occluded step edges back into steps. The result feeds 2.–4. and is what the controller and the
+///     foothold search read; "elevation" stays the measured map.
 ///  2. Normals "normal_x", "normal_y", "normal_z": n = (−∂h/∂x, −∂h/∂y, 1) / ‖·‖ from 3×3 Sobel gradients
 ///     (divided by 8 r; exact on planes).
 ///  3. Slope "slope" [rad]: the angle between the normal and the gravity axis, atan ‖∇h‖.
@@ -23,6 +26,7 @@
 #include <memory>
 
 #include "perceptive/config/foothold_config.hpp"
+#include "perceptive/config/mapping_config.hpp"
 #include "perceptive/map/grid_map.hpp"
 
 namespace perceptive {
@@ -31,7 +35,7 @@ class TerrainLayers {
  public:
   /// Adds the output layers to `map` (if missing) and sizes the images for it. The map must have an
   /// "elevation" layer. \throws std::invalid_argument otherwise.
-  TerrainLayers(GridMap& map, const FootholdConfig& foothold);
+  TerrainLayers(GridMap& map, const FootholdConfig& foothold, const EdgeSharpeningConfig& sharpening = {});
   ~TerrainLayers();
   TerrainLayers(const TerrainLayers&) = delete;
   TerrainLayers& operator=(const TerrainLayers&) = delete;
@@ -42,6 +46,7 @@ class TerrainLayers {
 
  private:
   FootholdScoreConfig score_;
+  EdgeSharpeningConfig sharpening_;
   double max_step_m_;
   int window_ = 3;
   int elevation_, inpainted_, nx_, ny_, nz_, slope_, score_layer_;
