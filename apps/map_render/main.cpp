@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
     bool found = false;
     for (const ScenarioConfig& s : loadScenarios(repo + "/config/scenarios.yaml")) {
       if (s.name == scenario) {
-        chosen = s;
+        chosen = drawScenario(s, seed);  // a random family: the terrain of --seed
         found = true;
       }
     }

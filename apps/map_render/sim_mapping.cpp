@@ -141,9 +141,10 @@ Eigen::Vector2d SimMapping::mapCentre(const Eigen::Vector3d& p_WB, double yaw) c
 
 ElevationUpdateStats SimMapping::captureAndIntegrate(const mjData& d, double t_s) {
   camera_.capture(d, frame_);
-  // Base pose from the free joint (qpos 0..6: position, quaternion w x y z).
-  const Eigen::Vector3d p_WB(d.qpos[0], d.qpos[1], d.qpos[2]);
-  const Eigen::Quaterniond q_WB(d.qpos[3], d.qpos[4], d.qpos[5], d.qpos[6]);
+  // Base pose from the robot's free joint (qpos base_qpos + 0..6: position, quaternion w x y z).
+  const double* q = d.qpos + index_.base_qpos;
+  const Eigen::Vector3d p_WB(q[0], q[1], q[2]);
+  const Eigen::Quaterniond q_WB(q[3], q[4], q[5], q[6]);
   const Eigen::Vector3d x_B = q_WB.normalized() * Eigen::Vector3d::UnitX();
   mapping_.recenter(mapCentre(p_WB, std::atan2(x_B.y(), x_B.x())));
   for (int leg = 0; leg < 4; ++leg) {

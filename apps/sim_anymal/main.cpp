@@ -2,6 +2,8 @@
 //
 //   sim_anymal --scenario flat [--scenarios-file config/scenarios.yaml]
 //   sim_anymal --scene terrain.xml --start x,y,z,yaw --goal x,y
+//   sim_anymal --scenario stair_gap_up --write-scene /tmp/gap.xml   (writes the terrain, prints the
+//                                        --start/--goal that run it again through --scene, and exits)
 // `sim_anymal --help` lists every option with its default.
 // Exit status: 0 on success (goal reached) or after --help, 1 on a trial failure, 2 on a usage /
 // configuration error.
@@ -62,7 +64,7 @@ std::string findRepo() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string scenario_name, scenarios_file, scene_file, summary_file, repo;
+  std::string scenario_name, scenarios_file, scene_file, summary_file, repo, write_scene;
   std::string lcm_url = std::getenv("LCM_DEFAULT_URL") ? std::getenv("LCM_DEFAULT_URL") : "udpm://239.255.76.67:7667?ttl=0";
   std::vector<double> start_v, goal_v;
   std::vector<std::string> pushes;
@@ -90,7 +92,14 @@ int main(int argc, char** argv) {
   auto* duration_opt = app.add_option("--duration", duration, "simulated time limit [s]")
                            ->check(cli::positive())
                            ->default_str("the scenario's, else 30");
-  app.add_option("--seed", run.camera.seed, "random seed (camera noise)")->check(cli::atLeast(0));
+  app.add_option("--seed", run.camera.seed,
+                 "random seed: camera noise, and the terrain of a random scene family (scenario_config.hpp "
+                 "drawScenario: the same seed always gives the same terrain)")
+      ->check(cli::atLeast(0));
+  app.add_option("--write-scene", write_scene,
+                 "write the scenario's generated terrain MJCF to this file, print the matching "
+                 "'--scene FILE --start x,y,z,yaw --goal x,y' on stdout and exit (no simulation)")
+      ->default_str("none");
   app.add_option("--timestep", core_config.timestep_s, "physics step [s]; must divide the control period")
       ->check(cli::positive());
   app.add_option("--control-rate", core_config.control_rate_hz, "state / command rate [Hz]")->check(cli::positive());
@@ -161,11 +170,12 @@ int main(int argc, char** argv) {
       if (found == nullptr) {
         throw ConfigError(scenarios_file + ": expected a scenario named '" + scenario_name + "', found: " + names);
       }
-      scene = found->scene;
-      run.start.p_WB = found->p_W_start;
-      run.start.yaw = found->yaw_start;
-      run.monitor.goal_xy = found->p_W_goal_xy;
-      run.monitor.duration_s = found->duration_s;
+      const ScenarioConfig drawn = drawScenario(*found, run.camera.seed);
+      scene = drawn.scene;
+      run.start.p_WB = drawn.p_W_start;
+      run.start.yaw = drawn.yaw_start;
+      run.monitor.goal_xy = drawn.p_W_goal_xy;
+      run.monitor.duration_s = drawn.duration_s;
     } else {
       scene.kind = SceneConfig::Kind::kMjcf;
       scene.mjcf = fs::absolute(scene_file).string();
@@ -177,6 +187,16 @@ int main(int argc, char** argv) {
     }
     if (have_goal) run.monitor.goal_xy = Eigen::Vector2d(goal_v[0], goal_v[1]);
     if (have_duration) run.monitor.duration_s = duration;
+    if (!write_scene.empty()) {
+      if (scene.kind == SceneConfig::Kind::kMjcf) {
+        throw ConfigError("--write-scene: expected a generated scene (--scenario with a generator), got an MJCF file");
+      }
+      writeTerrainFile(scene, write_scene);
+      std::printf("--scene %s --start %.17g,%.17g,%.17g,%.17g --goal %.17g,%.17g\n", write_scene.c_str(),
+                  run.start.p_WB.x(), run.start.p_WB.y(), run.start.p_WB.z(), run.start.yaw, run.monitor.goal_xy.x(),
+                  run.monitor.goal_xy.y());
+      return 0;
+    }
     run.monitor.start_xy = run.start.p_WB.head<2>();
     core_config.watchdog_enabled = !run.lockstep;
 

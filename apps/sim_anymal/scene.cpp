@@ -112,16 +112,41 @@ int sensorAdr(const mjModel& m, const std::string& name, mjtSensor type, int dim
   return m.sensor_adr[id];
 }
 
+// One TerrainBox as MJCF: a world geom, or a free body holding the geom if loose.
+void writeBox(std::ostringstream& x, const TerrainBox& b, const char* rgba) {
+  // Orientation R = Rz(yaw)·Ry(pitch) as the quaternion qz ⊗ qy (w x y z).
+  const double cz = std::cos(0.5 * b.yaw_rad), sz = std::sin(0.5 * b.yaw_rad);
+  const double cp = std::cos(0.5 * b.pitch_rad), sp = std::sin(0.5 * b.pitch_rad);
+  std::ostringstream quat;
+  quat << fmt(cz * cp) << " " << fmt(-sz * sp) << " " << fmt(cz * sp) << " " << fmt(sz * cp);
+  std::ostringstream pos, size;
+  pos << fmt(b.p_W_center.x()) << " " << fmt(b.p_W_center.y()) << " " << fmt(b.p_W_center.z());
+  size << fmt(b.half_size_m.x()) << " " << fmt(b.half_size_m.y()) << " " << fmt(b.half_size_m.z());
+  const std::string friction = fmt(b.friction) + " 0.005 0.0001";
+  if (!b.loose) {
+    x << "    <geom name=\"" << b.name << "\" type=\"box\" size=\"" << size.str() << "\" pos=\"" << pos.str()
+      << "\" quat=\"" << quat.str() << "\" friction=\"" << friction << "\" " << kTerrainAttrs << " rgba=\"" << rgba
+      << "\"/>\n";
+    return;
+  }
+  x << "    <body name=\"" << b.name << "_body\" pos=\"" << pos.str() << "\" quat=\"" << quat.str() << "\">\n"
+    << "      <freejoint name=\"" << b.name << "_free\"/>\n"
+    << "      <geom name=\"" << b.name << "\" type=\"box\" size=\"" << size.str() << "\" mass=\"" << fmt(b.mass_kg)
+    << "\" friction=\"" << friction << "\" " << kTerrainAttrs << " rgba=\"" << rgba << "\"/>\n"
+    << "    </body>\n";
+}
+
 }  // namespace
 
 SceneIndex SceneIndex::build(const mjModel& m) {
   SceneIndex ix;
   ix.base_body = requireId(m, mjOBJ_BODY, "base", "body");
   const int free_joint = requireId(m, mjOBJ_JOINT, "base_free", "joint");
-  if (m.jnt_type[free_joint] != mjJNT_FREE || m.jnt_qposadr[free_joint] != 0 ||
-      m.jnt_dofadr[free_joint] != 0) {
-    throw ModelError("scene model: joint 'base_free': expected a free joint at qpos/qvel address 0");
+  if (m.jnt_type[free_joint] != mjJNT_FREE || m.jnt_bodyid[free_joint] != ix.base_body) {
+    throw ModelError("scene model: joint 'base_free': expected the free joint of body 'base'");
   }
+  ix.base_qpos = m.jnt_qposadr[free_joint];
+  ix.base_dof = m.jnt_dofadr[free_joint];
   const int key = requireId(m, mjOBJ_KEY, "standing", "keyframe");
   for (int leg = 0; leg < kLegs; ++leg) {
     for (int j = 0; j < 3; ++j) {
@@ -255,12 +280,33 @@ std::string generateTerrainXml(const SceneConfig& scene) {
       }
       break;
     }
+    case SceneConfig::Kind::kBeams:
+      for (const TerrainBox& b : beamBoxes(scene.beams)) writeBox(x, b, "0.6 0.58 0.52 1");
+      break;
+    case SceneConfig::Kind::kParkour:
+      for (const TerrainBox& b : parkourBoxes(scene.parkour)) {
+        writeBox(x, b, b.loose ? "0.7 0.35 0.25 1" : "0.6 0.6 0.55 1");
+      }
+      break;
+    case SceneConfig::Kind::kBoxes:
+      for (const TerrainBox& b : scene.boxes) writeBox(x, b, b.loose ? "0.7 0.35 0.25 1" : "0.55 0.5 0.45 1");
+      break;
+    case SceneConfig::Kind::kRandomStairs:
+    case SceneConfig::Kind::kRandomSteps:
+    case SceneConfig::Kind::kRandomBlocks:
+    case SceneConfig::Kind::kRandomGaps:
+      throw ConfigError("generateTerrainXml: a random scene family has no terrain until drawn (expected "
+                        "the scene of drawScenario(scenario, seed))");
     case SceneConfig::Kind::kMjcf:
       throw ConfigError(
           "generateTerrainXml: scene kind 'mjcf' has no generator (expected flat, slope, blocks or stairs)");
   }
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();
+}
+
+void writeTerrainFile(const SceneConfig& scene, const std::string& path) {
+  writeFile(path, generateTerrainXml(scene));
 }
 
 ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,
@@ -326,13 +372,14 @@ SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir) {
 
 void setStartPose(const mjModel& m, const SceneIndex& index, const StartPose& start, mjData& d) {
   mj_resetData(&m, &d);
-  d.qpos[0] = start.p_WB.x();
-  d.qpos[1] = start.p_WB.y();
-  d.qpos[2] = start.p_WB.z();
-  d.qpos[3] = std::cos(0.5 * start.yaw);
-  d.qpos[4] = 0.0;
-  d.qpos[5] = 0.0;
-  d.qpos[6] = std::sin(0.5 * start.yaw);
+  double* q = d.qpos + index.base_qpos;
+  q[0] = start.p_WB.x();
+  q[1] = start.p_WB.y();
+  q[2] = start.p_WB.z();
+  q[3] = std::cos(0.5 * start.yaw);
+  q[4] = 0.0;
+  q[5] = 0.0;
+  q[6] = std::sin(0.5 * start.yaw);
   for (int k = 0; k < kJoints; ++k) d.qpos[index.joint_qpos[k]] = index.standing_q[k];
   mj_forward(&m, &d);
 }

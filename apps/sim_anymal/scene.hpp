@@ -56,6 +56,11 @@ struct ComposedScene {
 /// where the robot's joints, actuators and sensors are. Built once (SceneIndex::build), read-only after.
 struct SceneIndex {
   int base_body = -1;                    ///< body `base`
+  /// qpos / qvel address of the robot's free joint `base_free` (position, quaternion w x y z / linear
+  /// velocity in W, angular velocity in B). Not assumed 0: terrain may hold free bodies (loose bricks)
+  /// before the robot.
+  int base_qpos = -1;
+  int base_dof = -1;
   std::array<int, 12> joint_qpos{};      ///< qpos address of joint j (order LF,RF,LH,RH x HAA,HFE,KFE)
   std::array<int, 12> joint_dof{};       ///< qvel address of joint j
   std::array<int, 12> actuator{};        ///< actuator id driving joint j
@@ -98,13 +103,22 @@ struct StairLevel {
 /// bottom floor is the ground plane and has no box. Their top faces are the flight's surfaceHeight().
 std::vector<StairLevel> stairLevels(const StairsSceneParams& stairs);
 
-/// Writes the MJCF text of the generated terrain of `scene` (kind kFlat, kSlope, kBlocks or kStairs): a plane
+/// Writes the MJCF text of the generated terrain of `scene` (any kind but kMjcf and the random families,
+/// which drawScenario turns into kStairs / kBoxes first): a plane
 /// `sim_floor` at z = 0 plus, for slope, the boxes `ramp_up`, `plateau`, `ramp_down` (top faces exactly on
 /// the ramp / plateau surfaces, everything else below them), for blocks, boxes `block_<i>` with their base
 /// on z = 0 (centres and heights uniform from std::mt19937(seed), drawn x, y, height per block), for
-/// stairs, the boxes of stairLevels().
-/// \throws ConfigError for kind kMjcf.
+/// stairs, the boxes of stairLevels(); for beams, parkour and boxes, the TerrainBox list (beamBoxes(),
+/// parkourBoxes(), SceneConfig::boxes): fixed boxes are world geoms named as the box, loose ones a body
+/// "<name>_body" with a `<freejoint/>` "<name>_free" and the box geom of mass mass_kg, all with
+/// friction "<friction> 0.005 0.0001". The text is self-contained (builtin texture only), so it can be
+/// written to a file and loaded again through `--scene` (kind kMjcf) with the same terrain geoms.
+/// \throws ConfigError for kind kMjcf or a random family not drawn.
 std::string generateTerrainXml(const SceneConfig& scene);
+
+/// Writes generateTerrainXml(scene) to `path` (a terrain file for `--scene` / kind kMjcf).
+/// \throws ConfigError as generateTerrainXml, or if the file cannot be written (the message names it).
+void writeTerrainFile(const SceneConfig& scene, const std::string& path);
 
 /// Composes the scene's MJCF texts for a main file that will be written into the directory `main_dir`
 /// (generated terrain goes next to it as `terrain.xml`). `robot_xml_path`: absolute path of anymal_c.xml.
@@ -121,7 +135,7 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
 ///   ModelError from SceneIndex::build.
 SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir);
 
-/// Sets qpos to the start pose: free joint at (p_WB, yaw about z, level), joints at the standing keyframe;
+/// Sets qpos to the start pose (terrain free bodies stay at their qpos0): robot free joint at (p_WB, yaw about z, level), joints at the standing keyframe;
 /// zeroes qvel, act, ctrl and xfrc_applied and runs mj_forward. `d` belongs to `m`.
 void setStartPose(const mjModel& m, const SceneIndex& index, const StartPose& start, mjData& d);
 

@@ -128,12 +128,14 @@ void SimCore::fillRobotState(perceptive_lcm::robot_state_t& msg) const {
   const SceneIndex& ix = scene_.index;
   msg.utime = std::llround(d.time * 1e6);
   msg.seq = tick_;
-  for (int i = 0; i < 3; ++i) msg.p_WB[i] = d.qpos[i];
+  const double* q_base = d.qpos + ix.base_qpos;
+  const double* v_base = d.qvel + ix.base_dof;
+  for (int i = 0; i < 3; ++i) msg.p_WB[i] = q_base[i];
   msg.p_WB[2] += config_.drift_z_mps * d.time;
-  for (int i = 0; i < 4; ++i) msg.quat_WB[i] = d.qpos[3 + i];
+  for (int i = 0; i < 4; ++i) msg.quat_WB[i] = q_base[3 + i];
   for (int i = 0; i < 3; ++i) {
-    msg.v_WB_W[i] = d.qvel[i];
-    msg.omega_WB_B[i] = d.qvel[3 + i];
+    msg.v_WB_W[i] = v_base[i];
+    msg.omega_WB_B[i] = v_base[3 + i];
   }
   for (int j = 0; j < kJoints; ++j) {
     msg.q[j] = d.qpos[ix.joint_qpos[j]];
@@ -220,10 +222,13 @@ std::array<Eigen::Vector3d, 4> SimCore::footPositions() const {
 
 double SimCore::heightAboveTerrain() const { return baseHeightAboveTerrain(*scene_.model, scene_.index, *d_); }
 
-Eigen::Vector3d SimCore::basePosition() const { return Eigen::Map<const Eigen::Vector3d>(d_->qpos); }
+Eigen::Vector3d SimCore::basePosition() const {
+  return Eigen::Map<const Eigen::Vector3d>(d_->qpos + scene_.index.base_qpos);
+}
 
 Eigen::Matrix3d SimCore::baseRotation() const {
-  return Eigen::Quaterniond(d_->qpos[3], d_->qpos[4], d_->qpos[5], d_->qpos[6]).normalized().toRotationMatrix();
+  const double* q = d_->qpos + scene_.index.base_qpos + 3;
+  return Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized().toRotationMatrix();
 }
 
 int SimCore::warningCount() const {

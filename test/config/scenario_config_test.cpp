@@ -19,7 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 TEST(Scenarios, ShippedFileLoads) {
   const std::vector<ScenarioConfig> s = loadScenarios(test::repoPath("config/scenarios.yaml"));
-  ASSERT_EQ(s.size(), 5u);
+  ASSERT_EQ(s.size(), 16u);
   EXPECT_EQ(s[0].name, "flat");
   EXPECT_EQ(s[0].scene.kind, SceneConfig::Kind::kFlat);
   EXPECT_EQ(s[0].p_W_start, Eigen::Vector3d(0.0, 0.0, 0.56));
@@ -135,13 +135,39 @@ TEST(Scenarios, StairsUnknownKey) {
                 "direction, start_x_m, bottom_length_m, top_length_m, width_m)");
 }
 
+// Height of the terrain under the start position (the generators' closed forms; 0 for the others).
+double startSurfaceHeight(const ScenarioConfig& c) {
+  const double x = c.p_W_start.x();
+  switch (c.scene.kind) {
+    case SceneConfig::Kind::kStairs: return c.scene.stairs.surfaceHeight(x);
+    case SceneConfig::Kind::kBeams: {
+      for (const TerrainBox& b : beamBoxes(c.scene.beams)) {
+        if (std::abs(x - b.p_W_center.x()) <= b.half_size_m.x()) return b.topHeight();
+      }
+      return 0.0;
+    }
+    case SceneConfig::Kind::kBoxes: {
+      for (const TerrainBox& b : c.scene.boxes) {
+        if (std::abs(x - b.p_W_center.x()) <= b.half_size_m.x() && std::abs(c.p_W_start.y() - b.p_W_center.y()) <= b.half_size_m.y()) {
+          return b.topHeight();
+        }
+      }
+      return 0.0;
+    }
+    default: return 0.0;
+  }
+}
+
 TEST(Scenarios, ShippedScenariosAreFeasible) {
   const std::vector<ScenarioConfig> s = loadScenarios(test::repoPath("config/scenarios.yaml"));
   const RobotConfig robot = loadRobotConfig(test::repoPath("config/robot.yaml"));
-  for (const ScenarioConfig& c : s) {
-    // Spawn above the standing height (feet not in the ground) but within 5 cm of it.
-    EXPECT_GT(c.p_W_start.z(), robot.nominal_base_height_m) << c.name;
-    EXPECT_LT(c.p_W_start.z(), robot.nominal_base_height_m + 0.05) << c.name;
+  for (const ScenarioConfig& named : s) {
+    // A random family with its terrain of seed 1 (start and goal are drawn with it).
+    const ScenarioConfig c = drawScenario(named, 1);
+    // Spawn above the standing height over the surface below (feet not in it) but within 5 cm of it.
+    const double surface = startSurfaceHeight(c);
+    EXPECT_GT(c.p_W_start.z() - surface, robot.nominal_base_height_m) << c.name;
+    EXPECT_LT(c.p_W_start.z() - surface, robot.nominal_base_height_m + 0.05) << c.name;
     // The goal is reachable at the commanded speed within the duration.
     const double distance = (c.p_W_goal_xy - c.p_W_start.head<2>()).norm();
     EXPECT_LT(distance / c.twist_command.x(), c.duration_s) << c.name;
@@ -186,7 +212,8 @@ TEST(Scenarios, UnknownGenerator) {
   const std::string p = mutatedConfig("scenarios.yaml", "scene: {generator: flat}",
                                       "scene: {generator: spiral}");
   EXPECT_EQ(configError([&] { loadScenarios(p); }),
-            p + ": key 'flat.scene.generator': expected one of 'flat', 'slope', 'blocks', 'stairs', got 'spiral'");
+            p + ": key 'flat.scene.generator': expected one of 'flat', 'slope', 'blocks', 'stairs', 'beams', 'parkour', 'random_stairs', "
+            "'random_steps', 'random_blocks', 'random_gaps', got 'spiral'");
 }
 
 TEST(Scenarios, ParameterOfAnotherGenerator) {
