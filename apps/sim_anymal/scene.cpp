@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -78,6 +80,38 @@ MjModelPtr compile(const fs::path& file, const std::string& what) {
   return m;
 }
 
+// Compiles an MJCF text held in memory (a terrain file without includes) through MuJoCo's VFS.
+MjModelPtr compileText(const std::string& text, const std::string& what) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "terrain_alone.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(text.size())) != 0) {
+    throw ConfigError(what + ": cannot hold the text in MuJoCo's virtual file system");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], text.data(), text.size());
+  char error[1024] = "";
+  MjModelPtr m(mj_loadXML(name, vfs.get(), error, sizeof error));
+  mj_deleteVFS(vfs.get());
+  if (!m) throw ConfigError(what + ": MuJoCo failed to compile it: " + error);
+  return m;
+}
+
+// The robot file's text with `extra` appended to the qpos of its keyframe "standing" (the robot is
+// included first, so its joints come first in the scene's qpos and the terrain's after them).
+std::string robotWithKeyframeFor(const fs::path& robot_xml_path, const mjModel& terrain) {
+  std::string text = readFile(robot_xml_path);
+  const std::size_t key = text.find("<key name=\"standing\"");
+  const std::size_t q = key == std::string::npos ? key : text.find("qpos=\"", key);
+  const std::size_t end = q == std::string::npos ? q : text.find('"', q + 6);
+  if (end == std::string::npos) {
+    throw ModelError(robot_xml_path.string() + ": expected <key name=\"standing\" qpos=\"...\">, found none");
+  }
+  std::string extra;
+  for (int i = 0; i < terrain.nq; ++i) extra += " " + fmt(terrain.qpos0[i]);
+  text.insert(end, extra);
+  return text;
+}
+
 // True if a <compiler ...> element of the text sets angle="degree".
 bool setsDegrees(const std::string& text) {
   for (std::size_t pos = text.find("<compiler"); pos != std::string::npos;
@@ -112,7 +146,9 @@ int sensorAdr(const mjModel& m, const std::string& name, mjtSensor type, int dim
   return m.sensor_adr[id];
 }
 
-// One TerrainBox as MJCF: a world geom, or a free body holding the geom if loose.
+// One TerrainBox as MJCF: a world geom, or a free body holding the geom if loose. A loose box has
+// priority 1 so that its own friction holds against the ground (MuJoCo otherwise takes the larger of the
+// two, the floor's 1.0); against a foot (also priority 1, friction 0.8) the larger one, 0.8.
 void writeBox(std::ostringstream& x, const TerrainBox& b, const char* rgba) {
   // Orientation R = Rz(yaw)·Ry(pitch) as the quaternion qz ⊗ qy (w x y z).
   const double cz = std::cos(0.5 * b.yaw_rad), sz = std::sin(0.5 * b.yaw_rad);
@@ -132,7 +168,7 @@ void writeBox(std::ostringstream& x, const TerrainBox& b, const char* rgba) {
   x << "    <body name=\"" << b.name << "_body\" pos=\"" << pos.str() << "\" quat=\"" << quat.str() << "\">\n"
     << "      <freejoint name=\"" << b.name << "_free\"/>\n"
     << "      <geom name=\"" << b.name << "\" type=\"box\" size=\"" << size.str() << "\" mass=\"" << fmt(b.mass_kg)
-    << "\" friction=\"" << friction << "\" " << kTerrainAttrs << " rgba=\"" << rgba << "\"/>\n"
+    << "\" friction=\"" << friction << "\" priority=\"1\" " << kTerrainAttrs << " rgba=\"" << rgba << "\"/>\n"
     << "    </body>\n";
 }
 
@@ -330,9 +366,10 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
     for (int g = 0; g < alone->ngeom; ++g) has_plane = has_plane || alone->geom_type[g] == mjGEOM_PLANE;
     out.terrain_file = file.string();
     out.floor_added = !has_plane;
+    if (alone->nq > 0) out.robot_xml = robotWithKeyframeFor(robot_xml_path, *alone);
     const std::string dir = relative(file.parent_path());
     main << "  <compiler meshdir=\"" << dir << "\" texturedir=\"" << dir << "\"/>\n";
-    main << "  <include file=\"" << relative(robot_xml_path) << "\"/>\n";
+    main << "  <include file=\"" << (out.robot_xml.empty() ? relative(robot_xml_path) : "robot.xml") << "\"/>\n";
     main << "  <include file=\"" << relative(file) << "\"/>\n";
     if (out.floor_added) {
       main << "  <worldbody>\n"
@@ -342,7 +379,10 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
     }
   } else {
     out.terrain_xml = generateTerrainXml(scene);
-    main << "  <include file=\"" << relative(robot_xml_path) << "\"/>\n";
+    if (out.terrain_xml.find("<freejoint") != std::string::npos) {
+      out.robot_xml = robotWithKeyframeFor(robot_xml_path, *compileText(out.terrain_xml, "generated terrain"));
+    }
+    main << "  <include file=\"" << (out.robot_xml.empty() ? relative(robot_xml_path) : "robot.xml") << "\"/>\n";
     main << "  <include file=\"terrain.xml\"/>\n";  // written next to the main file
   }
   main << "</mujoco>\n";
@@ -359,6 +399,7 @@ SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir) {
   TempDir tmp;
   const ComposedScene composed = composeScene(scene, repo_dir, robot.string(), tmp.path().string());
   if (!composed.terrain_xml.empty()) writeFile(tmp.path() / "terrain.xml", composed.terrain_xml);
+  if (!composed.robot_xml.empty()) writeFile(tmp.path() / "robot.xml", composed.robot_xml);
   const fs::path main_file = tmp.path() / "scene.xml";
   writeFile(main_file, composed.main_xml);
 

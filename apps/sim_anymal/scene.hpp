@@ -49,6 +49,10 @@ struct ComposedScene {
   std::string main_xml;      ///< the main file: includes the robot and the terrain file, maybe a floor
   std::string terrain_xml;   ///< generated terrain file text; empty for a user file
   std::string terrain_file;  ///< absolute path of the user terrain file; empty for generated terrain
+  /// The robot file's text with the keyframe `standing` extended by the terrain's qpos0 when the terrain
+  /// has joints (free bodies such as loose bricks: MuJoCo 2.2 requires a keyframe to cover the whole
+  /// qpos), written next to the main file as `robot.xml`; empty otherwise (the robot file is included).
+  std::string robot_xml;
   bool floor_added = false;  ///< true if the main file adds the plane `sim_floor` at z = 0
 };
 
@@ -110,8 +114,8 @@ std::vector<StairLevel> stairLevels(const StairsSceneParams& stairs);
 /// on z = 0 (centres and heights uniform from std::mt19937(seed), drawn x, y, height per block), for
 /// stairs, the boxes of stairLevels(); for beams, parkour and boxes, the TerrainBox list (beamBoxes(),
 /// parkourBoxes(), SceneConfig::boxes): fixed boxes are world geoms named as the box, loose ones a body
-/// "<name>_body" with a `<freejoint/>` "<name>_free" and the box geom of mass mass_kg, all with
-/// friction "<friction> 0.005 0.0001". The text is self-contained (builtin texture only), so it can be
+/// "<name>_body" with a `<freejoint/>` "<name>_free" and the box geom of mass mass_kg and priority 1
+/// (its friction, not the floor's, holds it on the ground), all with friction "<friction> 0.005 0.0001". The text is self-contained (builtin texture only), so it can be
 /// written to a file and loaded again through `--scene` (kind kMjcf) with the same terrain geoms.
 /// \throws ConfigError for kind kMjcf or a random family not drawn.
 std::string generateTerrainXml(const SceneConfig& scene);
@@ -124,7 +128,7 @@ void writeTerrainFile(const SceneConfig& scene, const std::string& path);
 /// (generated terrain goes next to it as `terrain.xml`). `robot_xml_path`: absolute path of anymal_c.xml.
 /// For kind kMjcf,
 /// `scene.mjcf` is resolved against `repo_dir` when relative; the user file is loaded alone once to find
-/// out whether it holds a plane geom (then no floor is added).
+/// out whether it holds a plane geom (then no floor is added) and whether it has joints (then robot_xml).
 /// \throws ConfigError if the user file is missing, fails to compile on its own (MuJoCo's message is
 ///   quoted), or sets `<compiler angle="degree">` (the robot needs radians).
 ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,

@@ -10,6 +10,13 @@ if(TARGET perceptive_app_common)
   perceptive_add_test(apps/planner_thread_test.cpp LIBS perceptive_app_common)
 endif()
 perceptive_add_test(apps/sim_scene_test.cpp MUJOCO LIBS sim_anymal_core)
+# Issue #13 scenes: the paper's scenes and the random families compiled in MuJoCo and measured with rays,
+# loose bricks, written terrain files (sim_anymal --write-scene) loaded through --scene.
+perceptive_add_test(apps/sim_scene_families_test.cpp MUJOCO LCM LIBS sim_anymal_core)
+if(TARGET sim_anymal)
+  target_compile_definitions(test_apps_sim_scene_families_test PRIVATE SIM_ANYMAL_EXE="$<TARGET_FILE:sim_anymal>")
+  add_dependencies(test_apps_sim_scene_families_test sim_anymal)
+endif()
 perceptive_add_test(apps/sim_monitor_test.cpp LIBS sim_anymal_core)
 perceptive_add_test(apps/sim_watchdog_test.cpp MUJOCO LIBS sim_anymal_core)
 perceptive_add_test(apps/sim_lockstep_test.cpp MUJOCO LCM LIBS sim_anymal_core)
