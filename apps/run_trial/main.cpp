@@ -186,7 +186,8 @@ int main(int argc, char** argv) {
   auto* duration_opt = app.add_option("--duration", duration, "simulated time [s]")
                            ->check(cli::positive())
                            ->default_str("the scenario's");
-  app.add_option("--seed", seed, "random seed of the simulator")->check(cli::atLeast(0));
+  app.add_option("--seed", seed, "random seed of the simulator: camera noise and the terrain of a random scene family")
+      ->check(cli::atLeast(0));
   auto* lockstep_flag = app.add_flag("--lockstep", "time mode (the default; deterministic for a seed)");
   auto* realtime_flag = app.add_flag("--realtime", "time mode: both processes against the wall clock");
   lockstep_flag->excludes(realtime_flag);

@@ -256,9 +256,18 @@ struct ScenarioConfig {
 /// Generators: `flat` (no parameters), `slope` (SlopeSceneParams, angle in degrees in (0, 45]), `blocks`
 /// (BlocksSceneParams; keys seed, count, min_height_m, max_height_m, size_m, x_min_m, x_max_m, y_min_m,
 /// y_max_m), `stairs` (StairsSceneParams; keys rise_m, tread_m, steps, direction, start_x_m, bottom_length_m,
-/// top_length_m, width_m; tread_m may be left out when steps is 1). All other scene parameters are
-/// required for their generator. Returns the scenarios in file order
-/// (at least one).
+/// top_length_m, width_m; tread_m may be left out when steps is 1), `beams` (BeamsSceneParams; keys
+/// count, depth_m, pitch_m, first_height_m, rise_m, platform_length_m, direction, start_x_m, width_m),
+/// `parkour` (ParkourSceneParams; keys seed, bricks_x_m, brick_rows, brick_columns, brick_pitch_m,
+/// brick_jitter_m, brick_max_yaw_deg, brick_size_m [3], brick_mass_kg, brick_friction, platform_x_m,
+/// platform_length_m, platform_height_m, slope_length_m, width_m; bricks may not overlap or reach the
+/// platform), and the random families (ranges as [lo, hi]; layout keys start_x_m, approach_m, goal_past_m,
+/// width_m, optional start_clearance_m): `random_stairs` (rise_m, tread_m, steps, direction up | down |
+/// either, floor_length_m), `random_steps` (height_m, direction, floor_length_m), `random_blocks` (size_m,
+/// height_m, cell_m, field_length_m), `random_gaps` (gap_m, depth_m, height_m, height_jitter_m, count,
+/// stones_probability, stone_width_m, platform_length_m). A random family has no start and goal keys
+/// (drawScenario computes them). All other scene parameters are required for their generator. Returns
+/// the scenarios in file order (at least one).
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown, a name repeats (`duplicate key`), the
 ///   file holds no scenario, or a scene has both or neither of `mjcf` and `generator`:
