@@ -220,7 +220,9 @@ int main(int argc, char** argv) {
     const RunSummary summary = runSimulation(core, lcm, run, &g_stop);
     if (!summary_file.empty()) {
       try {
-        app::writeJsonFile(summary_file, summaryJson(summary));
+        app::Json json = summaryJson(summary);
+        json["scene"] = describeScene(scene);  // the drawn terrain of a random family, for the report
+        app::writeJsonFile(summary_file, json);
       } catch (const std::exception& e) {
         throw ConfigError(std::string("--summary: ") + e.what());
       }

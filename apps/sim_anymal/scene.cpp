@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -339,6 +340,63 @@ std::string generateTerrainXml(const SceneConfig& scene) {
   }
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();
+}
+
+std::string describeScene(const SceneConfig& scene) {
+  std::ostringstream o;
+  o << std::setprecision(4);
+  const auto r4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+  const auto dir = [](StairsSceneParams::Direction d) { return d == StairsSceneParams::Direction::kUp ? "up" : "down"; };
+  switch (scene.kind) {
+    case SceneConfig::Kind::kMjcf: o << "file " << scene.mjcf; break;
+    case SceneConfig::Kind::kFlat: o << "flat"; break;
+    case SceneConfig::Kind::kSlope: o << "slope " << r4(scene.slope.angle_rad * 180.0 / M_PI) << " deg"; break;
+    case SceneConfig::Kind::kBlocks:
+      o << "blocks: " << scene.blocks.count << ", tops " << r4(scene.blocks.min_height_m) << ".."
+        << r4(scene.blocks.max_height_m);
+      break;
+    case SceneConfig::Kind::kStairs: {
+      const StairsSceneParams& p = scene.stairs;
+      o << "stairs " << dir(p.direction) << ": " << p.steps << (p.steps == 1 ? " step" : " steps") << ", rise "
+        << r4(p.rise_m);
+      if (p.steps > 1) o << ", tread " << r4(p.tread_m);
+      break;
+    }
+    case SceneConfig::Kind::kBeams: {
+      const BeamsSceneParams& p = scene.beams;
+      o << "beams " << dir(p.direction) << ": " << p.count << ", depth " << r4(p.depth_m) << ", pitch " << r4(p.pitch_m)
+        << ", tops " << r4(p.first_height_m) << ".." << r4(p.topHeight());
+      break;
+    }
+    case SceneConfig::Kind::kParkour: {
+      const ParkourSceneParams& p = scene.parkour;
+      o << "parkour: " << p.brick_rows * p.brick_columns << " loose bricks, platform " << r4(p.platform_height_m)
+        << ", ramp " << r4(p.slope_length_m);
+      break;
+    }
+    case SceneConfig::Kind::kBoxes: {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo, x0 = lo, x1 = -lo;
+      int stones = 0;
+      for (const TerrainBox& b : scene.boxes) {
+        lo = std::min(lo, b.topHeight());
+        hi = std::max(hi, b.topHeight());
+        x0 = std::min(x0, b.p_W_center.x() - b.half_size_m.x());
+        x1 = std::max(x1, b.p_W_center.x() + b.half_size_m.x());
+        stones += b.name.find("_stone_") != std::string::npos ? 1 : 0;
+      }
+      o << "boxes: " << scene.boxes.size();
+      if (stones > 0) o << " (" << stones << " stepping stones)";
+      if (!scene.boxes.empty()) o << ", tops " << r4(lo) << ".." << r4(hi) << ", x " << r4(x0) << ".." << r4(x1);
+      break;
+    }
+    case SceneConfig::Kind::kRandomStairs:
+    case SceneConfig::Kind::kRandomSteps:
+    case SceneConfig::Kind::kRandomBlocks:
+    case SceneConfig::Kind::kRandomGaps:
+      o << "random family (not drawn)";
+      break;
+  }
+  return o.str();
 }
 
 void writeTerrainFile(const SceneConfig& scene, const std::string& path) {

@@ -120,6 +120,11 @@ std::vector<StairLevel> stairLevels(const StairsSceneParams& stairs);
 /// \throws ConfigError for kind kMjcf or a random family not drawn.
 std::string generateTerrainXml(const SceneConfig& scene);
 
+/// One line naming the terrain and its (drawn) parameters, lengths in m to 4 decimals, e.g.
+/// "stairs down: 5 steps, rise 0.1251, tread 0.2521", "boxes: 29 (27 stepping stones), tops 0.1119..0.1467,
+/// x -1..3.621", "beams up: 5, depth 0.12, pitch 0.24, tops 0.05..0.25", "file /path/terrain.xml".
+std::string describeScene(const SceneConfig& scene);
+
 /// Writes generateTerrainXml(scene) to `path` (a terrain file for `--scene` / kind kMjcf).
 /// \throws ConfigError as generateTerrainXml, or if the file cannot be written (the message names it).
 void writeTerrainFile(const SceneConfig& scene, const std::string& path);

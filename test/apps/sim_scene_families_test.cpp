@@ -525,6 +525,16 @@ TEST(RandomScenes, EveryFamilyCompilesForTwentySeedsWithStartAndGoalOnFlatGround
   }
 }
 
+TEST(RandomScenes, DescribeSceneNamesTheDrawnTerrain) {
+  // Seed 1 of random_stairs: down, 5 steps, rise 0.12512…, tread 0.25210… (golden values of the config test).
+  EXPECT_EQ(describeScene(drawScenario(scenario("random_stairs"), 1).scene), "stairs down: 5 steps, rise 0.1251, tread 0.2521");
+  EXPECT_EQ(describeScene(drawScenario(scenario("random_steps"), 2).scene), "stairs up: 1 step, rise 0.1945");
+  EXPECT_EQ(describeScene(scenario("stair_gap_up").scene), "beams up: 5, depth 0.12, pitch 0.24, tops 0.05..0.25");
+  const std::string gaps = describeScene(drawScenario(scenario("random_gaps"), 1).scene);
+  EXPECT_EQ(gaps.rfind("boxes: 29 (27 stepping stones), tops ", 0), 0u) << gaps;
+  EXPECT_EQ(describeScene(scenario("random_blocks").scene), "random family (not drawn)");
+}
+
 TEST(RandomScenes, StairsModerateUpCameraSeesTheSteps) {
   const ScenarioConfig sc = scenario("stairs_moderate_up");
   const SimScene s = loadScene(sc.scene, kRepo);
