@@ -283,7 +283,8 @@ std::vector<ScenarioConfig> loadScenarios(const std::string& path);
 /// [a, b] is a + floor(u·(b − a + 1)), a choice with probability p is u < p. Draw order: random_stairs:
 /// direction (if either), steps, rise, tread; random_steps: direction, height; random_blocks: per cell
 /// (x-major, then y): size x, size y, height, offset x, offset y; random_gaps: H, count, stones?, then per
-/// beam: gap, depth, height offset, then per stone (if stones): stone width, gap in y. Any other
+/// beam: gap, depth, height offset, then per stone (if stones): stone width, gap in y; last the gap before
+/// the exit platform. Any other
 /// scenario is returned unchanged (the seed then only drives the simulator's camera noise).
 /// No allocation beyond the returned scenario; never throws for a scenario returned by loadScenarios.
 ScenarioConfig drawScenario(const ScenarioConfig& scenario, std::uint64_t seed);
