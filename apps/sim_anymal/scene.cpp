@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -78,6 +81,38 @@ MjModelPtr compile(const fs::path& file, const std::string& what) {
   return m;
 }
 
+// Compiles an MJCF text held in memory (a terrain file without includes) through MuJoCo's VFS.
+MjModelPtr compileText(const std::string& text, const std::string& what) {
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const char* name = "terrain_alone.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(text.size())) != 0) {
+    throw ConfigError(what + ": cannot hold the text in MuJoCo's virtual file system");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), name)], text.data(), text.size());
+  char error[1024] = "";
+  MjModelPtr m(mj_loadXML(name, vfs.get(), error, sizeof error));
+  mj_deleteVFS(vfs.get());
+  if (!m) throw ConfigError(what + ": MuJoCo failed to compile it: " + error);
+  return m;
+}
+
+// The robot file's text with `extra` appended to the qpos of its keyframe "standing" (the robot is
+// included first, so its joints come first in the scene's qpos and the terrain's after them).
+std::string robotWithKeyframeFor(const fs::path& robot_xml_path, const mjModel& terrain) {
+  std::string text = readFile(robot_xml_path);
+  const std::size_t key = text.find("<key name=\"standing\"");
+  const std::size_t q = key == std::string::npos ? key : text.find("qpos=\"", key);
+  const std::size_t end = q == std::string::npos ? q : text.find('"', q + 6);
+  if (end == std::string::npos) {
+    throw ModelError(robot_xml_path.string() + ": expected <key name=\"standing\" qpos=\"...\">, found none");
+  }
+  std::string extra;
+  for (int i = 0; i < terrain.nq; ++i) extra += " " + fmt(terrain.qpos0[i]);
+  text.insert(end, extra);
+  return text;
+}
+
 // True if a <compiler ...> element of the text sets angle="degree".
 bool setsDegrees(const std::string& text) {
   for (std::size_t pos = text.find("<compiler"); pos != std::string::npos;
@@ -112,16 +147,43 @@ int sensorAdr(const mjModel& m, const std::string& name, mjtSensor type, int dim
   return m.sensor_adr[id];
 }
 
+// One TerrainBox as MJCF: a world geom, or a free body holding the geom if loose. A loose box has
+// priority 1 so that its own friction holds against the ground (MuJoCo otherwise takes the larger of the
+// two, the floor's 1.0); against a foot (also priority 1, friction 0.8) the larger one, 0.8.
+void writeBox(std::ostringstream& x, const TerrainBox& b, const char* rgba) {
+  // Orientation R = Rz(yaw)·Ry(pitch) as the quaternion qz ⊗ qy (w x y z).
+  const double cz = std::cos(0.5 * b.yaw_rad), sz = std::sin(0.5 * b.yaw_rad);
+  const double cp = std::cos(0.5 * b.pitch_rad), sp = std::sin(0.5 * b.pitch_rad);
+  std::ostringstream quat;
+  quat << fmt(cz * cp) << " " << fmt(-sz * sp) << " " << fmt(cz * sp) << " " << fmt(sz * cp);
+  std::ostringstream pos, size;
+  pos << fmt(b.p_W_center.x()) << " " << fmt(b.p_W_center.y()) << " " << fmt(b.p_W_center.z());
+  size << fmt(b.half_size_m.x()) << " " << fmt(b.half_size_m.y()) << " " << fmt(b.half_size_m.z());
+  const std::string friction = fmt(b.friction) + " 0.005 0.0001";
+  if (!b.loose) {
+    x << "    <geom name=\"" << b.name << "\" type=\"box\" size=\"" << size.str() << "\" pos=\"" << pos.str()
+      << "\" quat=\"" << quat.str() << "\" friction=\"" << friction << "\" " << kTerrainAttrs << " rgba=\"" << rgba
+      << "\"/>\n";
+    return;
+  }
+  x << "    <body name=\"" << b.name << "_body\" pos=\"" << pos.str() << "\" quat=\"" << quat.str() << "\">\n"
+    << "      <freejoint name=\"" << b.name << "_free\"/>\n"
+    << "      <geom name=\"" << b.name << "\" type=\"box\" size=\"" << size.str() << "\" mass=\"" << fmt(b.mass_kg)
+    << "\" friction=\"" << friction << "\" priority=\"1\" " << kTerrainAttrs << " rgba=\"" << rgba << "\"/>\n"
+    << "    </body>\n";
+}
+
 }  // namespace
 
 SceneIndex SceneIndex::build(const mjModel& m) {
   SceneIndex ix;
   ix.base_body = requireId(m, mjOBJ_BODY, "base", "body");
   const int free_joint = requireId(m, mjOBJ_JOINT, "base_free", "joint");
-  if (m.jnt_type[free_joint] != mjJNT_FREE || m.jnt_qposadr[free_joint] != 0 ||
-      m.jnt_dofadr[free_joint] != 0) {
-    throw ModelError("scene model: joint 'base_free': expected a free joint at qpos/qvel address 0");
+  if (m.jnt_type[free_joint] != mjJNT_FREE || m.jnt_bodyid[free_joint] != ix.base_body) {
+    throw ModelError("scene model: joint 'base_free': expected the free joint of body 'base'");
   }
+  ix.base_qpos = m.jnt_qposadr[free_joint];
+  ix.base_dof = m.jnt_dofadr[free_joint];
   const int key = requireId(m, mjOBJ_KEY, "standing", "keyframe");
   for (int leg = 0; leg < kLegs; ++leg) {
     for (int j = 0; j < 3; ++j) {
@@ -255,12 +317,90 @@ std::string generateTerrainXml(const SceneConfig& scene) {
       }
       break;
     }
+    case SceneConfig::Kind::kBeams:
+      for (const TerrainBox& b : beamBoxes(scene.beams)) writeBox(x, b, "0.6 0.58 0.52 1");
+      break;
+    case SceneConfig::Kind::kParkour:
+      for (const TerrainBox& b : parkourBoxes(scene.parkour)) {
+        writeBox(x, b, b.loose ? "0.7 0.35 0.25 1" : "0.6 0.6 0.55 1");
+      }
+      break;
+    case SceneConfig::Kind::kBoxes:
+      for (const TerrainBox& b : scene.boxes) writeBox(x, b, b.loose ? "0.7 0.35 0.25 1" : "0.55 0.5 0.45 1");
+      break;
+    case SceneConfig::Kind::kRandomStairs:
+    case SceneConfig::Kind::kRandomSteps:
+    case SceneConfig::Kind::kRandomBlocks:
+    case SceneConfig::Kind::kRandomGaps:
+      throw ConfigError("generateTerrainXml: a random scene family has no terrain until drawn (expected "
+                        "the scene of drawScenario(scenario, seed))");
     case SceneConfig::Kind::kMjcf:
       throw ConfigError(
           "generateTerrainXml: scene kind 'mjcf' has no generator (expected flat, slope, blocks or stairs)");
   }
   x << "  </worldbody>\n</mujoco>\n";
   return x.str();
+}
+
+std::string describeScene(const SceneConfig& scene) {
+  std::ostringstream o;
+  o << std::setprecision(4);
+  const auto r4 = [](double v) { return std::round(v * 1e4) / 1e4; };
+  const auto dir = [](StairsSceneParams::Direction d) { return d == StairsSceneParams::Direction::kUp ? "up" : "down"; };
+  switch (scene.kind) {
+    case SceneConfig::Kind::kMjcf: o << "file " << scene.mjcf; break;
+    case SceneConfig::Kind::kFlat: o << "flat"; break;
+    case SceneConfig::Kind::kSlope: o << "slope " << r4(scene.slope.angle_rad * 180.0 / M_PI) << " deg"; break;
+    case SceneConfig::Kind::kBlocks:
+      o << "blocks: " << scene.blocks.count << ", tops " << r4(scene.blocks.min_height_m) << ".."
+        << r4(scene.blocks.max_height_m);
+      break;
+    case SceneConfig::Kind::kStairs: {
+      const StairsSceneParams& p = scene.stairs;
+      o << "stairs " << dir(p.direction) << ": " << p.steps << (p.steps == 1 ? " step" : " steps") << ", rise "
+        << r4(p.rise_m);
+      if (p.steps > 1) o << ", tread " << r4(p.tread_m);
+      break;
+    }
+    case SceneConfig::Kind::kBeams: {
+      const BeamsSceneParams& p = scene.beams;
+      o << "beams " << dir(p.direction) << ": " << p.count << ", depth " << r4(p.depth_m) << ", pitch " << r4(p.pitch_m)
+        << ", tops " << r4(p.first_height_m) << ".." << r4(p.topHeight());
+      break;
+    }
+    case SceneConfig::Kind::kParkour: {
+      const ParkourSceneParams& p = scene.parkour;
+      o << "parkour: " << p.brick_rows * p.brick_columns << " loose bricks, platform " << r4(p.platform_height_m)
+        << ", ramp " << r4(p.slope_length_m);
+      break;
+    }
+    case SceneConfig::Kind::kBoxes: {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo, x0 = lo, x1 = -lo;
+      int stones = 0;
+      for (const TerrainBox& b : scene.boxes) {
+        lo = std::min(lo, b.topHeight());
+        hi = std::max(hi, b.topHeight());
+        x0 = std::min(x0, b.p_W_center.x() - b.half_size_m.x());
+        x1 = std::max(x1, b.p_W_center.x() + b.half_size_m.x());
+        stones += b.name.find("_stone_") != std::string::npos ? 1 : 0;
+      }
+      o << "boxes: " << scene.boxes.size();
+      if (stones > 0) o << " (" << stones << " stepping stones)";
+      if (!scene.boxes.empty()) o << ", tops " << r4(lo) << ".." << r4(hi) << ", x " << r4(x0) << ".." << r4(x1);
+      break;
+    }
+    case SceneConfig::Kind::kRandomStairs:
+    case SceneConfig::Kind::kRandomSteps:
+    case SceneConfig::Kind::kRandomBlocks:
+    case SceneConfig::Kind::kRandomGaps:
+      o << "random family (not drawn)";
+      break;
+  }
+  return o.str();
+}
+
+void writeTerrainFile(const SceneConfig& scene, const std::string& path) {
+  writeFile(path, generateTerrainXml(scene));
 }
 
 ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,
@@ -284,9 +424,10 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
     for (int g = 0; g < alone->ngeom; ++g) has_plane = has_plane || alone->geom_type[g] == mjGEOM_PLANE;
     out.terrain_file = file.string();
     out.floor_added = !has_plane;
+    if (alone->nq > 0) out.robot_xml = robotWithKeyframeFor(robot_xml_path, *alone);
     const std::string dir = relative(file.parent_path());
     main << "  <compiler meshdir=\"" << dir << "\" texturedir=\"" << dir << "\"/>\n";
-    main << "  <include file=\"" << relative(robot_xml_path) << "\"/>\n";
+    main << "  <include file=\"" << (out.robot_xml.empty() ? relative(robot_xml_path) : "robot.xml") << "\"/>\n";
     main << "  <include file=\"" << relative(file) << "\"/>\n";
     if (out.floor_added) {
       main << "  <worldbody>\n"
@@ -296,7 +437,10 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
     }
   } else {
     out.terrain_xml = generateTerrainXml(scene);
-    main << "  <include file=\"" << relative(robot_xml_path) << "\"/>\n";
+    if (out.terrain_xml.find("<freejoint") != std::string::npos) {
+      out.robot_xml = robotWithKeyframeFor(robot_xml_path, *compileText(out.terrain_xml, "generated terrain"));
+    }
+    main << "  <include file=\"" << (out.robot_xml.empty() ? relative(robot_xml_path) : "robot.xml") << "\"/>\n";
     main << "  <include file=\"terrain.xml\"/>\n";  // written next to the main file
   }
   main << "</mujoco>\n";
@@ -313,6 +457,7 @@ SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir) {
   TempDir tmp;
   const ComposedScene composed = composeScene(scene, repo_dir, robot.string(), tmp.path().string());
   if (!composed.terrain_xml.empty()) writeFile(tmp.path() / "terrain.xml", composed.terrain_xml);
+  if (!composed.robot_xml.empty()) writeFile(tmp.path() / "robot.xml", composed.robot_xml);
   const fs::path main_file = tmp.path() / "scene.xml";
   writeFile(main_file, composed.main_xml);
 
@@ -326,13 +471,14 @@ SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir) {
 
 void setStartPose(const mjModel& m, const SceneIndex& index, const StartPose& start, mjData& d) {
   mj_resetData(&m, &d);
-  d.qpos[0] = start.p_WB.x();
-  d.qpos[1] = start.p_WB.y();
-  d.qpos[2] = start.p_WB.z();
-  d.qpos[3] = std::cos(0.5 * start.yaw);
-  d.qpos[4] = 0.0;
-  d.qpos[5] = 0.0;
-  d.qpos[6] = std::sin(0.5 * start.yaw);
+  double* q = d.qpos + index.base_qpos;
+  q[0] = start.p_WB.x();
+  q[1] = start.p_WB.y();
+  q[2] = start.p_WB.z();
+  q[3] = std::cos(0.5 * start.yaw);
+  q[4] = 0.0;
+  q[5] = 0.0;
+  q[6] = std::sin(0.5 * start.yaw);
   for (int k = 0; k < kJoints; ++k) d.qpos[index.joint_qpos[k]] = index.standing_q[k];
   mj_forward(&m, &d);
 }

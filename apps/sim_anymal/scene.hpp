@@ -49,6 +49,10 @@ struct ComposedScene {
   std::string main_xml;      ///< the main file: includes the robot and the terrain file, maybe a floor
   std::string terrain_xml;   ///< generated terrain file text; empty for a user file
   std::string terrain_file;  ///< absolute path of the user terrain file; empty for generated terrain
+  /// The robot file's text with the keyframe `standing` extended by the terrain's qpos0 when the terrain
+  /// has joints (free bodies such as loose bricks: MuJoCo 2.2 requires a keyframe to cover the whole
+  /// qpos), written next to the main file as `robot.xml`; empty otherwise (the robot file is included).
+  std::string robot_xml;
   bool floor_added = false;  ///< true if the main file adds the plane `sim_floor` at z = 0
 };
 
@@ -56,6 +60,11 @@ struct ComposedScene {
 /// where the robot's joints, actuators and sensors are. Built once (SceneIndex::build), read-only after.
 struct SceneIndex {
   int base_body = -1;                    ///< body `base`
+  /// qpos / qvel address of the robot's free joint `base_free` (position, quaternion w x y z / linear
+  /// velocity in W, angular velocity in B). Not assumed 0: terrain may hold free bodies (loose bricks)
+  /// before the robot.
+  int base_qpos = -1;
+  int base_dof = -1;
   std::array<int, 12> joint_qpos{};      ///< qpos address of joint j (order LF,RF,LH,RH x HAA,HFE,KFE)
   std::array<int, 12> joint_dof{};       ///< qvel address of joint j
   std::array<int, 12> actuator{};        ///< actuator id driving joint j
@@ -98,19 +107,33 @@ struct StairLevel {
 /// bottom floor is the ground plane and has no box. Their top faces are the flight's surfaceHeight().
 std::vector<StairLevel> stairLevels(const StairsSceneParams& stairs);
 
-/// Writes the MJCF text of the generated terrain of `scene` (kind kFlat, kSlope, kBlocks or kStairs): a plane
+/// Writes the MJCF text of the generated terrain of `scene` (any kind but kMjcf and the random families,
+/// which drawScenario turns into kStairs / kBoxes first): a plane
 /// `sim_floor` at z = 0 plus, for slope, the boxes `ramp_up`, `plateau`, `ramp_down` (top faces exactly on
 /// the ramp / plateau surfaces, everything else below them), for blocks, boxes `block_<i>` with their base
 /// on z = 0 (centres and heights uniform from std::mt19937(seed), drawn x, y, height per block), for
-/// stairs, the boxes of stairLevels().
-/// \throws ConfigError for kind kMjcf.
+/// stairs, the boxes of stairLevels(); for beams, parkour and boxes, the TerrainBox list (beamBoxes(),
+/// parkourBoxes(), SceneConfig::boxes): fixed boxes are world geoms named as the box, loose ones a body
+/// "<name>_body" with a `<freejoint/>` "<name>_free" and the box geom of mass mass_kg and priority 1
+/// (its friction, not the floor's, holds it on the ground), all with friction "<friction> 0.005 0.0001". The text is self-contained (builtin texture only), so it can be
+/// written to a file and loaded again through `--scene` (kind kMjcf) with the same terrain geoms.
+/// \throws ConfigError for kind kMjcf or a random family not drawn.
 std::string generateTerrainXml(const SceneConfig& scene);
+
+/// One line naming the terrain and its (drawn) parameters, lengths in m to 4 decimals, e.g.
+/// "stairs down: 5 steps, rise 0.1251, tread 0.2521", "boxes: 29 (27 stepping stones), tops 0.1119..0.1467,
+/// x -1..3.621", "beams up: 5, depth 0.12, pitch 0.24, tops 0.05..0.25", "file /path/terrain.xml".
+std::string describeScene(const SceneConfig& scene);
+
+/// Writes generateTerrainXml(scene) to `path` (a terrain file for `--scene` / kind kMjcf).
+/// \throws ConfigError as generateTerrainXml, or if the file cannot be written (the message names it).
+void writeTerrainFile(const SceneConfig& scene, const std::string& path);
 
 /// Composes the scene's MJCF texts for a main file that will be written into the directory `main_dir`
 /// (generated terrain goes next to it as `terrain.xml`). `robot_xml_path`: absolute path of anymal_c.xml.
 /// For kind kMjcf,
 /// `scene.mjcf` is resolved against `repo_dir` when relative; the user file is loaded alone once to find
-/// out whether it holds a plane geom (then no floor is added).
+/// out whether it holds a plane geom (then no floor is added) and whether it has joints (then robot_xml).
 /// \throws ConfigError if the user file is missing, fails to compile on its own (MuJoCo's message is
 ///   quoted), or sets `<compiler angle="degree">` (the robot needs radians).
 ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,
@@ -121,7 +144,7 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
 ///   ModelError from SceneIndex::build.
 SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir);
 
-/// Sets qpos to the start pose: free joint at (p_WB, yaw about z, level), joints at the standing keyframe;
+/// Sets qpos to the start pose (terrain free bodies stay at their qpos0): robot free joint at (p_WB, yaw about z, level), joints at the standing keyframe;
 /// zeroes qvel, act, ctrl and xfrc_applied and runs mj_forward. `d` belongs to `m`.
 void setStartPose(const mjModel& m, const SceneIndex& index, const StartPose& start, mjData& d);
 
