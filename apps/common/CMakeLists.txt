@@ -30,6 +30,7 @@ add_library(perceptive_app_common STATIC
   app_util.cpp
   control_tick.cpp
   controller_node.cpp
+  footholds_publisher.cpp
   latency_stats.cpp
   map_handoff.cpp
   planner_thread.cpp)

@@ -64,6 +64,7 @@ void ControllerNode::runLockstepTick(const perceptive_lcm::robot_state_t& state)
   const double compute_us = tick_.run(state, sink_);
   stats_.recordTick(compute_us, 0.0, period_us_);
   recordStaleness(state.utime, acquires);
+  if (listener_ != nullptr) listener_->afterTick(state);
   if (lockstep_planner_ != nullptr) lockstep_planner_->afterTick();
 }
 
@@ -203,6 +204,7 @@ void ControllerNode::realtimeLoop() {
       const double compute_us = tick_.run(latest_.read(), sink_);
       stats_.recordTick(compute_us, 1e-3 * static_cast<double>(late_ns), period_us_);
       recordStaleness(latest_.read().utime, acquires);
+      if (listener_ != nullptr) listener_->afterTick(latest_.read());
     }
     // More than a period behind: count it (above) and re-phase rather than run a burst of ticks.
     if (late_ns > period_ns_) next = start;

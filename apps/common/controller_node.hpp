@@ -42,6 +42,14 @@
 
 namespace perceptive::app {
 
+/// Called after every control tick (lockstep and real time) on the tick's thread, with the tick's state;
+/// e.g. debug publishers (footholds_publisher.hpp). Must not allocate, block or throw.
+class TickListener {
+ public:
+  virtual ~TickListener() = default;
+  virtual void afterTick(const perceptive_lcm::robot_state_t& state) noexcept = 0;
+};
+
 /// Scheduling wishes of the real-time thread.
 struct RealtimeOptions {
   int cpu = -1;           ///< CPU to pin the thread to, -1: no pinning
@@ -72,6 +80,9 @@ class ControllerNode {
   /// `handoff` must outlive the node and be the controller's TerrainSource. map_timeout_s > 0: lockstep
   /// wall-clock wait for a map a state asks for.
   void setMapHandoff(MapHandoff* handoff, double map_timeout_s);
+  /// Runs `listener` (may be null; must outlive the node) after every tick. Call before startLockstep /
+  /// startRealtime.
+  void setTickListener(TickListener* listener) { listener_ = listener; }
   /// Lockstep: call after every lcm.handle*(); runs a held tick once its map is map_timeout_s overdue.
   void poll();
 
@@ -112,6 +123,7 @@ class ControllerNode {
   lcm::Subscription* subscription_ = nullptr;
   lcm::Subscription* map_subscription_ = nullptr;
   MapHandoff* map_ = nullptr;
+  TickListener* listener_ = nullptr;
   double map_timeout_s_ = 5.0;
   bool lockstep_ = false;
   bool held_ = false;                              // lockstep: held_state_ waits for its map

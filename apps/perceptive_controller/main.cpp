@@ -25,6 +25,7 @@
 #include "app_util.hpp"
 #include "cli.hpp"
 #include "controller_node.hpp"
+#include "footholds_publisher.hpp"
 #include "json_file.hpp"
 #include "map_handoff.hpp"
 #include "planner_thread.hpp"
@@ -101,6 +102,10 @@ int main(int argc, char** argv) {
   std::string map_arg = "on";
   app.add_option("--map", map_arg, "perceptive trot: subscribe ELEVATION_MAP and use the map as the terrain "
                                    "(lockstep: synchronised by robot_state_t.map_utime)")
+      ->check(CLI::IsMember({"on", "off"}));
+  std::string publish_footholds = "off";
+  app.add_option("--publish-footholds", publish_footholds, "trot: publish the footholds of every tick on "
+                                                           "PERCEPTIVE_FOOTHOLDS (debug: video markers, logs)")
       ->check(CLI::IsMember({"on", "off"}));
   if (const auto rc = cli::parse(app, argc, argv)) return *rc;
   const bool lockstep = realtime_flag->count() == 0;
@@ -192,6 +197,11 @@ int main(int argc, char** argv) {
 
   ControllerNode node(lcm, *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
   if (map_handoff) node.setMapHandoff(map_handoff.get(), map_timeout_s);
+  std::unique_ptr<FootholdsPublisher> footholds_publisher;
+  if (publish_footholds == "on" && locomotion != nullptr) {
+    footholds_publisher = std::make_unique<FootholdsPublisher>(lcm.getUnderlyingLCM(), *locomotion, foothold_search.get());
+    node.setTickListener(footholds_publisher.get());
+  }
   std::string scheduling = "lockstep (event driven in the LCM thread)";
   std::unique_ptr<LockstepPlanner> lockstep_planner;
   if (lockstep) {

@@ -33,6 +33,7 @@
 #include "json_file.hpp"
 #include "netns.hpp"
 #include "perceptive/config/scenario_config.hpp"
+#include "trial_plot.hpp"
 
 namespace {
 
@@ -73,6 +74,20 @@ pid_t spawn(const std::vector<std::string>& argv) {
     _exit(127);
   }
   return pid;
+}
+
+// `name` on $PATH (execv needs a path), "" if not found.
+std::string findOnPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "/usr/local/bin:/usr/bin:/bin";
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::string candidate = dirs.substr(start, end - start) + "/" + name;
+    if (end > start && isExecutableFile(candidate)) return candidate;
+    start = end + 1;
+  }
+  return "";
 }
 
 std::string describeStatus(int status) {
@@ -206,12 +221,36 @@ int main(int argc, char** argv) {
                                                                           "seconds")
                                ->check(cli::positive())
                                ->default_str("lockstep 30 x duration + 60, realtime duration + 30");
+  // Diagnosis (issue #13).
+  std::string video_path, plot_path, lcm_log_path, video_footholds = "on", video_map = "off";
+  int video_width = 640, video_height = 480;
+  double video_fps = 30.0;
+  app.add_option("--video", video_path, "lockstep: render the trial offscreen (MuJoCo on headless EGL) into this "
+                                        "video file (.mp4), chase camera")
+      ->default_str("none");
+  app.add_option("--video-width", video_width, "video width [px], even")->check(CLI::Range(16, 4096));
+  app.add_option("--video-height", video_height, "video height [px], even")->check(CLI::Range(16, 4096));
+  app.add_option("--video-fps", video_fps, "video frames per second of simulated time")->check(CLI::Range(1.0, 400.0));
+  app.add_option("--video-footholds", video_footholds, "draw the controller's footholds in the video")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--video-map", video_map, "draw the received elevation map in the video (cells coloured by "
+                                           "foothold score)")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--plot", plot_path, "draw Fig. 5-style plots of the trial into this PNG")->default_str("none");
+  app.add_option("--lcm-log", lcm_log_path, "record every LCM channel of the trial into this file (lcm-logger; "
+                                            "replay: apps/run_trial/README.md)")
+      ->default_str("none");
   app.add_flag("--keep-temp", keep_temp, "keep the temporary directory with the raw summary/stats/logs");
   const auto checks = [&] {
     if (scenario.empty() && scene.empty()) throw CLI::ValidationError("give one of --scenario and --scene");
   };
   if (const auto rc = cli::parse(app, argc, argv, checks)) return *rc;
   const bool realtime = realtime_flag->count() > 0;
+  if (!video_path.empty() && realtime) return usageError("--video: lockstep only (the simulator renders on its own thread); drop --realtime");
+  if (!video_path.empty() && (video_width % 2 != 0 || video_height % 2 != 0)) {
+    return usageError("--video-width/--video-height: expected even numbers, got " + std::to_string(video_width) + "x" +
+                      std::to_string(video_height));
+  }
   if (stand_only) kind = "stand";
   const bool have_goal = goal_opt->count() > 0;
   const bool have_duration = duration_opt->count() > 0;
@@ -320,6 +359,34 @@ int main(int argc, char** argv) {
   std::snprintf(vel, sizeof vel, "%.17g,%.17g,%.17g", command[0], command[1], command[2]);
   const auto wall_start = std::chrono::steady_clock::now();
 
+  // The logger first (inside the namespace, on the trial's URL): it must be subscribed before anything
+  // is published. It has no ready signal: wait until it has created its file, plus a margin (the mapper
+  // and the controller then take longer than that to come up before the simulator's first state).
+  const std::string record_path = tmp + "/record.json";
+  pid_t logger_pid = -1;
+  if (!lcm_log_path.empty()) {
+    const std::string logger_exe = findOnPath("lcm-logger");
+    if (logger_exe.empty()) {
+      std::cerr << "run_trial: --lcm-log: lcm-logger not found on PATH (Debian package liblcm-bin: ./setup.sh)\n";
+      rmdir(tmp.c_str());
+      return 4;
+    }
+    unlink(lcm_log_path.c_str());
+    logger_pid = spawn({logger_exe, "--lcm-url=" + trial_url, "--quiet", "--force", lcm_log_path});
+    const auto t0 = std::chrono::steady_clock::now();
+    while (!pathExists(lcm_log_path) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+      int status = 0;
+      if (waitpid(logger_pid, &status, WNOHANG) == logger_pid) {
+        std::cerr << "run_trial: lcm-logger stopped at start (" << describeStatus(status) << ")\n";
+        rmdir(tmp.c_str());
+        return 4;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  const auto stopLogger = [&]() -> int { return logger_pid > 0 ? stopChild(logger_pid, 5.0) : 0; };
+
   // Mapper and controller first: both must be subscribed before the simulator publishes its first state.
   pid_t mapper_pid = -1;
   if (with_mapper) {
@@ -330,6 +397,7 @@ int main(int argc, char** argv) {
     mapper_pid = spawnAndWaitReady(margs, why);
     if (mapper_pid < 0) {
       std::cerr << "run_trial: the elevation mapper did not come up (" << why << ")\n";
+      stopLogger();
       rmdir(tmp.c_str());
       return 4;
     }
@@ -337,12 +405,17 @@ int main(int argc, char** argv) {
   std::vector<std::string> cargs = {controller_exe, realtime ? "--realtime" : "--lockstep", "--controller", pipeline,
                                     "--controller-kind", kind, "--impedance", impedance, "--velocity", vel,
                                     "--stats", stats_path, "--lcm-url", trial_url, "--repo", repo};
+  // The footholds (debug channel) for the video's markers and for logs.
+  if ((!video_path.empty() && video_footholds == "on") || !lcm_log_path.empty()) {
+    cargs.insert(cargs.end(), {"--publish-footholds", "on"});
+  }
   cargs.insert(cargs.end(), controller_extra.begin(), controller_extra.end());
   std::string why;
   const pid_t controller_pid = spawnAndWaitReady(cargs, why);
   if (controller_pid < 0) {
     std::cerr << "run_trial: the controller did not come up (" << why << ")\n";
     if (mapper_pid > 0) stopChild(mapper_pid, 5.0);
+    stopLogger();
     unlink(mapper_path.c_str());
     rmdir(tmp.c_str());
     return 4;
@@ -369,6 +442,14 @@ int main(int argc, char** argv) {
     std::snprintf(d, sizeof d, "%.17g", duration);
     sargs.insert(sargs.end(), {"--duration", d});
   }
+  if (!video_path.empty()) {
+    char fps[48];
+    std::snprintf(fps, sizeof fps, "%.17g", video_fps);
+    sargs.insert(sargs.end(), {"--video", video_path, "--video-width", std::to_string(video_width), "--video-height",
+                               std::to_string(video_height), "--video-fps", fps, "--video-footholds", video_footholds,
+                               "--video-map", video_map});
+  }
+  if (!plot_path.empty()) sargs.insert(sargs.end(), {"--record", record_path});
   sargs.insert(sargs.end(), sim_extra.begin(), sim_extra.end());
   const pid_t sim_pid = spawn(sargs);
 
@@ -383,6 +464,7 @@ int main(int argc, char** argv) {
   }
   const int controller_status = stopChild(controller_pid, 5.0);
   const int mapper_status = mapper_pid > 0 ? stopChild(mapper_pid, 5.0) : 0;
+  const int logger_status = stopLogger();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   Json sim;               // null unless the simulator wrote its summary
@@ -488,6 +570,30 @@ int main(int argc, char** argv) {
   report["sim_exit"] = describeStatus(*sim_status);
   report["controller_exit"] = describeStatus(controller_status);
   report["mapper_exit"] = with_mapper ? Json(describeStatus(mapper_status)) : Json(nullptr);
+  // Diagnosis outputs (null when not asked for). video: the simulator's figures (frames, render ms).
+  report["video"] = !video_path.empty() ? simFigure("video") : Json(nullptr);
+  Json plot = nullptr;
+  if (!plot_path.empty()) {
+    plot = {{"path", plot_path}, {"error", nullptr}};
+    try {
+      TrialPlotInfo info;
+      char title[256];
+      std::snprintf(title, sizeof title, "%s   %s %s   %s   distance %.2f m in %.2f s",
+                    (scenario.empty() ? scene : scenario).c_str(), pipeline.c_str(), kind.c_str(),
+                    failure.empty() ? "goal" : failure.c_str(),
+                    simFigure("distance_m").is_number() ? simFigure("distance_m").get<double>() : 0.0,
+                    simFigure("duration_s").is_number() ? simFigure("duration_s").get<double>() : 0.0);
+      info.title = title;
+      info.command_vx_mps = command[0];
+      writeTrialPlot(plot_path, readJsonFile(record_path), info);
+    } catch (const std::exception& e) {
+      std::cerr << "run_trial: --plot: " << e.what() << "\n";
+      plot["error"] = e.what();
+    }
+  }
+  report["plot"] = plot;
+  report["lcm_log"] = !lcm_log_path.empty() ? Json{{"path", lcm_log_path}, {"logger_exit", describeStatus(logger_status)}}
+                                             : Json(nullptr);
   report["sim"] = sim;
   report["controller_stats"] = controller_stats;
   report["mapper"] = mapper;
@@ -507,6 +613,7 @@ int main(int argc, char** argv) {
     unlink(summary_path.c_str());
     unlink(stats_path.c_str());
     unlink(mapper_path.c_str());
+    unlink(record_path.c_str());
     rmdir(tmp.c_str());
   } else {
     std::cerr << "run_trial: raw outputs kept in " << tmp << "\n";

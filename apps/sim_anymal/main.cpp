@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,8 @@
 #include "scene.hpp"
 #include "sim_core.hpp"
 #include "sim_runner.hpp"
+#include "trial_recorder.hpp"
+#include "video_recorder.hpp"
 
 namespace fs = std::filesystem;
 namespace cli = perceptive::app::cli;
@@ -123,6 +126,26 @@ int main(int argc, char** argv) {
                               ->default_str("config/apps.yaml lockstep.map_wait_timeout_s");
   app.add_option("--config-dir", config_dir, "directory of apps.yaml (map sync)")->default_str("<repo>/config");
   app.add_option("--summary", summary_file, "write the run summary as JSON there")->default_str("none");
+  // Diagnosis (issue #13): video and time series, both only reading the simulation.
+  VideoConfig video;
+  std::string video_footholds = "on", video_map = "off", record_file;
+  std::vector<double> video_camera = {video.azimuth_deg, video.elevation_deg, video.distance_m};
+  double record_rate_hz = 50.0;
+  app.add_option("--video", video.path, "lockstep: render the trial offscreen (EGL) into this video file (.mp4)")
+      ->default_str("none");
+  app.add_option("--video-width", video.width, "video width [px], even")->check(CLI::Range(16, 4096));
+  app.add_option("--video-height", video.height, "video height [px], even")->check(CLI::Range(16, 4096));
+  app.add_option("--video-fps", video.fps, "video frames per second of simulated time")->check(CLI::Range(1.0, 400.0));
+  app.add_option("--video-footholds", video_footholds, "draw the footholds of PERCEPTIVE_FOOTHOLDS")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--video-map", video_map, "draw the received elevation map (cells coloured by foothold score)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cli::addNumberList(app, "--video-camera", video_camera, 3, 3, "AZ,EL,DIST",
+                     "chase camera: azimuth [deg], elevation [deg], distance [m]")
+      ->default_str("-60,-20,2.6");
+  app.add_option("--record", record_file, "write the trial's time series (base, feet, terrain profile) as JSON")
+      ->default_str("none");
+  app.add_option("--record-rate", record_rate_hz, "time series rate [Hz]")->check(cli::positive());
   app.add_option("--lcm-url", lcm_url, "LCM URL ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0)");
   app.add_option("--repo", repo, "repository root")->default_str("found from the executable or the cwd");
   const auto checks = [&] {
@@ -197,10 +220,47 @@ int main(int argc, char** argv) {
                  run.lockstep ? "lockstep" : "real time", core.model().opt.timestep, core.substeps(),
                  core.controlPeriod(), run.camera_enabled ? "on" : "off", run.camera.width, run.camera.height,
                  run.map_sync ? "on" : "off", lcm_url.c_str());
-    const RunSummary summary = runSimulation(core, lcm, run, &g_stop);
+    std::vector<RunObserver*> observers;
+    std::unique_ptr<TrialRecorder> recorder;
+    if (!record_file.empty()) {
+      recorder = std::make_unique<TrialRecorder>(record_rate_hz, run.monitor.duration_s);
+      observers.push_back(recorder.get());
+    }
+    std::unique_ptr<VideoRecorder> video_recorder;
+    if (!video.path.empty()) {
+      if (!run.lockstep) {
+        throw ConfigError("--video: lockstep only (the renderer runs on the simulation thread); drop --realtime");
+      }
+      video.footholds = video_footholds == "on";
+      video.map = video_map == "on";
+      video.azimuth_deg = video_camera[0];
+      video.elevation_deg = video_camera[1];
+      video.distance_m = video_camera[2];
+      video_recorder = std::make_unique<VideoRecorder>(core.model(), core.index(), video);
+      observers.push_back(video_recorder.get());
+      std::fprintf(stderr, "sim_anymal: video %s %dx%d at %g fps (%s)%s%s\n", video.path.c_str(), video.width,
+                   video.height, video.fps, video_recorder->stats().fourcc.c_str(),
+                   video.footholds ? ", footholds" : "", video.map ? ", map" : "");
+    }
+    const RunSummary summary = runSimulation(core, lcm, run, &g_stop, observers);
+    if (recorder) {
+      try {
+        app::writeJsonFile(record_file, recorder->toJson(core));
+      } catch (const std::exception& e) {
+        throw ConfigError(std::string("--record: ") + e.what());
+      }
+    }
+    if (video_recorder) {
+      video_recorder->close();
+      const VideoStats& vs = video_recorder->stats();
+      std::fprintf(stderr, "sim_anymal: video: %d frames, render %.1f ms/frame (max %.1f), encode %.1f ms/frame\n",
+                   vs.frames, vs.render_ms_mean, vs.render_ms_max, vs.encode_ms_mean);
+    }
     if (!summary_file.empty()) {
       try {
-        app::writeJsonFile(summary_file, summaryJson(summary));
+        app::Json sj = summaryJson(summary);
+        sj["video"] = video_recorder ? videoJson(video, video_recorder->stats()) : app::Json(nullptr);
+        app::writeJsonFile(summary_file, sj);
       } catch (const std::exception& e) {
         throw ConfigError(std::string("--summary: ") + e.what());
       }

@@ -179,7 +179,26 @@ void checkMapSync(const RunConfig& c) {
   }
 }
 
-RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, const std::atomic<bool>* stop) {
+// The latest FOOTHOLDS and ELEVATION_MAP, decoded, for the observers (RunObserver).
+struct DebugInbox {
+  perceptive_lcm::footholds_t footholds{};
+  perceptive_lcm::elevation_map_t map{};
+  bool have_footholds = false;
+  bool have_map = false;
+  void onFootholds(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (footholds.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0) have_footholds = true;
+  }
+  void onMap(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    if (!app::fingerprintIs(rbuf->data, rbuf->data_size, perceptive_lcm::elevation_map_t::getHash())) return;
+    have_map = map.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) >= 0;
+  }
+  DebugInputs inputs() const {
+    return DebugInputs{have_footholds ? &footholds : nullptr, have_map ? &map : nullptr};
+  }
+};
+
+RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, const std::atomic<bool>* stop,
+                         const std::vector<RunObserver*>& observers) {
   checkMapSync(config);
   TrialMonitorConfig monitor_config = config.monitor;
   monitor_config.period_s = core.controlPeriod();
@@ -194,6 +213,15 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   MapInbox maps;
   lcm::Subscription* map_sub = lcm.subscribe(ch::ELEVATION_MAP, &MapInbox::onMap, &maps);
   const bool map_sync = config.map_sync && config.lockstep && camera != nullptr;
+  DebugInbox debug;
+  bool want_footholds = false, want_map = false;
+  for (const RunObserver* o : observers) {
+    want_footholds = want_footholds || o->wantsFootholds();
+    want_map = want_map || o->wantsMap();
+  }
+  lcm::Subscription* footholds_sub =
+      want_footholds ? lcm.subscribe(ch::FOOTHOLDS, &DebugInbox::onFootholds, &debug) : nullptr;
+  lcm::Subscription* debug_map_sub = want_map ? lcm.subscribe(ch::ELEVATION_MAP, &DebugInbox::onMap, &debug) : nullptr;
   std::int64_t pending_cloud_utime = -1;  // map_sync: the cloud whose map is awaited
   double pending_release_s = 0.0;         // its capture time + map_latency_s
   std::int64_t map_utime = -1;            // robot_state_t.map_utime of the states published
@@ -233,6 +261,7 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
         summary.walk_start_xy = core.basePosition().head<2>();
       }
     }
+    for (RunObserver* o : observers) o->onState(core, debug.inputs());
     const SimCore::BodyContact contact = core.bodyContact();
     const auto geomName = [&](int g) {
       const char* n = g >= 0 ? mj_id2name(&core.model(), mjOBJ_GEOM, g) : nullptr;
@@ -361,6 +390,8 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
   summary.maps_received = maps.received;
   lcm.unsubscribe(map_sub);
   lcm.unsubscribe(sub);
+  if (footholds_sub != nullptr) lcm.unsubscribe(footholds_sub);
+  if (debug_map_sub != nullptr) lcm.unsubscribe(debug_map_sub);
 
   summary.outcome = monitor.outcome();
   summary.failure_reason = monitor.failureReason();

@@ -28,7 +28,11 @@
 #include <optional>
 #include <string>
 
+#include <vector>
+
 #include <lcm/lcm-cpp.hpp>
+#include <perceptive_lcm/elevation_map_t.hpp>
+#include <perceptive_lcm/footholds_t.hpp>
 #include <perceptive_lcm/point_cloud_t.hpp>
 
 #include "depth_camera.hpp"
@@ -107,6 +111,25 @@ struct RunSummary {
   std::optional<FailureContact> failure_contact;
 };
 
+/// What the controller and the mapper published last, for observers that draw it (null: none received
+/// yet, or the observers did not ask for it).
+struct DebugInputs {
+  const perceptive_lcm::footholds_t* footholds = nullptr;   ///< PERCEPTIVE_FOOTHOLDS
+  const perceptive_lcm::elevation_map_t* map = nullptr;     ///< PERCEPTIVE_ELEVATION_MAP (decoded)
+};
+
+/// Watches the run without changing it (recorders, video): called with every state k, on the runner's
+/// thread, after the trial monitor checked it and before it is published (the last call sees the state
+/// that ended the run). It must not change the simulation (it gets the core as const).
+class RunObserver {
+ public:
+  virtual ~RunObserver() = default;
+  /// The runner decodes FOOTHOLDS / ELEVATION_MAP for DebugInputs only if an observer asks for them.
+  virtual bool wantsFootholds() const { return false; }
+  virtual bool wantsMap() const { return false; }
+  virtual void onState(const SimCore& core, const DebugInputs& debug) = 0;
+};
+
 /// Converts a depth frame to the message: utime, p_WS (+ drift_z_m on z), quat_WS, points.
 void toPointCloudMsg(const DepthFrame& frame, std::int64_t utime, double drift_z_m,
                      perceptive_lcm::point_cloud_t& msg);
@@ -120,8 +143,9 @@ void checkMapSync(const RunConfig& config);
 /// `lcm` (channels of channels.hpp). Never throws once started (LCM publish errors are ignored like
 /// dropped packets).
 /// \throws ConfigError from the DepthCamera / TrialMonitor constructors or checkMapSync before the run starts.
+/// `observers` (not owned, may be empty) see every state (RunObserver).
 RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config,
-                         const std::atomic<bool>* stop = nullptr);
+                         const std::atomic<bool>* stop = nullptr, const std::vector<RunObserver*>& observers = {});
 
 /// The summary JSON of the protocol: {"success", "outcome", "failure_reason", "time_mode", "sim_time_s",
 /// "distance_m", "duration_s", "mean_velocity_mps" (walking phase; null if the robot never walked),

@@ -41,3 +41,11 @@ endif()
 if(TARGET elevation_mapper_core AND TARGET sim_anymal_core)
   perceptive_add_test(apps/mapper_node_test.cpp MUJOCO LCM LIBS elevation_mapper_core sim_anymal_core)
 endif()
+# run_trial's diagnosis outputs (issue #13): --video, --plot, --lcm-log on a short blind trot, and the plot
+# drawing (apps/run_trial/trial_plot.hpp) on a synthetic record.
+if(TARGET perceptive_app_common AND TARGET run_trial_plot AND TARGET sim_anymal)
+  find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+  perceptive_add_test(apps/run_trial_diagnosis_test.cpp LCM LABEL integration
+                      LIBS perceptive_app_common run_trial_plot opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+  add_dependencies(test_apps_run_trial_diagnosis_test run_trial sim_anymal perceptive_controller)
+endif()

@@ -1,0 +1,219 @@
+// Diagnosis outputs of run_trial (issue #13): --video (offscreen MuJoCo on headless EGL, OpenCV
+// VideoWriter), --plot (Fig. 5-style PNG drawn with OpenCV) and --lcm-log (lcm-logger in the trial's
+// private network namespace). One short lockstep blind trot on flat ground (3 s: drop, stand-up, ~1.5 s
+// of walking) with all three outputs, and the same trial without them: the outputs must not change the
+// trial. The plot drawing itself is also tested on a synthetic record. Label "integration" for the
+// trials; skipped when the binaries are not built in this build tree.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include <lcm/lcm-cpp.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "channels.hpp"
+#include "json_file.hpp"
+#include "run_trial_process.hpp"
+#include "trial_plot.hpp"
+
+namespace {
+
+using perceptive::app::Json;
+namespace ch = perceptive::lcm_channels;
+
+// Standard deviation of the grey levels of an image (0 for a uniform picture).
+double greyStddev(const cv::Mat& bgr) {
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(grey, mean, stddev);
+  return stddev[0];
+}
+
+// A record as sim_anymal --record writes it: 2 s at 50 Hz, the base at 0.3 m/s over a 0.1 m step at x = 0.3.
+Json syntheticRecord() {
+  Json t = Json::array(), p = Json::array(), v = Json::array(), f = Json::array();
+  for (int i = 0; i <= 100; ++i) {
+    const double ti = 0.02 * i, x = 0.3 * ti, z = 0.52 + (x > 0.3 ? 0.1 : 0.0);
+    t.push_back(ti);
+    p.push_back({x, 0.0, z});
+    v.push_back({0.3, 0.01, 0.0});
+    Json feet = Json::array();
+    for (int leg = 0; leg < 4; ++leg) {
+      const double fx = x + (leg < 2 ? 0.35 : -0.35);
+      feet.push_back({fx, leg % 2 == 0 ? 0.2 : -0.2, (fx > 0.3 ? 0.1 : 0.0) + 0.03 * std::abs(std::sin(6.0 * ti + leg))});
+    }
+    f.push_back(feet);
+  }
+  Json px = Json::array(), py = Json::array(), pz = Json::array();
+  for (int i = 0; i <= 150; ++i) {
+    const double x = -0.6 + 0.01 * i;
+    px.push_back(x);
+    py.push_back(0.0);
+    pz.push_back(x > 0.3 ? 0.1 : 0.0);
+  }
+  return {{"rate_hz", 50.0}, {"t_s", t}, {"p_WB", p}, {"v_WB", v}, {"p_WF", f},
+          {"terrain_profile", {{"x", px}, {"y", py}, {"z", pz}}}};
+}
+
+TEST(TrialPlotTest, DrawsTheThreePanelsIntoAValidPng) {
+  perceptive::app::TrialPlotInfo info;
+  info.title = "synthetic step";
+  info.command_vx_mps = 0.3;
+  const cv::Mat img = perceptive::app::drawTrialPlot(syntheticRecord(), info);
+  ASSERT_EQ(img.cols, 1200);
+  ASSERT_EQ(img.rows, 1100);
+  EXPECT_GT(greyStddev(img), 20.0);  // axes, curves and the terrain fill on white
+  // The terrain profile is filled grey (200) below the step: a pixel low in panel (c) at x ~ 0.8 m.
+  const std::string path = "/tmp/trial_plot_test_" + std::to_string(getpid()) + ".png";
+  perceptive::app::writeTrialPlot(path, syntheticRecord(), info);
+  const cv::Mat back = cv::imread(path, cv::IMREAD_COLOR);
+  std::remove(path.c_str());
+  ASSERT_FALSE(back.empty());
+  ASSERT_EQ(back.size(), img.size());
+  EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0.0);  // PNG is lossless
+  // Each leg has its own colour: count pixels of LF red (B,G,R = 40,40,220) in the picture.
+  cv::Mat red;
+  cv::inRange(img, cv::Scalar(20, 20, 190), cv::Scalar(70, 70, 255), red);
+  EXPECT_GT(cv::countNonZero(red), 200);
+}
+
+TEST(TrialPlotTest, ARecordWithoutSamplesIsAnError) {
+  Json rec = syntheticRecord();
+  rec.erase("v_WB");
+  EXPECT_THROW(perceptive::app::drawTrialPlot(rec, {}), std::runtime_error);
+  rec = syntheticRecord();
+  rec["t_s"] = Json::array();
+  rec["p_WB"] = Json::array();
+  rec["v_WB"] = Json::array();
+  rec["p_WF"] = Json::array();
+  EXPECT_THROW(perceptive::app::drawTrialPlot(rec, {}), std::runtime_error);
+}
+
+// The two trials, run once for the suite.
+class RunTrialDiagnosisTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!perceptive::test::haveTrialBinaries()) return;
+    const std::string prefix = "/tmp/run_trial_diag_" + std::to_string(getpid());
+    video_ = prefix + ".mp4";
+    plot_ = prefix + ".png";
+    log_ = prefix + ".lcmlog";
+    // Camera at 212 x 120 (clouds in the log; cheap under ASan); blind: no mapper.
+    const std::string common = "--scenario flat --controller blind --velocity 0.3 --duration 3 --seed 2 "
+                               "--sim-arg --camera-width --sim-arg 212 --sim-arg --camera-height --sim-arg 120";
+    plain_ = new perceptive::test::TrialResult(perceptive::test::runTrial(common));
+    diag_ = new perceptive::test::TrialResult(perceptive::test::runTrial(
+        common + " --video " + video_ + " --video-width 320 --video-height 240 --plot " + plot_ + " --lcm-log " + log_));
+  }
+  static void TearDownTestSuite() {
+    for (const std::string* p : {&video_, &plot_, &log_}) {
+      if (!p->empty()) std::remove(p->c_str());
+    }
+    delete plain_;
+    delete diag_;
+  }
+  void SetUp() override {
+    if (!perceptive::test::haveTrialBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+    ASSERT_EQ(plain_->exit_code, 0) << plain_->err;
+    ASSERT_EQ(diag_->exit_code, 0) << diag_->err;
+  }
+  static std::string video_, plot_, log_;
+  static perceptive::test::TrialResult* plain_;
+  static perceptive::test::TrialResult* diag_;
+};
+std::string RunTrialDiagnosisTest::video_, RunTrialDiagnosisTest::plot_, RunTrialDiagnosisTest::log_;
+perceptive::test::TrialResult* RunTrialDiagnosisTest::plain_ = nullptr;
+perceptive::test::TrialResult* RunTrialDiagnosisTest::diag_ = nullptr;
+
+TEST_F(RunTrialDiagnosisTest, VideoHasOneFrameEvery30thOfASecondOfTheRequestedSize) {
+  const Json rep = Json::parse(diag_->out);
+  ASSERT_TRUE(rep.at("video").is_object()) << rep.dump(2);
+  // States t = 0 .. 3 s (the last one ends the run) at 30 fps: frames at t = 0, 1/30, .., 3 s.
+  EXPECT_EQ(rep.at("video").at("frames").get<int>(), 91);
+  EXPECT_EQ(rep.at("video").at("width").get<int>(), 320);
+  cv::VideoCapture cap(video_);
+  ASSERT_TRUE(cap.isOpened()) << video_;
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_WIDTH), 320.0);
+  EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_HEIGHT), 240.0);
+  EXPECT_NEAR(cap.get(cv::CAP_PROP_FPS), 30.0, 1e-6);
+  int frames = 0;
+  cv::Mat frame, first, last;
+  while (cap.read(frame)) {
+    ASSERT_EQ(frame.cols, 320);
+    ASSERT_EQ(frame.rows, 240);
+    if (frames == 0) first = frame.clone();
+    last = frame.clone();
+    ++frames;
+  }
+  EXPECT_EQ(frames, 91);
+  ASSERT_FALSE(first.empty());
+  // A rendered scene (sky, floor, robot), not one colour; and the trial moves: first and last differ.
+  EXPECT_GT(greyStddev(first), 10.0);
+  EXPECT_GT(greyStddev(last), 10.0);
+  cv::Mat diff;
+  cv::absdiff(first, last, diff);
+  EXPECT_GT(cv::mean(diff)[0] + cv::mean(diff)[1] + cv::mean(diff)[2], 3.0);
+}
+
+TEST_F(RunTrialDiagnosisTest, PlotIsAValidNonUniformPng) {
+  const Json rep = Json::parse(diag_->out);
+  ASSERT_TRUE(rep.at("plot").is_object());
+  EXPECT_TRUE(rep.at("plot").at("error").is_null()) << rep.at("plot").dump();
+  const cv::Mat img = cv::imread(plot_, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(img.empty()) << plot_;
+  EXPECT_EQ(img.cols, 1200);
+  EXPECT_EQ(img.rows, 1100);
+  EXPECT_EQ(img.type(), CV_8UC3);
+  EXPECT_GT(greyStddev(img), 20.0);
+}
+
+TEST_F(RunTrialDiagnosisTest, LcmLogHoldsEveryMessageOfTheTrial) {
+  const Json rep = Json::parse(diag_->out);
+  ASSERT_TRUE(rep.at("lcm_log").is_object());
+  EXPECT_EQ(rep.at("lcm_log").at("logger_exit").get<std::string>(), "exit status 0");
+  lcm::LogFile log(log_, "r");
+  ASSERT_TRUE(log.good()) << log_;
+  std::map<std::string, int> count;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) ++count[e->channel];
+  // Lockstep: one state per tick 0 .. 1199 (the state at 3 s ends the run unpublished), each answered;
+  // the camera at 6 Hz from t = 0; the trot publishes its footholds every tick.
+  const int ticks = rep.at("sim").at("ticks").get<int>();
+  EXPECT_EQ(ticks, 1200);
+  EXPECT_EQ(count[ch::ROBOT_STATE], ticks);
+  EXPECT_EQ(count[ch::IMU], ticks);
+  EXPECT_EQ(count[ch::JOINT_COMMAND], ticks);
+  EXPECT_EQ(count[ch::FOOTHOLDS], ticks);
+  EXPECT_EQ(count[ch::POINT_CLOUD], rep.at("clouds").is_null() ? rep.at("sim").at("clouds_published").get<int>()
+                                                                 : rep.at("clouds").at("published").get<int>());
+  EXPECT_EQ(count[ch::POINT_CLOUD], 18);
+}
+
+TEST_F(RunTrialDiagnosisTest, DiagnosisOutputsDoNotChangeTheTrial) {
+  Json a = Json::parse(plain_->out), b = Json::parse(diag_->out);
+  // Everything but the wall-clock figures and the outputs themselves.
+  for (Json* r : {&a, &b}) {
+    for (const char* k : {"wall_time_s", "control_tick_us", "ticks_over_period", "foothold_search_us", "video", "plot",
+                          "lcm_log", "controller_stats", "sim_exit", "controller_exit"}) {
+      r->erase(k);
+    }
+    Json& sim = r->at("sim");
+    for (const char* k : {"wall_time_s", "video", "map_sync"}) sim.erase(k);
+  }
+  EXPECT_EQ(a, b) << "without: " << a.dump(1) << "\nwith: " << b.dump(1);
+  // The controller did the same: same ticks and outcome counts.
+  const Json ca = Json::parse(plain_->out).at("controller_stats"), cb = Json::parse(diag_->out).at("controller_stats");
+  EXPECT_EQ(ca.at("ticks"), cb.at("ticks"));
+  EXPECT_EQ(ca.at("controller_status_counts"), cb.at("controller_status_counts"));
+  EXPECT_EQ(ca.at("locomotion").at("touchdowns"), cb.at("locomotion").at("touchdowns"));
+  EXPECT_EQ(ca.at("locomotion").at("mean_touchdown_error_m"), cb.at("locomotion").at("mean_touchdown_error_m"));
+}
+
+}  // namespace
