@@ -4,10 +4,11 @@ if(NOT TARGET perceptive_app_common)
   return()  # needs the config, model and control stages
 endif()
 # Fig. 5-style plots of a trial (trial_plot.hpp, OpenCV drawing); tests link it too.
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-add_library(run_trial_plot STATIC trial_plot.cpp)
+# A strip of video frames for documents (video_strip.hpp, OpenCV videoio).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+add_library(run_trial_plot STATIC trial_plot.cpp video_strip.cpp)
 target_include_directories(run_trial_plot PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(run_trial_plot PUBLIC perceptive_app_headers opencv_core PRIVATE opencv_imgproc opencv_imgcodecs)
+target_link_libraries(run_trial_plot PUBLIC perceptive_app_headers opencv_core PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio)
 add_executable(run_trial main.cpp netns.cpp)
 target_link_libraries(run_trial PRIVATE perceptive_app_common run_trial_plot)
 # run_trial finds its children next to itself (../sim_anymal/sim_anymal, ../perceptive_controller/...,

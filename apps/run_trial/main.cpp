@@ -34,6 +34,7 @@
 #include "netns.hpp"
 #include "perceptive/config/scenario_config.hpp"
 #include "trial_plot.hpp"
+#include "video_strip.hpp"
 
 namespace {
 
@@ -236,6 +237,12 @@ int main(int argc, char** argv) {
   app.add_option("--video-map", video_map, "draw the received elevation map in the video (cells coloured by "
                                            "foothold score)")
       ->check(CLI::IsMember({"on", "off"}));
+  std::string strip_path;
+  VideoStripOptions strip;
+  auto* strip_opt = app.add_option("--video-strip", strip_path, "with --video: also write a strip of frames of the "
+                                                                "video as PNG (for documents)")
+                        ->default_str("none");
+  app.add_option("--video-strip-frames", strip.count, "frames in the strip, evenly spaced")->check(CLI::Range(1, 64));
   app.add_option("--plot", plot_path, "draw Fig. 5-style plots of the trial into this PNG")->default_str("none");
   app.add_option("--lcm-log", lcm_log_path, "record every LCM channel of the trial into this file (lcm-logger; "
                                             "replay: apps/run_trial/README.md)")
@@ -246,6 +253,7 @@ int main(int argc, char** argv) {
   };
   if (const auto rc = cli::parse(app, argc, argv, checks)) return *rc;
   const bool realtime = realtime_flag->count() > 0;
+  if (strip_opt->count() > 0 && video_path.empty()) return usageError("--video-strip needs --video");
   if (!video_path.empty() && realtime) return usageError("--video: lockstep only (the simulator renders on its own thread); drop --realtime");
   if (!video_path.empty() && (video_width % 2 != 0 || video_height % 2 != 0)) {
     return usageError("--video-width/--video-height: expected even numbers, got " + std::to_string(video_width) + "x" +
@@ -572,6 +580,16 @@ int main(int argc, char** argv) {
   report["mapper_exit"] = with_mapper ? Json(describeStatus(mapper_status)) : Json(nullptr);
   // Diagnosis outputs (null when not asked for). video: the simulator's figures (frames, render ms).
   report["video"] = !video_path.empty() ? simFigure("video") : Json(nullptr);
+  report["video_strip"] = nullptr;
+  if (!strip_path.empty()) {
+    report["video_strip"] = {{"path", strip_path}, {"error", nullptr}};
+    try {
+      writeVideoStrip(video_path, strip_path, strip);
+    } catch (const std::exception& e) {
+      std::cerr << "run_trial: --video-strip: " << e.what() << "\n";
+      report["video_strip"]["error"] = e.what();
+    }
+  }
   Json plot = nullptr;
   if (!plot_path.empty()) {
     plot = {{"path", plot_path}, {"error", nullptr}};

@@ -116,6 +116,12 @@ VideoRecorder::VideoRecorder(const mjModel& model, const SceneIndex& index, cons
   r.m->vis.global.offwidth = std::max(r.m->vis.global.offwidth, config.width);
   r.m->vis.global.offheight = std::max(r.m->vis.global.offheight, config.height);
   r.m->vis.quality.offsamples = 0;
+  // A brighter headlight than MuJoCo's default (ambient 0.1, diffuse 0.4): with shadows off, the
+  // step edges and the robot's dark legs stay readable.
+  for (int k = 0; k < 3; ++k) {
+    r.m->vis.headlight.ambient[k] = 0.3f;
+    r.m->vis.headlight.diffuse[k] = 0.6f;
+  }
   r.d = mj_makeData(r.m);
   // Room for the model's geoms plus the markers (a 1.6 m map at 0.035 m: 46 x 46 cells).
   mjv_makeScene(r.m, &r.scn, r.m->ngeom + 4096);
@@ -182,18 +188,20 @@ void VideoRecorder::onState(const SimCore& core, const DebugInputs& debug) {
     ++r.scn.ngeom;
   };
   if (config_.map && debug.map != nullptr) {
-    // One flat box per valid cell at its height, coloured by the foothold score (green 0 .. red 1).
+    // A flat box every second cell in both directions (a quarter of the cells: rendering ~2000 boxes
+    // took ~100 ms a frame on llvmpipe) at the cell's height, coloured by the foothold score (green 0 ..
+    // red 1).
     const perceptive_lcm::elevation_map_t& map = *debug.map;
     const double res = map.resolution_m;
-    const mjtNum size[3] = {0.45 * res, 0.45 * res, 0.004};
-    for (int row = 0; row < map.rows; ++row) {
-      for (int col = 0; col < map.cols; ++col) {
+    const mjtNum size[3] = {0.9 * res, 0.9 * res, 0.004};
+    for (int row = 0; row < map.rows; row += 2) {
+      for (int col = 0; col < map.cols; col += 2) {
         const std::size_t i = static_cast<std::size_t>(row) * static_cast<std::size_t>(map.cols) + col;
         if (i >= map.elevation.size() || !std::isfinite(map.elevation[i])) continue;
         const double s = std::clamp(static_cast<double>(map.score[i]), 0.0, 1.0);
-        const mjtNum pos[3] = {map.center_x_W + res * (row - 0.5 * (map.rows - 1)),
-                               map.center_y_W + res * (col - 0.5 * (map.cols - 1)), map.elevation[i] + 0.006};
-        const float rgba[4] = {static_cast<float>(0.1 + 0.9 * s), static_cast<float>(0.9 - 0.8 * s), 0.15f, 0.55f};
+        const mjtNum pos[3] = {map.center_x_W + res * (row + 0.5 - 0.5 * (map.rows - 1)),
+                               map.center_y_W + res * (col + 0.5 - 0.5 * (map.cols - 1)), map.elevation[i] + 0.006};
+        const float rgba[4] = {static_cast<float>(0.1 + 0.9 * s), static_cast<float>(0.9 - 0.8 * s), 0.15f, 0.5f};
         addGeom(mjGEOM_BOX, size, pos, rgba);
       }
     }
