@@ -97,50 +97,18 @@ TEST(TrialPlotTest, ARecordWithoutSamplesIsAnError) {
   EXPECT_THROW(perceptive::app::drawTrialPlot(rec, {}), std::runtime_error);
 }
 
-// The two trials, run once for the suite.
-class RunTrialDiagnosisTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    if (!perceptive::test::haveTrialBinaries()) return;
-    const std::string prefix = "/tmp/run_trial_diag_" + std::to_string(getpid());
-    video_ = prefix + ".mp4";
-    plot_ = prefix + ".png";
-    log_ = prefix + ".lcmlog";
-    // Camera at 212 x 120 (clouds in the log; cheap under ASan); blind: no mapper.
-    const std::string common = "--scenario flat --controller blind --velocity 0.3 --duration 3 --seed 2 "
-                               "--sim-arg --camera-width --sim-arg 212 --sim-arg --camera-height --sim-arg 120";
-    plain_ = new perceptive::test::TrialResult(perceptive::test::runTrial(common));
-    diag_ = new perceptive::test::TrialResult(perceptive::test::runTrial(
-        common + " --video " + video_ + " --video-width 320 --video-height 240 --plot " + plot_ + " --lcm-log " + log_));
-  }
-  static void TearDownTestSuite() {
-    for (const std::string* p : {&video_, &plot_, &log_}) {
-      if (!p->empty()) std::remove(p->c_str());
-    }
-    delete plain_;
-    delete diag_;
-  }
-  void SetUp() override {
-    if (!perceptive::test::haveTrialBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
-    ASSERT_EQ(plain_->exit_code, 0) << plain_->err;
-    ASSERT_EQ(diag_->exit_code, 0) << diag_->err;
-  }
-  static std::string video_, plot_, log_;
-  static perceptive::test::TrialResult* plain_;
-  static perceptive::test::TrialResult* diag_;
+// The checks of the diagnosis trial (ctest runs every TEST in its own process, so the two trials are run
+// by one TEST that calls these).
+struct DiagnosisFiles {
+  std::string video, plot, log;
 };
-std::string RunTrialDiagnosisTest::video_, RunTrialDiagnosisTest::plot_, RunTrialDiagnosisTest::log_;
-perceptive::test::TrialResult* RunTrialDiagnosisTest::plain_ = nullptr;
-perceptive::test::TrialResult* RunTrialDiagnosisTest::diag_ = nullptr;
-
-TEST_F(RunTrialDiagnosisTest, VideoHasOneFrameEvery30thOfASecondOfTheRequestedSize) {
-  const Json rep = Json::parse(diag_->out);
+void expectVideoOfTheTrial(const Json& rep, const DiagnosisFiles& files) {
   ASSERT_TRUE(rep.at("video").is_object()) << rep.dump(2);
   // States t = 0 .. 3 s (the last one ends the run) at 30 fps: frames at t = 0, 1/30, .., 3 s.
   EXPECT_EQ(rep.at("video").at("frames").get<int>(), 91);
   EXPECT_EQ(rep.at("video").at("width").get<int>(), 320);
-  cv::VideoCapture cap(video_);
-  ASSERT_TRUE(cap.isOpened()) << video_;
+  cv::VideoCapture cap(files.video);
+  ASSERT_TRUE(cap.isOpened()) << files.video;
   EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_WIDTH), 320.0);
   EXPECT_EQ(cap.get(cv::CAP_PROP_FRAME_HEIGHT), 240.0);
   EXPECT_NEAR(cap.get(cv::CAP_PROP_FPS), 30.0, 1e-6);
@@ -163,24 +131,22 @@ TEST_F(RunTrialDiagnosisTest, VideoHasOneFrameEvery30thOfASecondOfTheRequestedSi
   EXPECT_GT(cv::mean(diff)[0] + cv::mean(diff)[1] + cv::mean(diff)[2], 3.0);
 }
 
-TEST_F(RunTrialDiagnosisTest, PlotIsAValidNonUniformPng) {
-  const Json rep = Json::parse(diag_->out);
+void expectPlotOfTheTrial(const Json& rep, const DiagnosisFiles& files) {
   ASSERT_TRUE(rep.at("plot").is_object());
   EXPECT_TRUE(rep.at("plot").at("error").is_null()) << rep.at("plot").dump();
-  const cv::Mat img = cv::imread(plot_, cv::IMREAD_UNCHANGED);
-  ASSERT_FALSE(img.empty()) << plot_;
+  const cv::Mat img = cv::imread(files.plot, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(img.empty()) << files.plot;
   EXPECT_EQ(img.cols, 1200);
   EXPECT_EQ(img.rows, 1100);
   EXPECT_EQ(img.type(), CV_8UC3);
   EXPECT_GT(greyStddev(img), 20.0);
 }
 
-TEST_F(RunTrialDiagnosisTest, LcmLogHoldsEveryMessageOfTheTrial) {
-  const Json rep = Json::parse(diag_->out);
+void expectLogOfTheTrial(const Json& rep, const DiagnosisFiles& files) {
   ASSERT_TRUE(rep.at("lcm_log").is_object());
   EXPECT_EQ(rep.at("lcm_log").at("logger_exit").get<std::string>(), "exit status 0");
-  lcm::LogFile log(log_, "r");
-  ASSERT_TRUE(log.good()) << log_;
+  lcm::LogFile log(files.log, "r");
+  ASSERT_TRUE(log.good()) << files.log;
   std::map<std::string, int> count;
   for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) ++count[e->channel];
   // Lockstep: one state per tick 0 .. 1199 (the state at 3 s ends the run unpublished), each answered;
@@ -196,12 +162,13 @@ TEST_F(RunTrialDiagnosisTest, LcmLogHoldsEveryMessageOfTheTrial) {
   EXPECT_EQ(count[ch::POINT_CLOUD], 18);
 }
 
-TEST_F(RunTrialDiagnosisTest, DiagnosisOutputsDoNotChangeTheTrial) {
-  Json a = Json::parse(plain_->out), b = Json::parse(diag_->out);
+// Same report with and without the outputs, apart from wall-clock figures and the outputs' own entries.
+void expectSameTrial(const Json& plain, const Json& diag) {
+  Json a = plain, b = diag;
   // Everything but the wall-clock figures and the outputs themselves.
   for (Json* r : {&a, &b}) {
-    for (const char* k : {"wall_time_s", "control_tick_us", "ticks_over_period", "foothold_search_us", "video", "plot",
-                          "lcm_log", "controller_stats", "sim_exit", "controller_exit"}) {
+    for (const char* k : {"wall_time_s", "control_tick_us", "ticks_over_period", "foothold_search_us", "video",
+                          "video_strip", "plot", "lcm_log", "controller_stats"}) {
       r->erase(k);
     }
     Json& sim = r->at("sim");
@@ -209,11 +176,49 @@ TEST_F(RunTrialDiagnosisTest, DiagnosisOutputsDoNotChangeTheTrial) {
   }
   EXPECT_EQ(a, b) << "without: " << a.dump(1) << "\nwith: " << b.dump(1);
   // The controller did the same: same ticks and outcome counts.
-  const Json ca = Json::parse(plain_->out).at("controller_stats"), cb = Json::parse(diag_->out).at("controller_stats");
+  const Json ca = plain.at("controller_stats"), cb = diag.at("controller_stats");
   EXPECT_EQ(ca.at("ticks"), cb.at("ticks"));
   EXPECT_EQ(ca.at("controller_status_counts"), cb.at("controller_status_counts"));
   EXPECT_EQ(ca.at("locomotion").at("touchdowns"), cb.at("locomotion").at("touchdowns"));
   EXPECT_EQ(ca.at("locomotion").at("mean_touchdown_error_m"), cb.at("locomotion").at("mean_touchdown_error_m"));
+}
+
+// A short lockstep blind trot (3 s on flat ground, camera at 212 x 120 so clouds are in the log and an
+// ASan build stays quick; blind: no mapper), once plain and once with --video, --plot and --lcm-log.
+TEST(RunTrialDiagnosisTest, VideoPlotAndLogShowTheTrialAndDoNotChangeIt) {
+  if (!perceptive::test::haveTrialBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+  const std::string prefix = "/tmp/run_trial_diag_" + std::to_string(getpid());
+  const DiagnosisFiles files{prefix + ".mp4", prefix + ".png", prefix + ".lcmlog"};
+  const std::string common = "--scenario flat --controller blind --velocity 0.3 --duration 3 --seed 2 "
+                             "--sim-arg --camera-width --sim-arg 212 --sim-arg --camera-height --sim-arg 120";
+  const perceptive::test::TrialResult plain = perceptive::test::runTrial(common);
+  const perceptive::test::TrialResult diag = perceptive::test::runTrial(
+      common + " --video " + files.video + " --video-width 320 --video-height 240 --plot " + files.plot +
+      " --lcm-log " + files.log);
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(diag.exit_code, 0) << diag.err;
+  const Json plain_rep = Json::parse(plain.out), diag_rep = Json::parse(diag.out);
+  {
+    SCOPED_TRACE("video");
+    expectVideoOfTheTrial(diag_rep, files);
+  }
+  {
+    SCOPED_TRACE("plot");
+    expectPlotOfTheTrial(diag_rep, files);
+  }
+  {
+    SCOPED_TRACE("lcm log");
+    expectLogOfTheTrial(diag_rep, files);
+  }
+  {
+    SCOPED_TRACE("same trial");
+    expectSameTrial(plain_rep, diag_rep);
+  }
+  // Without the outputs the report says so (null), and the controller did not publish footholds.
+  EXPECT_TRUE(plain_rep.at("video").is_null());
+  EXPECT_TRUE(plain_rep.at("plot").is_null());
+  EXPECT_TRUE(plain_rep.at("lcm_log").is_null());
+  for (const std::string& p : {files.video, files.plot, files.log}) std::remove(p.c_str());
 }
 
 }  // namespace
