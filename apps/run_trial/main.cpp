@@ -33,6 +33,9 @@
 #include "json_file.hpp"
 #include "netns.hpp"
 #include "perceptive/config/scenario_config.hpp"
+#include <lcm/lcm-cpp.hpp>
+
+#include "channels.hpp"
 #include "trial_plot.hpp"
 #include "video_strip.hpp"
 
@@ -75,6 +78,17 @@ pid_t spawn(const std::vector<std::string>& argv) {
     _exit(127);
   }
   return pid;
+}
+
+// Events per channel of an LCM log file (lcm::LogFile); empty if it cannot be read.
+Json countLogEvents(const std::string& path) {
+  Json counts = Json::object();
+  lcm::LogFile log(path, "r");
+  if (!log.good()) return counts;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
+    counts[e->channel] = counts.value(e->channel, 0LL) + 1;
+  }
+  return counts;
 }
 
 // `name` on $PATH (execv needs a path), "" if not found.
@@ -610,8 +624,24 @@ int main(int argc, char** argv) {
     }
   }
   report["plot"] = plot;
-  report["lcm_log"] = !lcm_log_path.empty() ? Json{{"path", lcm_log_path}, {"logger_exit", describeStatus(logger_status)}}
-                                             : Json(nullptr);
+  // The log's events per channel, and the states the simulator published that are not in it (the logger
+  // drops messages when it does not get the CPU in time: a log with missing states does not replay into
+  // the controller identically past the first gap).
+  report["lcm_log"] = nullptr;
+  if (!lcm_log_path.empty()) {
+    const Json events = countLogEvents(lcm_log_path);
+    const Json ticks = simFigure("ticks");
+    const long long logged_states = events.value(perceptive::lcm_channels::ROBOT_STATE, 0LL);
+    const Json missing = ticks.is_number() ? Json(ticks.get<long long>() - logged_states) : Json(nullptr);
+    report["lcm_log"] = {{"path", lcm_log_path},
+                         {"logger_exit", describeStatus(logger_status)},
+                         {"events", events},
+                         {"states_missing", missing}};
+    if (missing.is_number() && missing.get<long long>() != 0) {
+      std::cerr << "run_trial: --lcm-log: " << missing.get<long long>() << " of " << ticks.get<long long>()
+                << " published states are not in the log (lcm-logger dropped them)\n";
+    }
+  }
   report["sim"] = sim;
   report["controller_stats"] = controller_stats;
   report["mapper"] = mapper;
