@@ -10,6 +10,7 @@
 // summary). `run_trial --help` lists every option with its default.
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -386,6 +387,7 @@ int main(int argc, char** argv) {
   // and the controller then take longer than that to come up before the simulator's first state).
   const std::string record_path = tmp + "/record.json";
   pid_t logger_pid = -1;
+  bool logger_niced = false;
   if (!lcm_log_path.empty()) {
     const std::string logger_exe = findOnPath("lcm-logger");
     if (logger_exe.empty()) {
@@ -395,6 +397,9 @@ int main(int argc, char** argv) {
     }
     unlink(lcm_log_path.c_str());
     logger_pid = spawn({logger_exe, "--lcm-url=" + trial_url, "--quiet", "--force", lcm_log_path});
+    // A higher CPU share for the logger where permitted (root): it drops messages when it does not get
+    // the CPU in time.
+    logger_niced = setpriority(PRIO_PROCESS, static_cast<id_t>(logger_pid), -10) == 0;
     const auto t0 = std::chrono::steady_clock::now();
     while (!pathExists(lcm_log_path) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
       int status = 0;
@@ -635,6 +640,7 @@ int main(int argc, char** argv) {
     const Json missing = ticks.is_number() ? Json(ticks.get<long long>() - logged_states) : Json(nullptr);
     report["lcm_log"] = {{"path", lcm_log_path},
                          {"logger_exit", describeStatus(logger_status)},
+                         {"logger_nice", logger_niced ? -10 : 0},
                          {"events", events},
                          {"states_missing", missing}};
     if (missing.is_number() && missing.get<long long>() != 0) {
