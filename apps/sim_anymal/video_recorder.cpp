@@ -56,11 +56,9 @@ struct VideoRecorder::Impl {
     mjv_freeScene(&scn);
     if (d != nullptr) mj_deleteData(d);
     if (m != nullptr) mj_deleteModel(m);
-    if (display != EGL_NO_DISPLAY) {
-      eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      if (context != EGL_NO_CONTEXT) eglDestroyContext(display, context);
-      eglTerminate(display);
-    }
+    // The EGL display and context are left to the process exit: eglTerminate unloads Mesa's driver,
+    // whose few small allocations LeakSanitizer then reports as leaks without symbols (ASan CI).
+    if (display != EGL_NO_DISPLAY) eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
 
   void initEgl() {
