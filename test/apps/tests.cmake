@@ -49,3 +49,7 @@ if(TARGET perceptive_app_common AND TARGET run_trial_plot AND TARGET sim_anymal)
                       LIBS perceptive_app_common run_trial_plot opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
   add_dependencies(test_apps_run_trial_diagnosis_test run_trial sim_anymal perceptive_controller)
 endif()
+# The controller's foothold debug output (apps/common/footholds_publisher.hpp): content and no allocation.
+if(TARGET perceptive_app_common)
+  perceptive_add_test(apps/footholds_publisher_test.cpp LCM LIBS perceptive_app_common)
+endif()
