@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
+
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -224,6 +226,25 @@ TEST(RunTrialDiagnosisTest, VideoPlotAndLogShowTheTrialAndDoNotChangeIt) {
   EXPECT_TRUE(plain_rep.at("plot").is_null());
   EXPECT_TRUE(plain_rep.at("lcm_log").is_null());
   for (const std::string& p : {files.video, files.plot, files.log}) std::remove(p.c_str());
+}
+
+// Without a GL driver (Mesa's swrast made unfindable) the simulator stops before the trial with a message
+// that says what is missing, and the report says the trial did not run.
+TEST(RunTrialDiagnosisTest, VideoWithoutAGlDriverFailsLoudly) {
+  if (!perceptive::test::haveTrialBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+  const std::string video = "/tmp/run_trial_diag_nogl_" + std::to_string(getpid()) + ".mp4";
+  setenv("LIBGL_DRIVERS_PATH", "/nonexistent", 1);
+  const perceptive::test::TrialResult r = perceptive::test::runTrial(
+      "--scenario flat --controller blind --duration 1 --sim-arg --camera --sim-arg off --video " + video);
+  unsetenv("LIBGL_DRIVERS_PATH");
+  std::remove(video.c_str());
+  EXPECT_EQ(r.exit_code, 4) << r.err;  // the trial did not run
+  EXPECT_NE(r.err.find("sim_anymal: video: eglInitialize failed (EGL error 0x3001): no usable GL driver"),
+            std::string::npos)
+      << r.err;
+  const Json rep = Json::parse(r.out);
+  EXPECT_EQ(rep.at("failure_reason").get<std::string>().rfind("sim_failed: exit status 2", 0), 0u)
+      << rep.at("failure_reason");
 }
 
 }  // namespace
