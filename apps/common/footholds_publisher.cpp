@@ -13,7 +13,7 @@ FootholdsPublisher::FootholdsPublisher(lcm_t* lcm, const LocomotionController& c
       search_(search),
       buffer_(static_cast<std::size_t>(perceptive_lcm::footholds_t().getEncodedSize())) {}
 
-void FootholdsPublisher::afterTick(const perceptive_lcm::robot_state_t& state) noexcept {
+int FootholdsPublisher::encode(const perceptive_lcm::robot_state_t& state) noexcept {
   msg_.utime = state.utime;
   for (std::size_t i = 0; i < kNumLegs; ++i) {
     const Eigen::Vector3d& nominal = controller_.nominalFootholds()[i].p_W;
@@ -25,7 +25,11 @@ void FootholdsPublisher::afterTick(const perceptive_lcm::robot_state_t& state) n
     msg_.search_duration_s[i] = 0.0;
     msg_.valid[i] = search_ != nullptr && search_->lastResult().legs[i].status == FootholdStatus::kOk;
   }
-  const int n = msg_.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+  return msg_.encode(buffer_.data(), 0, static_cast<int>(buffer_.size()));
+}
+
+void FootholdsPublisher::afterTick(const perceptive_lcm::robot_state_t& state) noexcept {
+  const int n = encode(state);
   if (n < 0 || lcm_publish(lcm_, lcm_channels::FOOTHOLDS, buffer_.data(), static_cast<unsigned>(n)) != 0) {
     ++errors_;
   } else {

@@ -28,7 +28,12 @@ class FootholdsPublisher final : public TickListener {
  public:
   /// `lcm` (getUnderlyingLCM()), `controller` and `search` (may be null) must outlive the publisher.
   FootholdsPublisher(_lcm_t* lcm, const LocomotionController& controller, const FootholdSearchProvider* search);
+  /// encode() + lcm_publish on lcm_channels::FOOTHOLDS.
   void afterTick(const perceptive_lcm::robot_state_t& state) noexcept override;
+  /// Fills the message from the controller (utime from `state`) and encodes it into the buffer sized at
+  /// construction; returns the encoded size [bytes] (< 0 on an encode error). Never allocates.
+  int encode(const perceptive_lcm::robot_state_t& state) noexcept;
+  const std::vector<std::uint8_t>& buffer() const { return buffer_; }
   std::uint64_t published() const { return published_; }
   std::uint64_t errors() const { return errors_; }
 

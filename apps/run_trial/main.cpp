@@ -241,8 +241,8 @@ int main(int argc, char** argv) {
   std::string video_path, plot_path, lcm_log_path, video_footholds = "on", video_map = "off";
   int video_width = 640, video_height = 480;
   double video_fps = 30.0;
-  app.add_option("--video", video_path, "lockstep: render the trial offscreen (MuJoCo on headless EGL) into this "
-                                        "video file (.mp4), chase camera")
+  app.add_option("--video", video_path, "render the trial offscreen (MuJoCo on headless EGL) into this video file "
+                                        "(.mp4), chase camera; real time: on a render thread")
       ->default_str("none");
   app.add_option("--video-width", video_width, "video width [px], even")->check(CLI::Range(16, 4096));
   app.add_option("--video-height", video_height, "video height [px], even")->check(CLI::Range(16, 4096));
@@ -269,7 +269,6 @@ int main(int argc, char** argv) {
   if (const auto rc = cli::parse(app, argc, argv, checks)) return *rc;
   const bool realtime = realtime_flag->count() > 0;
   if (strip_opt->count() > 0 && video_path.empty()) return usageError("--video-strip needs --video");
-  if (!video_path.empty() && realtime) return usageError("--video: lockstep only (the simulator renders on its own thread); drop --realtime");
   if (!video_path.empty() && (video_width % 2 != 0 || video_height % 2 != 0)) {
     return usageError("--video-width/--video-height: expected even numbers, got " + std::to_string(video_width) + "x" +
                       std::to_string(video_height));

@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   std::string video_footholds = "on", video_map = "off", record_file;
   std::vector<double> video_camera = {video.azimuth_deg, video.elevation_deg, video.distance_m};
   double record_rate_hz = 50.0;
-  app.add_option("--video", video.path, "lockstep: render the trial offscreen (EGL) into this video file (.mp4)")
+  app.add_option("--video", video.path, "render the trial offscreen (EGL) into this video file (.mp4); real time: on a render thread")
       ->default_str("none");
   app.add_option("--video-width", video.width, "video width [px], even")->check(CLI::Range(16, 4096));
   app.add_option("--video-height", video.height, "video height [px], even")->check(CLI::Range(16, 4096));
@@ -228,15 +228,13 @@ int main(int argc, char** argv) {
     }
     std::unique_ptr<VideoRecorder> video_recorder;
     if (!video.path.empty()) {
-      if (!run.lockstep) {
-        throw ConfigError("--video: lockstep only (the renderer runs on the simulation thread); drop --realtime");
-      }
       video.footholds = video_footholds == "on";
       video.map = video_map == "on";
       video.azimuth_deg = video_camera[0];
       video.elevation_deg = video_camera[1];
       video.distance_m = video_camera[2];
-      video_recorder = std::make_unique<VideoRecorder>(core.model(), core.index(), video);
+      // Real time: a render thread from snapshots (the physics loop only copies the state).
+      video_recorder = std::make_unique<VideoRecorder>(core.model(), core.index(), video, !run.lockstep);
       observers.push_back(video_recorder.get());
       std::fprintf(stderr, "sim_anymal: video %s %dx%d at %g fps (%s)%s%s\n", video.path.c_str(), video.width,
                    video.height, video.fps, video_recorder->stats().fourcc.c_str(),
@@ -253,8 +251,9 @@ int main(int argc, char** argv) {
     if (video_recorder) {
       video_recorder->close();
       const VideoStats& vs = video_recorder->stats();
-      std::fprintf(stderr, "sim_anymal: video: %d frames, render %.1f ms/frame (max %.1f), encode %.1f ms/frame\n",
-                   vs.frames, vs.render_ms_mean, vs.render_ms_max, vs.encode_ms_mean);
+      std::fprintf(stderr, "sim_anymal: video: %d frames (%d rendered, %d skipped), render %.1f ms/frame (max %.1f), "
+                   "encode %.1f ms/frame\n", vs.frames, vs.frames_rendered, vs.frames_skipped, vs.render_ms_mean,
+                   vs.render_ms_max, vs.encode_ms_mean);
     }
     if (!summary_file.empty()) {
       try {

@@ -9,8 +9,10 @@
 /// The recorder renders from its own copy of the model (its offscreen buffer sized to the video) and its
 /// own mjData (qpos/qvel copied, mj_kinematics), so the simulation's data are only read: rendering costs
 /// wall time, never changes the physics. Frames are taken at the first states with t >= i / fps
-/// (simulated time). It runs on the runner's thread, so it is meant for lockstep (sim_anymal refuses it
-/// in real time).
+/// (simulated time). In lockstep it renders on the runner's thread (wall time only, the run stays
+/// deterministic). With `threaded` (real time) a render thread at nice 19 owns the GL context and renders
+/// from a snapshot (qpos, qvel, debug inputs) that onState hands over; a frame due while the thread is
+/// still busy is skipped and the next rendered frame written in its place, so the file keeps its timeline.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -34,7 +36,9 @@ struct VideoConfig {
 
 /// Timing of the recorder (wall clock).
 struct VideoStats {
-  int frames = 0;
+  int frames = 0;               ///< frames in the file
+  int frames_rendered = 0;      ///< frames rendered (< frames when some were skipped)
+  int frames_skipped = 0;       ///< real time: frames due while the render thread was busy
   double render_ms_mean = 0.0;  ///< scene update + render + read-back per frame
   double render_ms_max = 0.0;
   double encode_ms_mean = 0.0;  ///< colour conversion + cv::VideoWriter::write per frame
@@ -47,7 +51,7 @@ class VideoRecorder final : public RunObserver {
   /// \throws ConfigError on a bad size or fps; std::runtime_error naming the failing call if EGL or GL
   ///   cannot be set up (e.g. "eglInitialize failed (0x3001): is libgl1-mesa-dri installed?") or if no
   ///   codec opens the file.
-  VideoRecorder(const mjModel& model, const SceneIndex& index, const VideoConfig& config);
+  VideoRecorder(const mjModel& model, const SceneIndex& index, const VideoConfig& config, bool threaded = false);
   ~VideoRecorder() override;
   VideoRecorder(const VideoRecorder&) = delete;
   VideoRecorder& operator=(const VideoRecorder&) = delete;
@@ -55,20 +59,23 @@ class VideoRecorder final : public RunObserver {
   bool wantsFootholds() const override { return config_.footholds; }
   bool wantsMap() const override { return config_.map; }
   void onState(const SimCore& core, const DebugInputs& debug) override;
-  /// Finishes the file (also done by the destructor).
+  /// Finishes the file (real time: renders the pending frame and stops the thread; also done by the
+  /// destructor).
   void close();
-  const VideoStats& stats() const { return stats_; }
+  /// Read after close() in real time.
+  const VideoStats& stats() const;
 
  private:
+  struct Snapshot;
   struct Impl;
   VideoConfig config_;
   std::unique_ptr<Impl> impl_;
-  VideoStats stats_;
   std::int64_t next_ = 0;
+  int skipped_ = 0;
 };
 
 /// {"path", "frames", "width", "height", "fps", "fourcc", "render_ms_mean", "render_ms_max",
-/// "encode_ms_mean"}.
+/// "encode_ms_mean", "frames_rendered", "frames_skipped"}.
 app::Json videoJson(const VideoConfig& config, const VideoStats& stats);
 
 }  // namespace perceptive::sim

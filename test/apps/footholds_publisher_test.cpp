@@ -1,8 +1,9 @@
 // The controller's foothold debug output (apps/common/footholds_publisher.hpp): what it publishes on
-// PERCEPTIVE_FOOTHOLDS equals the LocomotionController's footholds, and publishing does not allocate
-// after the first message. LCM's file provider (file://…?mode=w) stands in for the network: it writes
-// every published message to a log, so the test reads back exactly what went out (no network, no
-// allocation inside lcm_publish, unlike memq://).
+// PERCEPTIVE_FOOTHOLDS equals the LocomotionController's footholds, and filling + encoding the message
+// does not allocate (what lcm_publish does inside is LCM's: its file provider used here allocates one
+// event per message; the UDP provider of the trials is not measured here). LCM's file provider
+// (file://…?mode=w) stands in for the network: it writes every published message to a log, so the test
+// reads back exactly what went out.
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 #include <lcm/lcm.h>
@@ -72,13 +73,12 @@ TEST(FootholdsPublisherTest, PublishesTheControllersFootholdsWithoutAllocating) 
     planner.afterTick();
     state_msg.utime = std::llround(s.t_s * 1e6);
     state_msg.seq = k;
-    if (k == 0) {
-      publisher.afterTick(state_msg);  // the first write sizes the file's buffers
-    } else {
+    {
       test::AllocationCounter counter;
-      publisher.afterTick(state_msg);
+      ASSERT_EQ(publisher.encode(state_msg), static_cast<int>(publisher.buffer().size()));
       allocations += counter.count();
     }
+    publisher.afterTick(state_msg);
     used.push_back(controller.footholds());
     std::array<Eigen::Vector3d, kNumLegs> nom;
     for (std::size_t i = 0; i < kNumLegs; ++i) nom[i] = controller.nominalFootholds()[i].p_W;

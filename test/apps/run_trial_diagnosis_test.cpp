@@ -228,6 +228,33 @@ TEST(RunTrialDiagnosisTest, VideoPlotAndLogShowTheTrialAndDoNotChangeIt) {
   for (const std::string& p : {files.video, files.plot, files.log}) std::remove(p.c_str());
 }
 
+// Real time: the simulator renders on a render thread from snapshots; frames it could not render in time
+// repeat the previous one, so the file still has one frame per 1/30 s of the trial.
+TEST(RunTrialDiagnosisTest, RealtimeVideoKeepsItsTimeline) {
+  if (!perceptive::test::haveTrialBinaries()) GTEST_SKIP() << "needs run_trial, sim_anymal and perceptive_controller";
+  const std::string video = "/tmp/run_trial_diag_rt_" + std::to_string(getpid()) + ".mp4";
+  const perceptive::test::TrialResult r = perceptive::test::runTrial(
+      "--scenario flat --controller-kind stand --duration 1 --realtime --sim-arg --camera --sim-arg off --video " +
+      video + " --video-width 160 --video-height 120");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json rep = Json::parse(r.out);
+  ASSERT_TRUE(rep.at("video").is_object()) << rep.dump(2);
+  const Json& v = rep.at("video");
+  EXPECT_EQ(v.at("frames").get<int>(), 31);  // t = 0, 1/30, .., 1 s
+  EXPECT_GE(v.at("frames_rendered").get<int>(), 1);
+  EXPECT_EQ(v.at("frames_rendered").get<int>() + v.at("frames_skipped").get<int>(), 31);
+  cv::VideoCapture cap(video);
+  ASSERT_TRUE(cap.isOpened()) << video;
+  int frames = 0;
+  cv::Mat frame;
+  while (cap.read(frame)) {
+    ASSERT_EQ(frame.size(), cv::Size(160, 120));
+    ++frames;
+  }
+  EXPECT_EQ(frames, 31);
+  std::remove(video.c_str());
+}
+
 // Without a GL driver (Mesa's swrast made unfindable) the simulator stops before the trial with a message
 // that says what is missing, and the report says the trial did not run.
 TEST(RunTrialDiagnosisTest, VideoWithoutAGlDriverFailsLoudly) {
