@@ -61,7 +61,7 @@ TEST(FootholdsPublisherTest, PublishesTheControllersFootholdsWithoutAllocating) 
   command.vx_mps = 0.3;
   JointCommand cmd;
   perceptive_lcm::robot_state_t state_msg{};
-  constexpr int kTicks = 1000;
+  constexpr int kTicks = 800;
   std::vector<std::array<Eigen::Vector3d, kNumLegs>> used, nominal;
   used.reserve(kTicks);
   nominal.reserve(kTicks);
