@@ -53,6 +53,8 @@ torso:
   kappa: 0.5       # eq. (3), in [0, 1]; < 1 leans the robot back when climbing
   l_nom_m: 0.52    # eq. (3), nominal leg extension
   k_v: 0.1         # eq. (4), velocity feedback gain [s]
+  max_leg_extension_m: 0.58   # lower the torso so no stance foot is farther than this from its hip (0 = off)
+  height_rate_mps: 0.5        # ... at most this fast
 
 # ZMP-constrained COM planner.
 zmp:

@@ -424,6 +424,8 @@ int main(int argc, char** argv) {
                      {"lift_first", c.swings_lift_first},
                      {"land_last", c.swings_land_last},
                      {"ticks_unclear", c.swing_ticks_unclear}};
+      // Leg reach (torso.max_leg_extension_m): ticks the torso target was lowered, and by how much at most.
+      l["torso_reach"] = {{"ticks", c.torso_reach_ticks}, {"max_lowering_m", c.max_torso_lowering_m}};
       j["locomotion"] = l;
       Json pl = Json::object();
       if (planner) {

@@ -219,6 +219,7 @@ void LocomotionController::enterBalance(const RobotState& s) noexcept {
   phase_ = Phase::kBalance;
   t_balance_ = s.t_s;
   tick_in_balance_ = 0;
+  torso_lowering_ = 0.0;
   const Eigen::Matrix3d& R = data_.R_WB;
   yaw_ref_ = std::atan2(R(1, 0), R(0, 0));
   planes_ = TerrainPlaneEstimator(data_.p_WF);
@@ -691,6 +692,36 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   Eigen::Vector3d p_des;
   p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
   p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
+  // Leg reach: no stance foot (nor the foothold of a leg landing soon) farther than max_leg_extension_m
+  // from its hip at the target base position (hips shifted with the base, orientation as measured).
+  double lowering = 0.0;
+  const double l_max = config_.torso.max_leg_extension_m;
+  if (l_max > 0.0) {
+    double cap = std::numeric_limits<double>::infinity();
+    const Eigen::Vector3d shift(p_des.x() - state.p_WB.x(), p_des.y() - state.p_WB.y(), 0.0);
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      const Leg leg = static_cast<Leg>(i);
+      const Eigen::Vector3d* foot = nullptr;
+      if (contact_[i]) {
+        foot = &data_.p_WF[i];
+      } else if (have_foothold_[i] && schedule_.swingPhase(leg) > 0.5) {
+        foot = &p_W_foothold_[i];
+      }
+      if (foot == nullptr) continue;
+      const Eigen::Vector3d hip = data_.p_WL[bodyIndex(leg, 1)] + shift;  // HFE
+      const double dxy2 = (hip.head<2>() - foot->head<2>()).squaredNorm();
+      if (dxy2 >= l_max * l_max) continue;  // out of reach sideways: height cannot help
+      cap = std::min(cap, foot->z() + std::sqrt(l_max * l_max - dxy2) - (hip.z() - state.p_WB.z()));
+    }
+    if (std::isfinite(cap)) lowering = std::max(0.0, p_des.z() - cap);
+  }
+  const double max_step = config_.torso.height_rate_mps * dt;
+  torso_lowering_ += std::clamp(lowering - torso_lowering_, -max_step, max_step);
+  p_des.z() -= torso_lowering_;
+  if (torso_lowering_ > 1e-4) {
+    ++counters_.torso_reach_ticks;
+    counters_.max_torso_lowering_m = std::max(counters_.max_torso_lowering_m, torso_lowering_);
+  }
   Eigen::Vector3d v_des;
   v_des.head<2>() = com_ref_.v_W.head<2>();
   v_des.z() = plane.a * v_des.x() + plane.b * v_des.y();

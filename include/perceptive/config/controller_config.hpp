@@ -69,6 +69,14 @@ struct TorsoConfig {
   double kappa = 0.5;              ///< κ of eq. (3): blend world z / plane normal [-], in [0, 1]
   double l_nom_m = 0.52;           ///< l_nom of eq. (3): nominal leg extension [m], > 0
   double k_v = 0.1;                ///< k_v of eq. (4): thigh velocity feedback gain [s], > 0
+  /// Leg reach: the torso height target is lowered so that no stance foot (nor the foothold of a leg in
+  /// the second half of its swing) lies farther than this from its hip (HFE) [m]; 0 = off. The paper
+  /// leaves over-extension to impedance control (Sec. IV-D.3, V-B); on steps a foot 0.17 m below the
+  /// others otherwise stretches its leg straight and cannot lift. Optional key, default 0.58 (HFE → foot
+  /// at most 0.634 m on ANYmal C).
+  double max_leg_extension_m = 0.58;
+  /// The lowering follows at most this vertical speed [m/s], > 0. Optional key, default 0.5.
+  double height_rate_mps = 0.5;
 };
 
 /// ZMP-constrained COM planner (paper Sec. II, after its refs. [8], [13]).

@@ -146,6 +146,9 @@ struct LocomotionCounters {
   std::uint64_t swings_lift_first = 0;
   std::uint64_t swings_land_last = 0;
   std::uint64_t swing_ticks_unclear = 0;
+  /// Balance ticks on which the leg-reach rule (torso.max_leg_extension_m) lowered the torso target.
+  std::uint64_t torso_reach_ticks = 0;
+  double max_torso_lowering_m = 0.0;  ///< largest lowering applied [m]
 };
 
 /// The locomotion controller (see the file comment).
@@ -311,6 +314,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   bool com_from_plan_ = false;
   Eigen::Vector2d p_fallback_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d com_offset_ = Eigen::Vector3d::Zero();  // base - COM, world
+  double torso_lowering_ = 0.0;  // leg-reach lowering of the torso target (rate limited), [m] >= 0
   WbcInput wbc_in_;
   WbcOutput wbc_out_;
   JointImpedanceInput imp_in_;
