@@ -6,6 +6,7 @@ grid:
   length_x_m: 1.6
   length_y_m: 1.6
   resolution_m: 0.035
+  center_ahead_m: 0.3   # map centre ahead of the base (the camera sees from ~0.8 m ahead): -0.5 .. +1.1 m
 
 # Depth camera (front, pitched down 30 deg; Sec. VI: point clouds at 6 Hz).
 # Height noise sigma_z(d) = sigma_const_m + sigma_quad_per_m * (d - quad_offset_m)^2,
@@ -42,9 +43,10 @@ visibility_cleanup:
   skip_cells: 2
 
 # Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| above the
-# threshold: an edge, not a plane or a slope), in-painted cells near the bend take the nearer of the max
-# and the min of their 7 x 7 neighbourhood. In-painting across an occluded step edge leaves a ramp; this
-# turns it back into a step between the measured levels. Measured cells are never changed.
+# threshold: an edge, not a plane or a slope), in-painted cells near the bend take the min of their 7 x 7
+# neighbourhood: an occlusion shadow lies behind an edge and below the grazing ray, so the unseen cells
+# are the lower level (in-painting alone extends a step-down's top over the void). Measured cells are
+# never changed.
 edge_sharpening:
   enabled: true     # off: in-painted ramps across occluded edges stay ramps
   laplacian_threshold_m: 0.005   # 4-neighbour Laplacian of the smoothed layer [m]

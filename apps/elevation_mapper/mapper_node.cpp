@@ -63,6 +63,7 @@ MapperNode::MapperNode(lcm::LCM& lcm, const MappingConfig& mapping, const Footho
       max_points_(max_points),
       mapping_(mapping),
       layers_(mapping_.map(), foothold, mapping.edge_sharpening),
+      center_ahead_m_(mapping.grid.center_ahead_m),
       body_(model),
       clouds_(makeSlot(max_points)) {
   const GridMap& map = mapping_.map();
@@ -171,7 +172,13 @@ bool MapperNode::mapLatest() noexcept {
     const auto& body = body_.compute(slot.state);
     in.p_W_body = body.data();
     in.num_body = body.size();
-    mapping_.recenter(Eigen::Vector2d(slot.state.p_WB[0], slot.state.p_WB[1]));  // robot-centric
+    // Robot-centric, center_ahead_m ahead of the base along its heading.
+    const Eigen::Quaterniond q_WB(slot.state.quat_WB[0], slot.state.quat_WB[1], slot.state.quat_WB[2],
+                                  slot.state.quat_WB[3]);
+    const Eigen::Vector3d x_B = q_WB.normalized() * Eigen::Vector3d::UnitX();
+    const Eigen::Vector2d heading = x_B.head<2>().norm() > 1e-6 ? Eigen::Vector2d(x_B.head<2>().normalized())
+                                                                 : Eigen::Vector2d(1.0, 0.0);
+    mapping_.recenter(Eigen::Vector2d(slot.state.p_WB[0], slot.state.p_WB[1]) + center_ahead_m_ * heading);
   } else {
     mapping_.recenter(in.p_WS.head<2>());
   }

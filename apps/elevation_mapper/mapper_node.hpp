@@ -127,6 +127,7 @@ class MapperNode {
   std::int64_t max_points_;
   ElevationMapping mapping_;
   TerrainLayers layers_;
+  double center_ahead_m_ = 0.0;  // map centre ahead of the base (grid.center_ahead_m)
   BodyPoints body_;
   MapMessageSource source_;
   LatestValue<CloudSlot> clouds_;

@@ -13,6 +13,7 @@ MappingConfig loadMappingConfig(const std::string& path) {
   c.grid.length_x_m = grid.number("length_x_m", ValueRange::positive());
   c.grid.length_y_m = grid.number("length_y_m", ValueRange::positive());
   c.grid.resolution_m = grid.number("resolution_m", ValueRange::positive());
+  c.grid.center_ahead_m = grid.numberOr("center_ahead_m", c.grid.center_ahead_m, ValueRange::closed(-0.5 * c.grid.length_x_m, 0.5 * c.grid.length_x_m));
 
   const YamlSection sensor = root.section("sensor");
   c.sensor.min_range_m = sensor.number("min_range_m", ValueRange::nonNegative());

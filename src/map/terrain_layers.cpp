@@ -17,7 +17,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 struct TerrainLayers::Images {
   cv::Mat h_, unknown_mask_, filled_, gx_, gy_, s_, mean_s_, mean_s2_, mean_h_, tmp_;
   cv::Mat h16_, out16_;  // 16-bit images for cv::inpaint
-  cv::Mat blur_, lap_, dil_, ero_, edge_, edge_near_;  // edge sharpening
+  cv::Mat blur_, lap_, ero_, edge_, edge_near_;  // edge sharpening
 };
 
 TerrainLayers::~TerrainLayers() = default;
@@ -38,7 +38,7 @@ TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold, const
   im_ = std::make_unique<Images>();
   Images& I = *im_;
   for (cv::Mat* m : {&I.h_, &I.filled_, &I.gx_, &I.gy_, &I.s_, &I.mean_s_, &I.mean_s2_, &I.mean_h_, &I.tmp_,
-                     &I.blur_, &I.lap_, &I.dil_, &I.ero_}) {
+                     &I.blur_, &I.lap_, &I.ero_}) {
     m->create(rows, cols, CV_32F);
   }
   I.unknown_mask_.create(rows, cols, CV_8U);
@@ -103,8 +103,10 @@ void TerrainLayers::compute(GridMap& map) noexcept {
     }
     // 1b. Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| >
     //     threshold: an edge, not a plane or a slope), the in-painted cells within the window of such a
-    //     bend take the nearer of the maximum and the minimum of their window (ties: the maximum), so a
-    //     ramp in-painted across an occluded step edge becomes a step between the measured levels.
+    //     bend take the minimum of their window, so a ramp in-painted across an occluded step edge becomes a
+    //     step at the edge of the measured upper level. The minimum because a camera's occlusion shadow lies
+    //     behind an edge and below the ray that grazed it: past a step down the unseen floor is the lower
+    //     level, not the top extended (in-painting extended it and the foot stepped into the void).
     if (sharpening_.enabled && known < rows * cols) {
       const float thr = static_cast<float>(sharpening_.laplacian_threshold_m);
       // OpenCV's Gaussian kernel for a given sigma (CV_32F) has radius round(4 sigma); + 1 for the Laplacian.
@@ -122,16 +124,17 @@ void TerrainLayers::compute(GridMap& map) noexcept {
         for (int ix = b; ix < cols - b; ++ix) em[ix] = std::abs(l[ix]) > thr ? 255 : 0;
       }
       cv::dilate(I.edge_, I.edge_near_, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-      cv::dilate(filled_, I.dil_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
-      cv::erode(filled_, I.ero_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
-      for (int iy = 0; iy < rows; ++iy) {
-        float* f = filled_.ptr<float>(iy);
-        const float* d = I.dil_.ptr<float>(iy);
-        const float* e = I.ero_.ptr<float>(iy);
-        const unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
-        const unsigned char* en = I.edge_near_.ptr<unsigned char>(iy);
-        for (int ix = 0; ix < cols; ++ix) {
-          if (um[ix] != 0 && en[ix] != 0) f[ix] = d[ix] - f[ix] <= f[ix] - e[ix] ? d[ix] : e[ix];
+      // Two passes: the minimum reaches across strips up to twice the window (a strip's cells are in-painted too).
+      for (int pass = 0; pass < 2; ++pass) {
+        cv::erode(filled_, I.ero_, kernel, cv::Point(-1, -1), 1, cv::BORDER_REPLICATE);
+        for (int iy = 0; iy < rows; ++iy) {
+          float* f = filled_.ptr<float>(iy);
+          const float* e = I.ero_.ptr<float>(iy);
+          const unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
+          const unsigned char* en = I.edge_near_.ptr<unsigned char>(iy);
+          for (int ix = 0; ix < cols; ++ix) {
+            if (um[ix] != 0 && en[ix] != 0) f[ix] = e[ix];
+          }
         }
       }
     }

@@ -115,9 +115,10 @@ TEST(TerrainLayersTest, AnOccludedStripIsInpaintedFromItsSurroundings) {
   EXPECT_TRUE(std::isnan(m.at(m.layerIndex("score"), {5, 5})));
 }
 
-// Edge sharpening (Sec. III): a 0.17 m step whose edge lies in a 3-cell occluded strip. In-painting alone
-// leaves a ramp across the strip; the shock filter turns it back into a step (every cell on one of the
-// two levels), and leaves the measured cells, a sharp step and a 20° slope as they were.
+// Edge sharpening (Sec. III): a step whose edge lies in an occluded strip. In-painting alone leaves a ramp
+// across the strip; the filter turns it into a step at the measured upper level's edge (every in-painted
+// cell on the lower level: an occlusion shadow lies below the grazing ray), and leaves the measured cells,
+// a sharp step and slopes as they were.
 TEST(TerrainLayersTest, EdgeSharpeningTurnsTheInpaintedRampAcrossAnOccludedStepBackIntoAStep) {
   const double edge = 0.0175;  // between columns 23 and 24
   int ramp_cells = 0, strips = 0;
@@ -147,7 +148,7 @@ TEST(TerrainLayersTest, EdgeSharpeningTurnsTheInpaintedRampAcrossAnOccludedStepB
         for (int ix = first; ix <= last; ++ix) {
           const float v_ramp = ramp.at(ip, {ix, iy}), v = m.at(ip, {ix, iy});
           if (v_ramp > 0.01f && v_ramp < rise - 0.01f) ++ramp_cells;
-          EXPECT_TRUE(std::abs(v) < 1e-3f || std::abs(v - rise) < 1e-3f)
+          EXPECT_NEAR(v, 0.0f, 1e-3f)
               << "rise " << rise << " strip " << first << ".." << last << " column " << ix << ": in-painted "
               << v_ramp << ", sharpened " << v;
         }
@@ -160,7 +161,7 @@ TEST(TerrainLayersTest, EdgeSharpeningTurnsTheInpaintedRampAcrossAnOccludedStepB
     }
   }
   EXPECT_GE(ramp_cells, strips);  // without the filter every strip holds a ramp
-  std::printf("edge sharpening: %d strips, %d ramp cells without the filter, all on a level with it\n", strips,
+  std::printf("edge sharpening: %d strips, %d ramp cells without the filter, all on the lower level with it\n", strips,
               ramp_cells);
   // Idempotent on a sharp step and on a 20° and a 30° slope.
   for (const auto& h : std::vector<std::function<double(const Eigen::Vector2d&)>>{

@@ -13,6 +13,10 @@ struct GridConfig {
   double length_x_m = 1.6;     ///< extent along the map x axis [m], > 0
   double length_y_m = 1.6;     ///< extent along the map y axis [m], > 0
   double resolution_m = 0.035; ///< cell side [m], > 0
+  /// The map's centre lies this far ahead of the base along its heading [m] (the mapper). The camera sees
+  /// the ground from ~0.8 m ahead, the edge of a map centred on the base: the floor past a step down
+  /// entered the map only in the camera's occlusion shadow and was never seen. Optional key, default 0.
+  double center_ahead_m = 0.0;
 };
 
 /// Depth sensor and its noise model. Height standard deviation of one point at depth d:
@@ -55,9 +59,10 @@ struct VisibilityCleanupConfig {
 /// Edge sharpening (paper Sec. III) of the in-painted layer (TerrainLayers), on the cells that in-painting
 /// filled: where the Gaussian-smoothed layer bends (|Laplacian| > laplacian_threshold_m: an edge, not a
 /// plane or a constant slope), each in-painted cell within window_radius_cells of such a bend takes the
-/// nearer of the maximum and the minimum of its (2 window_radius_cells + 1)² neighbourhood (ties: the
-/// maximum). The ramp that in-painting leaves across an occluded step edge (the strip behind an edge, a
-/// leg's shadow) becomes a step between the two measured levels. Measured cells are never changed.
+/// minimum of its (2 window_radius_cells + 1)² neighbourhood. The ramp that in-painting leaves across an
+/// occluded step edge becomes a step at the edge of the measured upper level: a camera's occlusion shadow
+/// lies behind an edge and below the ray that grazed it, so the unseen cells are the lower level (past a
+/// step down, in-painting alone extends the top over the void). Measured cells are never changed.
 /// Optional section; keys optional with these defaults.
 struct EdgeSharpeningConfig {
   bool enabled = true;

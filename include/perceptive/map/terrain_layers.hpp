@@ -5,9 +5,9 @@
 /// preallocated image first):
 ///  1. In-painting: unknown cells (occlusions behind step edges, the shadows of the legs) are filled from
 ///     their known surroundings (cv::inpaint, Telea's method) into the layer "elevation_inpainted"; known
-///     cells keep their height. Then edge sharpening (Sec. III; EdgeSharpeningConfig, a shock filter with
-///     cv::GaussianBlur, cv::Laplacian, cv::dilate and cv::erode) turns the ramps that in-painting leaves
-///     across occluded step edges back into steps. The result feeds 2.–4. and is what the controller and the
+///     cells keep their height. Then edge sharpening (Sec. III; EdgeSharpeningConfig: cv::GaussianBlur,
+///     cv::Laplacian, cv::dilate of the edge mask and cv::erode) turns the ramps that in-painting leaves
+///     across occluded step edges into steps at the edge of the measured upper level. The result feeds 2.–4. and is what the controller and the
 ///     foothold search read; "elevation" stays the measured map.
 ///  2. Normals "normal_x", "normal_y", "normal_z": n = (−∂h/∂x, −∂h/∂y, 1) / ‖·‖ from 3×3 Sobel gradients
 ///     (divided by 8 r; exact on planes).
