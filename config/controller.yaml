@@ -35,16 +35,18 @@ swing:
   # Shaped swings next to mapped obstacles (perceptive only, locomotion.swing_clearance;
   # include/perceptive/gait/swing_clearance.hpp): the least shaped swing, between the nominal splines and
   # a "box" (rise, move at the apex, descend), whose foot stays clearance_m above the terrain within
-  # window_m of it. Lift first in front of a riser, land last past an edge.
+  # window_m of it: lift first in front of a riser. Land-last shapes (stop moving, then descend past an
+  # edge) are off: on blocks they dropped feet vertically onto footholds next to a block (6/8 vs 8/8 of
+  # seeds 1-8 without them); set xy_end_min 0.8, apex_end_max 0.7 to allow them.
   path_clearance:
     clearance_m: 0.03            # foot's lowest point above nearby terrain
     window_m: 0.06               # terrain this close to the foot centre counts (foot radius 0.03 + 0.03)
     lateral_m: 0.03              # half-width of the sampled corridor (the foot radius)
     endpoint_tolerance_m: 0.02   # next to an end point, terrain this little above its ground is ground
     xy_begin_max: 0.2            # boxiest shape, fractions of the swing: horizontal motion from 0.2 ...
-    xy_end_min: 0.8              # ... to 0.8,
+    xy_end_min: 1.0              # ... to the end (1.0: no land-last shapes; 0.8 allows them)
     apex_begin_min: 0.3          # apex reached at 0.3 ...
-    apex_end_max: 0.7            # ... and left at 0.7
+    apex_end_max: 0.4            # ... and left at the nominal apex (0.4: no hold; 0.7 with land-last)
     levels: 4                    # shapes per side between nominal and boxiest
 
 # Torso and default leg configuration, eqs. (3)-(4).

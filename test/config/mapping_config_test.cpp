@@ -39,6 +39,7 @@ TEST(MappingConfig, ShippedFileLoads) {
   EXPECT_EQ(c.edge_sharpening.laplacian_threshold_m, 0.005);
   EXPECT_EQ(c.edge_sharpening.blur_sigma_cells, 1.0);
   EXPECT_EQ(c.edge_sharpening.window_radius_cells, 3);
+  EXPECT_EQ(c.grid.center_ahead_m, 0.3);
 }
 
 TEST(MappingConfig, EdgeSharpeningWindowMustBeAtLeastOneCell) {
@@ -64,7 +65,7 @@ TEST(MappingConfig, UnknownNestedKey) {
   const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n",
                                       "  resolution_m: 0.035\n  extra: 1\n");
   EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
-            p + ": key 'grid.extra': unknown key (allowed: length_x_m, length_y_m, resolution_m)");
+            p + ": key 'grid.extra': unknown key (allowed: length_x_m, length_y_m, resolution_m, center_ahead_m)");
 }
 
 TEST(MappingConfig, MaxRangeMustExceedMinRange) {
