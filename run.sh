@@ -2,7 +2,8 @@
 # One entry point for the README's commands. Each installs what is missing (setup.sh), builds, then runs.
 #   ./run.sh main   build and run the main job (see README: what it runs today)
 #   ./run.sh test   Release build with -Wall -Wextra -Werror, then the whole ctest suite
-#   ./run.sh asan   Debug build with -fsanitize=address,undefined, then the whole ctest suite
+#   ./run.sh asan   Debug build with -fsanitize=address,undefined, then the ctest suite except the package
+#                   tests and the closed-loop scene trials (label closed_loop: minutes each under ASan)
 #   ./run.sh bench  Release build, then every Google Benchmark executable in bench/
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -42,7 +43,7 @@ case "$mode" in
       -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
     cmake --build build/asan -j "$JOBS"
     ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
-      ctest --test-dir build/asan -j "$JOBS" --output-on-failure -LE '^package$' "$@"
+      ctest --test-dir build/asan -j "$JOBS" --output-on-failure -LE '^(package|closed_loop)$' "$@"
     ;;
   bench)
     configure_release

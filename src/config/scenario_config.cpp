@@ -229,29 +229,33 @@ void placeFlight(const StairsSceneParams& p, const RandomLayout& l, ScenarioConf
   c.p_W_goal_xy = Eigen::Vector2d(x_last + l.goal_past_m, 0.0);
 }
 
-void drawStairs(const RandomStairsFamily& f, SceneRng& rng, ScenarioConfig& c) {
+/// A flight from values already drawn (the draw order of the callers is the families' documented one).
+void placeDrawnFlight(Direction direction, std::int64_t steps, double rise_m, double tread_m,
+                      const RandomLayout& layout, double floor_length_m, ScenarioConfig& c) {
   StairsSceneParams p;
-  p.direction = drawDirection(f.direction, rng);
-  p.steps = rng.integer(f.steps_min, f.steps_max);
-  p.rise_m = rng.uniform(f.rise_m);
-  p.tread_m = rng.uniform(f.tread_m);
-  p.start_x_m = f.layout.start_x_m;
+  p.direction = direction;
+  p.steps = steps;
+  p.rise_m = rise_m;
+  p.tread_m = tread_m;
+  p.start_x_m = layout.start_x_m;
   p.bottom_length_m = 0.0;
-  p.top_length_m = f.floor_length_m;
-  p.width_m = f.layout.width_m;
-  placeFlight(p, f.layout, c);
+  p.top_length_m = floor_length_m;
+  p.width_m = layout.width_m;
+  placeFlight(p, layout, c);
+}
+
+void drawStairs(const RandomStairsFamily& f, SceneRng& rng, ScenarioConfig& c) {
+  const Direction direction = drawDirection(f.direction, rng);
+  const std::int64_t steps = rng.integer(f.steps_min, f.steps_max);
+  const double rise = rng.uniform(f.rise_m);
+  const double tread = rng.uniform(f.tread_m);
+  placeDrawnFlight(direction, steps, rise, tread, f.layout, f.floor_length_m, c);
 }
 
 void drawSteps(const RandomStepsFamily& f, SceneRng& rng, ScenarioConfig& c) {
-  StairsSceneParams p;
-  p.direction = drawDirection(f.direction, rng);
-  p.steps = 1;
-  p.rise_m = rng.uniform(f.height_m);
-  p.start_x_m = f.layout.start_x_m;
-  p.bottom_length_m = 0.0;
-  p.top_length_m = f.floor_length_m;
-  p.width_m = f.layout.width_m;
-  placeFlight(p, f.layout, c);
+  const Direction direction = drawDirection(f.direction, rng);
+  const double rise = rng.uniform(f.height_m);
+  placeDrawnFlight(direction, 1, rise, StairsSceneParams{}.tread_m, f.layout, f.floor_length_m, c);
 }
 
 void drawBlocks(const RandomBlocksFamily& f, SceneRng& rng, ScenarioConfig& c) {

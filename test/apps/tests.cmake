@@ -30,6 +30,8 @@ endif()
 if(TARGET perceptive_app_common AND TARGET run_trial AND TARGET sim_anymal AND TARGET perceptive_controller)
   perceptive_add_test(apps/trot_integration_test.cpp LABEL integration LIBS perceptive_app_common)
   add_dependencies(test_apps_trot_integration_test run_trial sim_anymal perceptive_controller)
+  perceptive_add_test(apps/paper_scenes_closed_loop_test.cpp LABEL closed_loop LIBS perceptive_app_common)
+  add_dependencies(test_apps_paper_scenes_closed_loop_test run_trial sim_anymal perceptive_controller elevation_mapper)
 endif()
 # The elevation map from the simulator's camera, in-process (apps/map_render/sim_mapping.hpp): accuracy
 # against the scene's true heights while standing and trotting; map_render's pictures.
