@@ -283,6 +283,59 @@ TEST(LocomotionControllerTest, ReportsItsSixStagesEveryBalanceTickAndTheSearchOn
   }
 }
 
+// Leg reach (torso.max_leg_extension_m): a hind foot stretched 0.6+ m below its hip (as on a step, the
+// others on top) lowers the torso target until that foot is within reach; the standing pose does not.
+TEST(LocomotionControllerTest, LegReachLowersTheTorsoTargetUntilAStretchedStanceFootIsWithinReach) {
+  const Fixture& f = fixture();
+  // LH knee straightened until its HFE -> foot distance is 0.62 m (standing: ~0.5 m).
+  RobotState stretched = standingState(0.0);
+  RobotData d(f.model);
+  const std::size_t kfe = jointIndex(Leg::LH, 2), hfe_body = bodyIndex(Leg::LH, 1);
+  auto reach = [&](const RobotState& st) {
+    Vector19d q;
+    q << st.p_WB, 1.0, 0.0, 0.0, 0.0, st.q_j;
+    forwardKinematics(f.model, d, q);
+    return (d.p_WL[hfe_body] - d.p_WF[index(Leg::LH)]).norm();
+  };
+  const double standing_reach = reach(stretched);
+  const double q0 = stretched.q_j(kfe);
+  for (int k = 0; k < 400 && reach(stretched) < 0.62; ++k) stretched.q_j(kfe) = q0 * (1.0 - 0.0025 * k);
+  ASSERT_GT(reach(stretched), 0.615);
+  auto run = [&](double l_max, const RobotState& pose) {
+    ControllerConfig cfg = f.config;
+    cfg.torso.max_leg_extension_m = l_max;
+    LocomotionController c(f.model, f.robot, cfg, f.gaits, f.foothold, f.config.locomotion);
+    LockstepPlanner planner(c, 2);
+    JointCommand cmd;
+    RobotState s = pose;
+    s.t_s = 0.0;
+    c.reset(s);
+    for (int k = 1; k <= 800; ++k) {
+      s.t_s = k * kDt;
+      lockstepTick(c, planner, s, OperatorCommand{}, cmd);
+    }
+    return std::make_pair(c.wbcInput().p_WB_des, c.counters());
+  };
+  const auto [z_off, n_off] = run(0.0, stretched);
+  const auto [z_on, n_on] = run(0.58, stretched);
+  const auto [z_stand, n_stand] = run(0.58, standingState(0.0));
+  EXPECT_EQ(n_off.torso_reach_ticks, 0u);
+  EXPECT_GT(n_on.torso_reach_ticks, 300u);
+  EXPECT_EQ(n_stand.torso_reach_ticks, 0u);  // the standing pose (reach ~0.5 m) is untouched
+  EXPECT_LT(standing_reach, 0.55);
+  // At the lowered target (base translated from the state to p_WB_des) the LH hip is 0.58 m from its
+  // foot: the rule binds exactly; without it the target leaves the leg stretched beyond 0.58 m.
+  reach(stretched);  // d: the stretched state's kinematics
+  const Eigen::Vector3d foot = d.p_WF[index(Leg::LH)], hip = d.p_WL[hfe_body];
+  const auto hipFootAt = [&](const Eigen::Vector3d& p_des) { return (hip + (p_des - stretched.p_WB) - foot).norm(); };
+  EXPECT_NEAR(hipFootAt(z_on), 0.58, 2e-3);
+  EXPECT_GT(hipFootAt(z_off), 0.585);
+  EXPECT_LT(z_on.z(), z_off.z() - 0.005);
+  EXPECT_NEAR(n_on.max_torso_lowering_m, z_off.z() - z_on.z(), 1e-3);
+  std::printf("leg reach: LH at %.3f m from its hip; torso target %.3f -> %.3f m, hip-foot there %.3f -> %.3f m\n",
+              reach(stretched), z_off.z(), z_on.z(), hipFootAt(z_off), hipFootAt(z_on));
+}
+
 TEST(LocomotionControllerTest, InvalidStateGivesDamping) {
   auto c = makeController();
   JointCommand cmd;
