@@ -127,9 +127,9 @@ SwingShapeChoice chooseSwingShape(const SwingEnvelope& envelope, double apex_fra
   for (int total = 0; total <= 2 * L; ++total) {
     for (int lift = std::max(0, total - L); lift <= std::min(total, L); ++lift) {
       const int land = total - lift;
+      // Level 0 on both sides is SwingShape::nominal(apex_fraction) exactly (x - 0 * y = x).
       const SwingShape shape =
-          total == 0 ? SwingShape::nominal(apex_fraction)
-                     : familyShape(apex_fraction, static_cast<double>(lift) / L, static_cast<double>(land) / L, params);
+          familyShape(apex_fraction, static_cast<double>(lift) / L, static_cast<double>(land) / L, params);
       const double m = swingClearanceMargin(envelope, shape, z_liftoff, z_apex, z_target, ground_liftoff,
                                             ground_target, params);
       if (m >= 0.0) return {shape, m, true, lift, land};

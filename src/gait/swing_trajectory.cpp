@@ -15,6 +15,12 @@ Vec1 s1(double x) { return Vec1::Constant(x); }
 
 bool finite3(const Eigen::Vector3d& p) { return p.allFinite(); }
 
+/// End of the horizontal motion of a swing t_lo .. t_td of shape `shape`: t_td itself for xy_end = 1 (the
+/// nominal shape, bit for bit: t_lo + 1 · (t_td − t_lo) may round away from t_td).
+double horizontalEnd(double t_lo, double t_td, const SwingShape& shape) {
+  return shape.xy_end >= 1.0 ? t_td : t_lo + shape.xy_end * (t_td - t_lo);
+}
+
 }  // namespace
 
 void validateSwingTrajectoryParams(const SwingTrajectoryParams& p) {
@@ -69,7 +75,7 @@ SwingStatus SwingTrajectory::start(double t_lo_s, double t_td_s, const Eigen::Ve
   t_apex_ = t_lo_ + shape.apex_begin * T;
   t_descent_ = t_apex_ + (shape.apex_end - shape.apex_begin) * T;
   t_xy0_ = t_lo_ + shape.xy_begin * T;
-  t_xy1_ = shape.xy_end >= 1.0 ? t_td_ : t_lo_ + shape.xy_end * T;
+  t_xy1_ = horizontalEnd(t_lo_, t_td_, shape);
   p_lo_ = p_W_liftoff;
   p_td_ = p_W_target;
   z_apex_ = apexHeightFor(p_lo_.z(), p_td_.z(), h_obstacle_m);
@@ -139,7 +145,7 @@ SwingStatus SwingTrajectory::replan(double t_now_s, double t_td_s, const Eigen::
   }
 
   // Horizontal: at rest at lift-off before t_xy0, moving until t_xy1, at rest above the foothold after.
-  const double t_xy1_new = shape.xy_end >= 1.0 ? t_td_s : t_lo_ + shape.xy_end * T;
+  const double t_xy1_new = horizontalEnd(t_lo_, t_td_s, shape);
   if (t_now_s < t_xy0_) {
     const double t1 = std::min(t_td_s, std::max(t_xy1_new, t_now_s + min_dt));
     const double t0 = std::clamp(t_lo_ + shape.xy_begin * T, t_now_s, t1 - min_dt);
