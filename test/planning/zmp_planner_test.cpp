@@ -102,15 +102,24 @@ double maxJunctionJump(const ComPlan& plan) {
   return worst;
 }
 
-ZmpPlannerParams coldParams() {
+// The tests check plans, not solve time: the controller's CPU budget (max_cpu_time_s, 1 s by default)
+// would stop accurate solves under the sanitizers on a loaded 2-core machine (kTimeLimit). The budget
+// itself is tested in SolverLimitsMapToTheirStatus; bench_planner measures the time.
+ZmpPlannerParams testParams() {
   ZmpPlannerParams p;
+  p.max_cpu_time_s = 600.0;
+  return p;
+}
+
+ZmpPlannerParams coldParams() {
+  ZmpPlannerParams p = testParams();
   p.warm_start = false;
   return p;
 }
 
 // Standing on four feet with zero command at rest: the optimum is the COM staying put (cost 0).
 TEST(ZmpPlanner, StandingWithZeroCommandStaysPut) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   const Eigen::Vector2d c(0.3, -0.2);
   ZmpPlanRequest r = makeStanding(c, 3, 0.4);
   ASSERT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);
@@ -244,7 +253,7 @@ TEST(ZmpPlanner, MatchesKktSolutionOfEqualityConstrainedQp) {
 
 TEST(ZmpPlanner, TrotZmpInsideSupportOnDenseGrid) {
   for (double four_leg_s : {0.0, 0.1}) {
-    ZmpPlannerParams params;
+    ZmpPlannerParams params = testParams();
     ZmpPlanner planner(params);
     TrotScenario s;
     s.cycles = 2;
@@ -299,7 +308,7 @@ TEST(ZmpPlanner, ShortThreeFootPhasesBesideTrotDiagonalsAreFeasible) {
   lift.duration_s = d;
   lift.in_contact = {false, true, true, true};
   r.phases = {a, touch, four, lift, trot.phases[2], trot.phases[3], trot.phases[4]};
-  ZmpPlannerParams params;
+  ZmpPlannerParams params = testParams();
   params.line_tolerance_m = 0.01;  // config/controller.yaml: a band narrower than the margin (0.02)
   ZmpPlanner planner(params);
   ASSERT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);
@@ -318,7 +327,7 @@ TEST(ZmpPlanner, ShortThreeFootPhasesBesideTrotDiagonalsAreFeasible) {
 
 // the support regions on the dense grid.
 TEST(ZmpPlanner, TrotSweepKeepsTheZmpInside) {
-  ZmpPlannerParams params;
+  ZmpPlannerParams params = testParams();
   ZmpPlanner planner(params);
   int cases = 0;
   for (double speed : {0.0, 0.15, 0.3, 0.5}) {
@@ -347,7 +356,7 @@ TEST(ZmpPlanner, TrotSweepKeepsTheZmpInside) {
 }
 
 TEST(ZmpPlanner, SplinesAreC2AndStartAtTheCurrentState) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   TrotScenario s;
   s.cycles = 2;
   s.two_leg_s = 0.3;
@@ -378,7 +387,7 @@ TEST(ZmpPlanner, MeanVelocityTracksTheCommand) {
     double yaw;
   };
   for (const Case& c : {Case{0.0, 0.0}, Case{0.1, 0.0}, Case{0.0, 0.7}}) {
-    ZmpPlanner planner(ZmpPlannerParams{});
+    ZmpPlanner planner(testParams());
     TrotScenario s;
     s.cycles = 2;
     s.two_leg_s = c.four_leg_s > 0.0 ? 0.3 : 0.4;
@@ -406,7 +415,7 @@ TEST(ZmpPlanner, MeanVelocityTracksTheCommand) {
 }
 
 TEST(ZmpPlanner, FollowsADesiredYawRate) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   ZmpPlanRequest r = makeStanding(Eigen::Vector2d::Zero(), 2, 0.4);
   // Feet far apart so the ZMP never binds: the plan then follows the curved regulariser closely.
   for (SupportPhase& ph : r.phases) {
@@ -434,7 +443,7 @@ TEST(ZmpPlanner, FollowsADesiredYawRate) {
 
 // Footholds far from the current COM with a tiny horizon: the initial ZMP cannot be supported.
 TEST(ZmpPlanner, InfeasibleRequestKeepsThePreviousPlan) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   ComPlanExchange exchange;
   TrotScenario s;
   const ZmpPlanRequest good = makeTrot(s);
@@ -465,7 +474,7 @@ TEST(ZmpPlanner, InfeasibleRequestKeepsThePreviousPlan) {
 }
 
 TEST(ZmpPlanner, InvalidInputsAreRejected) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   const ZmpPlanRequest good = makeTrot(TrotScenario{});
   ASSERT_EQ(planner.solve(good), ZmpPlanStatus::kSolved);
   const std::uint64_t seq = planner.plan().sequence;
@@ -493,14 +502,14 @@ TEST(ZmpPlanner, InvalidInputsAreRejected) {
 TEST(ZmpPlanner, SolverLimitsMapToTheirStatus) {
   const ZmpPlanRequest r = makeTrot(TrotScenario{});
   {
-    ZmpPlannerParams p;
+    ZmpPlannerParams p = testParams();
     p.max_iterations = 1;
     ZmpPlanner planner(p);
     EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kIterationLimit);
     EXPECT_TRUE(planner.plan().empty());
   }
   {
-    ZmpPlanner planner(ZmpPlannerParams{});
+    ZmpPlanner planner(testParams());
     planner.requestStop();  // e.g. the caller's wall-clock deadline passed
     EXPECT_EQ(planner.solve(r), ZmpPlanStatus::kTimeLimit);
     EXPECT_TRUE(planner.plan().empty());
@@ -555,7 +564,7 @@ TEST(ZmpPlanner, WarmStartGivesTheColdSolution) {
   s.two_leg_s = 0.3;
   s.four_leg_s = 0.1;
   const ZmpPlanRequest r0 = makeTrot(s);
-  ZmpPlanner warm(ZmpPlannerParams{});
+  ZmpPlanner warm(testParams());
   ZmpPlanner cold(coldParams());
   ASSERT_EQ(warm.solve(r0), ZmpPlanStatus::kSolved);
   EXPECT_FALSE(warm.info().warm_started);
@@ -593,7 +602,7 @@ TEST(ZmpPlanner, RecedingHorizonReplansEvery10msStaySolved) {
     s.cycles = 3;
     s.two_leg_s = four_leg_s > 0.0 ? 0.3 : 0.4;
     s.four_leg_s = four_leg_s;
-    ZmpPlanner planner(ZmpPlannerParams{});
+    ZmpPlanner planner(testParams());
     ZmpPlanRequest r = makeTrot(s);
     ASSERT_EQ(planner.solve(r), ZmpPlanStatus::kSolved);
     int solved = 1;
@@ -617,7 +626,7 @@ TEST(ZmpPlanner, TerrainModeReducesToFlatForLevelGround) {
   const ZmpPlanRequest r = makeTrot(s);
   // Both solved to high accuracy: the test compares formulations, not stopping tolerances (the
   // terrain mode splits each two-sided segment row into two rows, so Ipopt's iterates differ).
-  ZmpPlannerParams pf;
+  ZmpPlannerParams pf = testParams();
   pf.tolerance = 1e-10;
   pf.constraint_tolerance = 1e-10;
   ZmpPlannerParams pt = pf;
@@ -654,7 +663,7 @@ TEST(ZmpPlanner, TerrainModeOnAnInclineKeepsTheFlatXyAndLiftsZ) {
   for (SupportPhase& ph : r.phases) {
     for (Eigen::Vector3d& f : ph.p_W_foot) f.z() = r.terrain_a * f.x() + r.terrain_b * f.y() + r.terrain_c;
   }
-  ZmpPlannerParams pf;
+  ZmpPlannerParams pf = testParams();
   pf.tolerance = 1e-10;
   pf.constraint_tolerance = 1e-10;
   ZmpPlannerParams pt = pf;
@@ -692,7 +701,7 @@ TEST(ZmpPlanner, TerrainModeKeepsTheInclinedZmpInsideOnStairs) {
       f.z() = 0.45 * f.x() - 0.1 + (leg < 2 ? 0.03 : -0.03);
     }
   }
-  ZmpPlannerParams pt;
+  ZmpPlannerParams pt = testParams();
   pt.terrain_following = true;
   ZmpPlanner terrain(pt);
   ASSERT_EQ(terrain.solve(r), ZmpPlanStatus::kSolved) << toString(terrain.info().status);
@@ -790,7 +799,7 @@ TEST(ZmpPlanner, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(ZmpPlanner, SamplingAndExchangeDoNotAllocate) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   ASSERT_EQ(planner.solve(makeTrot(TrotScenario{})), ZmpPlanStatus::kSolved);
   ComPlanExchange exchange;
   exchange.publish(planner.plan());
@@ -811,7 +820,7 @@ TEST(ZmpPlanner, SamplingAndExchangeDoNotAllocate) {
 
 // The solver in its own thread beside a 400 Hz-style sampling loop that never waits for it.
 TEST(ZmpPlanner, PlannerThreadPublishesWhileTheLoopSamples) {
-  ZmpPlanner planner(ZmpPlannerParams{});
+  ZmpPlanner planner(testParams());
   ComPlanExchange exchange;
   TrotScenario s;
   s.cycles = 2;
