@@ -92,6 +92,11 @@ locomotion:
   terrain_normals: true          # friction cones along the terrain normal at each foot
   gait_adaptation: true          # eqs. (13)-(14): swing extension from the swing-over heights
   swing_clearance: true          # shaped swings next to mapped obstacles (swing.path_clearance)
+  # Stance-reach speed limit: the commanded speed is lowered so that every stance foot is within this
+  # of its hip (HFE) at its scheduled lift-off (0 = off). Eq. (14) lengthens the stance of the legs that
+  # wait for an extended swing; at full speed the body would stretch them backwards.
+  reach_limit_m: 0.0
+  reach_limit_min_speed_mps: 0.05
   early_touchdown: true          # a measured contact late in the swing ends it
   early_touchdown_min_phase: 0.6
   late_touchdown: false          # keep swinging down when no contact at the scheduled touch-down

@@ -22,6 +22,10 @@ score:
 max_step_height_m: 0.25    # h_max, eq. (10); also normalises the roughness term of eq. (5)
 min_foot_distance_m: 0.10  # d_min, eq. (11)
 k_o: 0.5                   # obstacle gain, eq. (14) [s/m]
+# Scale of the vertical part of eq. (2)'s distances (1 = the paper's 3-D distance). The predicted thighs
+# keep today's height while the torso follows the terrain, so with 1 the top of a 0.2 m step costs as
+# much as a foothold 0.2 m short of it (include/perceptive/config/foothold_config.hpp).
+dlc_vertical_scale: 0.0
 
 # Optional constraints of the search (beyond the paper; its stated failure causes, Sec. VI-E), from the
 # analytic leg IK at the predicted base pose of touch-down. Off by default.
@@ -30,3 +34,5 @@ constraints:
   shank_clearance: false   # the knee-foot segment above the map ...
   shank_clearance_m: 0.03  # ... by this much (shank radius 0.0175 m + margin)
   shank_skip_m: 0.05       # the part next to the foot that is not checked
+  collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius
+  check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance

@@ -46,11 +46,12 @@ using namespace perceptive;
 using namespace perceptive::app;
 
 /// Diagnostic trace (--trace FILE): after every tick of a LocomotionController, the measured foot points
-/// (forward kinematics of the state), the swing references and the footholds, into rows preallocated for
+/// (forward kinematics of the state), the swing references, the footholds, the joint torques, the base
+/// position, the hips (HFE) and the knees (KFE), into rows preallocated for
 /// max_rows ticks (later ticks are dropped, nothing allocates in the tick); written as CSV at exit.
 class TracingController final : public Controller {
  public:
-  static constexpr std::size_t kCols = 1 + 4 * (1 + 3 + 3 + 3) + 12;
+  static constexpr std::size_t kCols = 1 + 4 * (1 + 3 + 3 + 3) + 12 + 3 + 4 * 6;
   TracingController(Controller& inner, const LocomotionController& loco, const RobotModel& model,
                     std::size_t max_rows)
       : inner_(inner), loco_(loco), model_(model), data_(model) {
@@ -80,6 +81,11 @@ class TracingController final : public Controller {
       for (int j = 0; j < 12; ++j) {
         rows_.push_back(out.tau_ff(j) + out.kp(j) * (out.q_des(j) - state.q_j(j)) + out.kd(j) * (out.qd_des(j) - state.qd_j(j)));
       }
+      for (int k = 0; k < 3; ++k) rows_.push_back(state.p_WB(k));
+      for (std::size_t i = 0; i < kNumLegs; ++i) {  // hip (HFE) and knee (KFE): origins of thigh and shank
+        for (int k = 0; k < 3; ++k) rows_.push_back(data_.p_WL[bodyIndex(static_cast<Leg>(i), 1)](k));
+        for (int k = 0; k < 3; ++k) rows_.push_back(data_.p_WL[bodyIndex(static_cast<Leg>(i), 2)](k));
+      }
     }
     return st;
   }
@@ -96,6 +102,10 @@ class TracingController final : public Controller {
     }
     for (const char* leg : {"LF", "RF", "LH", "RH"}) {
       for (const char* jn : {"HAA", "HFE", "KFE"}) std::fprintf(f, ",%s_%s_tau", leg, jn);
+    }
+    std::fprintf(f, ",base_x,base_y,base_z");
+    for (const char* leg : {"LF", "RF", "LH", "RH"}) {
+      std::fprintf(f, ",%s_hip_x,%s_hip_y,%s_hip_z,%s_knee_x,%s_knee_y,%s_knee_z", leg, leg, leg, leg, leg, leg);
     }
     std::fprintf(f, "\n");
     for (std::size_t r = 0; r + kCols <= rows_.size(); r += kCols) {
@@ -244,6 +254,7 @@ int main(int argc, char** argv) {
         lp.terrain_normals = false;
         lp.gait_adaptation = false;
         lp.swing_clearance = false;
+        lp.reach_limit_m = 0.0;
       }
       auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, lp);
       if (pipeline == "perceptive" && map_arg == "on") {
@@ -426,6 +437,9 @@ int main(int argc, char** argv) {
                      {"ticks_unclear", c.swing_ticks_unclear}};
       // Leg reach (torso.max_leg_extension_m): ticks the torso target was lowered, and by how much at most.
       l["torso_reach"] = {{"ticks", c.torso_reach_ticks}, {"max_lowering_m", c.max_torso_lowering_m}};
+      l["reach_speed_limit"] = {{"ticks", c.reach_limited_ticks},
+                                {"min_speed_mps", c.reach_limited_ticks > 0 ? nlohmann::json(c.min_reach_speed_mps)
+                                                                            : nlohmann::json(nullptr)}};
       j["locomotion"] = l;
       Json pl = Json::object();
       if (planner) {

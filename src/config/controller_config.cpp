@@ -100,6 +100,9 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   l.terrain_normals = loco.boolean("terrain_normals");
   l.gait_adaptation = loco.boolean("gait_adaptation");
   l.swing_clearance = loco.booleanOr("swing_clearance", l.swing_clearance);
+  l.reach_limit_m = loco.numberOr("reach_limit_m", l.reach_limit_m, ValueRange::nonNegative());
+  l.reach_limit_min_speed_mps =
+      loco.numberOr("reach_limit_min_speed_mps", l.reach_limit_min_speed_mps, ValueRange::nonNegative());
   l.early_touchdown = loco.boolean("early_touchdown");
   l.early_touchdown_min_phase = loco.number("early_touchdown_min_phase", ValueRange::unitInterval());
   l.late_touchdown = loco.boolean("late_touchdown");

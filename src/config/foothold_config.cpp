@@ -40,6 +40,7 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
   c.max_step_height_m = root.number("max_step_height_m", ValueRange::positive());      // eq. (10)
   c.min_foot_distance_m = root.number("min_foot_distance_m", ValueRange::positive());  // eq. (11)
   c.k_o = root.number("k_o", ValueRange::nonNegative());  // eq. (14)
+  c.dlc_vertical_scale = root.numberOr("dlc_vertical_scale", c.dlc_vertical_scale, ValueRange::unitInterval());
   if (root.has("constraints")) {  // optional: the search's optional constraints, all off by default
     const YamlSection k = root.section("constraints");
     FootholdOptionalConstraints& o = c.constraints;
@@ -47,6 +48,8 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
     o.shank_clearance = k.booleanOr("shank_clearance", o.shank_clearance);
     o.shank_clearance_m = k.numberOr("shank_clearance_m", o.shank_clearance_m, ValueRange::nonNegative());
     o.shank_skip_m = k.numberOr("shank_skip_m", o.shank_skip_m, ValueRange::nonNegative());
+    o.collision_margin_m = k.numberOr("collision_margin_m", o.collision_margin_m, ValueRange::nonNegative());
+    o.check_liftoff = k.booleanOr("check_liftoff", o.check_liftoff);
   }
 
   file.checkNoUnknownKeys();

@@ -454,6 +454,38 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
   return stageImpedance(state, wbc_status, out);
 }
 
+// Stance-reach speed limit (see LocomotionConfig::reach_limit_m). For stance leg i with hip h and foot f
+// (now), the hip moving by s along the commanded direction u keeps |h + s u − f| <= l while
+// (d_u + s)² <= l² − d_⊥² − d_z², d = h − f split into d_u = d_xy·u, d_⊥ and d_z; so s_i = sqrt(l² − d_⊥² −
+// d_z²) − d_u of travel is left, to be spread over τ_i, the time to the leg's scheduled lift-off.
+void LocomotionController::limitSpeedByStanceReach(Eigen::Vector3d& goal) noexcept {
+  const double l = params_.reach_limit_m;
+  const double speed = goal.head<2>().norm();
+  if (!(l > 0.0) || schedule_.isStanding() || !(speed > 0.0)) return;
+  const Eigen::Matrix3d R_WC = planes_.controlFrame(yaw_meas_);
+  Eigen::Vector2d u = (R_WC * Eigen::Vector3d(goal.x(), goal.y(), 0.0)).head<2>();
+  if (!(u.norm() > 1e-9)) return;
+  u.normalize();
+  double cap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    const Leg leg = static_cast<Leg>(i);
+    if (!schedule_.inContact(leg)) continue;
+    const double tau = schedule_.timeUntilSwing(leg);
+    if (!(tau > 1e-3) || tau >= ContactSchedule::kNever) continue;
+    const Eigen::Vector3d d = data_.p_WL[bodyIndex(leg, 1)] - data_.p_WF[i];
+    const double d_u = d.head<2>().dot(u);
+    const double d_perp2 = std::max(0.0, d.head<2>().squaredNorm() - d_u * d_u);
+    const double r2 = l * l - d_perp2 - d.z() * d.z();
+    const double s = r2 > 0.0 ? std::sqrt(r2) - d_u : 0.0;
+    cap = std::min(cap, std::max(0.0, s) / tau);
+  }
+  cap = std::max(cap, params_.reach_limit_min_speed_mps);
+  if (cap >= speed) return;
+  goal.head<2>() *= cap / speed;
+  ++counters_.reach_limited_ticks;
+  counters_.min_reach_speed_mps = std::min(counters_.min_reach_speed_mps, cap);
+}
+
 // ---- 1. contact schedule (Sec. V-A), early / late touch-down ----
 void LocomotionController::stageSchedule(const RobotState& state, const OperatorCommand& command,
                                          double dt) noexcept {
@@ -468,7 +500,8 @@ void LocomotionController::stageSchedule(const RobotState& state, const Operator
     gait_requested_ = false;
   }
   // Command smoothing (acceleration limits); zero until the gait may start.
-  const Eigen::Vector3d goal = want ? target : Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal = want ? target : Eigen::Vector3d::Zero();
+  limitSpeedByStanceReach(goal);
   cmd_.x() = approach(cmd_.x(), goal.x(), params_.max_linear_acceleration_mps2 * dt);
   cmd_.y() = approach(cmd_.y(), goal.y(), params_.max_linear_acceleration_mps2 * dt);
   cmd_.z() = approach(cmd_.z(), goal.z(), params_.max_yaw_acceleration_radps2 * dt);
@@ -692,8 +725,10 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   Eigen::Vector3d p_des;
   p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
   p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
-  // Leg reach: no stance foot (nor the foothold of a leg landing soon) farther than max_leg_extension_m
-  // from its hip at the target base position (hips shifted with the base, orientation as measured).
+  // Leg reach: no stance foot, nor the lift-off point of a leg in the first half of its swing (a stretched
+  // leg cannot lift its foot: it swings it forward instead), nor the foothold of a leg landing soon,
+  // farther than max_leg_extension_m from its hip at the target base position (hips shifted with the
+  // base, orientation as measured).
   double lowering = 0.0;
   const double l_max = config_.torso.max_leg_extension_m;
   if (l_max > 0.0) {
@@ -704,7 +739,9 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
       const Eigen::Vector3d* foot = nullptr;
       if (contact_[i]) {
         foot = &data_.p_WF[i];
-      } else if (have_foothold_[i] && schedule_.swingPhase(leg) > 0.5) {
+      } else if (schedule_.swingPhase(leg) <= 0.5) {
+        foot = &planes_.stanceFoot(leg);
+      } else if (have_foothold_[i]) {
         foot = &p_W_foothold_[i];
       }
       if (foot == nullptr) continue;

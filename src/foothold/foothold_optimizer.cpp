@@ -73,6 +73,8 @@ FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, doub
   check(positive(f.search_radius_m), "search_radius_m", "a finite number > 0 [m]", f.search_radius_m);
   check(positive(f.max_step_height_m), "max_step_height_m", "a finite number > 0 [m]", f.max_step_height_m);
   check(nonNegative(f.min_foot_distance_m), "min_foot_distance_m", "a finite number >= 0 [m]", f.min_foot_distance_m);
+  check(f.dlc_vertical_scale >= 0.0 && f.dlc_vertical_scale <= 1.0, "dlc_vertical_scale", "a number in [0, 1]",
+        f.dlc_vertical_scale);
   const FootholdWeights& w = f.weights;
   check(nonNegative(w.default_leg_configuration), "weights.default_leg_configuration", "a finite number >= 0",
         w.default_leg_configuration);
@@ -173,8 +175,11 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
 
   // One definition per objective and constraint, used by both modes: the same expressions in the same
   // order give bit-identical terms and totals.
-  const auto defaultLegConfiguration = [&](const Eigen::Vector3d& p) {  // eq. (2)
-    return w.default_leg_configuration * ((s.A - p).norm() + (s.B - p).norm());
+  const double gz = f.dlc_vertical_scale;
+  const auto defaultLegConfiguration = [&](const Eigen::Vector3d& p) {  // eq. (2), vertical part scaled
+    const Eigen::Vector3d a = s.A - p, b = s.B - p;
+    return w.default_leg_configuration * (Eigen::Vector3d(a.x(), a.y(), gz * a.z()).norm() +
+                                          Eigen::Vector3d(b.x(), b.y(), gz * b.z()).norm());
   };
   const auto previousFoothold = [&](const Eigen::Vector3d& p) {  // eq. (8)
     return lq.has_previous ? w.previous_foothold * (lq.p_previous - p).norm() : 0.0;
@@ -311,23 +316,61 @@ bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, cons
   const LegIkResult ik = solveLegIk(g, R.transpose() * (p_foot - lq.p_base_touchdown), lq.q_leg);
   if (k.reachability && ik.status != LegIkStatus::kOk) return false;
   if (!k.shank_clearance) return true;
-  // Knee (KFE) and foot of the IK solution in W: p_B_HAA + R_x(q_HAA) (a + R_y(q_HFE) b).
+  if (!legClearsMap(map, elev, g, ik, lq.p_base_touchdown, R)) return false;
+  if (!k.check_liftoff) return true;
+  const Eigen::Vector3d p_base_liftoff = lq.p_base_touchdown + (lq.p_thigh_liftoff - lq.p_thigh_touchdown);
+  return legClearsMap(map, elev, g, solveLegIk(g, R.transpose() * (p_foot - p_base_liftoff), ik.q), p_base_liftoff, R);
+}
+
+bool FootholdOptimizer::legClearsMap(const GridMap& map, const float* elev, const LegGeometry& g,
+                                     const LegIkResult& ik, const Eigen::Vector3d& p_B,
+                                     const Eigen::Matrix3d& R) const noexcept {
+  const FootholdOptionalConstraints& k = params_.foothold.constraints;
+  // Knee (KFE) of the IK solution and the shank's orientation, base frame: frames are parallel to the base
+  // at q = 0, HAA about x, HFE and KFE about y (model/leg_geometry.hpp).
+  const Eigen::Matrix3d R_hip = Eigen::AngleAxisd(ik.q.x(), Eigen::Vector3d::UnitX()).toRotationMatrix();
   const Eigen::Vector3d knee_B =
-      g.p_B_HAA + Eigen::AngleAxisd(ik.q.x(), Eigen::Vector3d::UnitX()) *
-                      (g.p_HAA_HFE + Eigen::AngleAxisd(ik.q.y(), Eigen::Vector3d::UnitY()) * g.p_HFE_KFE);
-  const Eigen::Vector3d knee = lq.p_base_touchdown + R * knee_B;
-  const Eigen::Vector3d foot = lq.p_base_touchdown + R * ik.p_B_foot_reached;
-  const Eigen::Vector3d d = knee - foot;
-  const double length = d.norm();
-  if (!(length > 0.0)) return true;
-  const Eigen::Vector3d u = d / length;
+      g.p_B_HAA + R_hip * (g.p_HAA_HFE + Eigen::AngleAxisd(ik.q.y(), Eigen::Vector3d::UnitY()) * g.p_HFE_KFE);
+  const Eigen::Matrix3d R_WS = R * R_hip * Eigen::AngleAxisd(ik.q.y() + ik.q.z(), Eigen::Vector3d::UnitY());
+  const Eigen::Vector3d knee = p_B + R * knee_B;
+  const Eigen::Vector3d foot = p_B + R * ik.p_B_foot_reached;
+  // The map is above the point q by more than `clearance`: the cell under q, and with `side` > 0 also the
+  // cells `side` away along ±x and ±y (a sphere of radius `side` centred at q has its equator there).
+  auto hits = [&](const Eigen::Vector3d& q, double clearance, double side) {
+    auto above = [&](double x, double y, double z) {
+      GridIndex c;
+      if (!map.index(Eigen::Vector2d(x, y), c)) return false;
+      const float h = elev[map.storageIndex(c)];
+      return std::isfinite(h) && static_cast<double>(h) > z;
+    };
+    if (above(q.x(), q.y(), q.z() - clearance)) return true;
+    if (!(side > 0.0)) return false;
+    const double z = q.z() - k.collision_margin_m;
+    return above(q.x() + side, q.y(), z) || above(q.x() - side, q.y(), z) || above(q.x(), q.y() + side, z) ||
+           above(q.x(), q.y() - side, z);
+  };
   const double step = 0.5 * map.resolution();
-  for (double t = k.shank_skip_m; t <= length; t += step) {
-    const Eigen::Vector3d q = foot + t * u;
-    GridIndex c;
-    if (!map.index(q.head<2>(), c)) continue;
-    const float h = elev[map.storageIndex(c)];
-    if (std::isfinite(h) && static_cast<double>(h) + k.shank_clearance_m > q.z()) return false;
+  if (g.num_shank_capsules == 0) {  // the KFE–foot segment
+    const Eigen::Vector3d d = knee - foot;
+    const double length = d.norm();
+    if (!(length > 0.0)) return true;
+    const Eigen::Vector3d u = d / length;
+    for (double t = k.shank_skip_m; t <= length; t += step) {
+      if (hits(foot + t * u, k.shank_clearance_m, 0.0)) return false;
+    }
+    return true;
+  }
+  // The URDF's collision capsules; points within shank_skip_m of the foot are not checked.
+  for (std::size_t c = 0; c < g.num_shank_capsules; ++c) {
+    const ShankCapsule& cap = g.shank_capsules[c];
+    const Eigen::Vector3d a = knee + R_WS * cap.a, b = knee + R_WS * cap.b;
+    const double length = (b - a).norm();
+    const int n = std::max(1, static_cast<int>(std::ceil(length / step)));
+    for (int s = 0; s <= n; ++s) {
+      const Eigen::Vector3d q = a + (b - a) * (static_cast<double>(s) / n);
+      if ((q - foot).norm() < k.shank_skip_m) continue;
+      if (hits(q, cap.radius + k.collision_margin_m, cap.radius)) return false;
+    }
   }
   return true;
 }

@@ -32,6 +32,9 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_FALSE(c.constraints.shank_clearance);
   EXPECT_EQ(c.constraints.shank_clearance_m, 0.03);
   EXPECT_EQ(c.constraints.shank_skip_m, 0.05);
+  EXPECT_EQ(c.constraints.collision_margin_m, 0.01);
+  EXPECT_FALSE(c.constraints.check_liftoff);
+  EXPECT_EQ(c.dlc_vertical_scale, 0.0);
 }
 
 TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
@@ -41,7 +44,9 @@ TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
       "constraints:\n  reachability: false      # the candidate within the joint limits\n"
       "  shank_clearance: false   # the knee-foot segment above the map ...\n"
       "  shank_clearance_m: 0.03  # ... by this much (shank radius 0.0175 m + margin)\n"
-      "  shank_skip_m: 0.05       # the part next to the foot that is not checked",
+      "  shank_skip_m: 0.05       # the part next to the foot that is not checked\n"
+      "  collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius\n"
+      "  check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance",
       "");
   const FootholdConfig c = loadFootholdConfig(without);
   EXPECT_FALSE(c.constraints.reachability);
@@ -91,7 +96,7 @@ TEST(FootholdConfig, UnknownTopLevelKey) {
                                       "search_radius: 0.35\nsearch_radius_m: 0.35");
   EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
             p + ": key 'search_radius': unknown key (allowed: search_radius_m, weights, score, "
-                "max_step_height_m, min_foot_distance_m, k_o, constraints)");
+                "max_step_height_m, min_foot_distance_m, k_o, dlc_vertical_scale, constraints)");
 }
 
 TEST(FootholdConfig, NegativeWeight) {

@@ -336,6 +336,67 @@ TEST(LocomotionControllerTest, LegReachLowersTheTorsoTargetUntilAStretchedStance
               reach(stretched), z_off.z(), z_on.z(), hipFootAt(z_off), hipFootAt(z_on));
 }
 
+// Stance-reach speed limit (locomotion.reach_limit_m): a stance foot already farther than the limit from its
+// hip (LH stretched to 0.62 m) leaves no travel, so while LH stands with a lift-off ahead the smoothed
+// command is driven toward reach_limit_min_speed_mps; off it is not limited, and the standing pose only
+// briefly (the long first stance of the gait).
+TEST(LocomotionControllerTest, StanceReachLimitSlowsTheCommandWhileAStanceLegIsStretched) {
+  const Fixture& f = fixture();
+  RobotState stretched = standingState(0.0);
+  const std::size_t kfe = jointIndex(Leg::LH, 2);
+  RobotData d(f.model);
+  auto reach = [&](const RobotState& st) {
+    Vector19d q;
+    q << st.p_WB, 1.0, 0.0, 0.0, 0.0, st.q_j;
+    forwardKinematics(f.model, d, q);
+    return (d.p_WL[bodyIndex(Leg::LH, 1)] - d.p_WF[index(Leg::LH)]).norm();
+  };
+  const double q0 = stretched.q_j(kfe);
+  for (int k = 0; k < 400 && reach(stretched) < 0.62; ++k) stretched.q_j(kfe) = q0 * (1.0 - 0.0025 * k);
+  ASSERT_GT(reach(stretched), 0.615);
+  OperatorCommand walk;
+  walk.vx_mps = 0.3;
+  struct Run {
+    LocomotionCounters n;
+    double min_vx = 1e9, max_vx = -1e9;
+  };
+  auto run = [&](double limit, const RobotState& pose) {
+    LocomotionControllerParams lp = f.config.locomotion;
+    lp.reach_limit_m = limit;
+    lp.reach_limit_min_speed_mps = 0.05;
+    LocomotionController c(f.model, f.robot, f.config, f.gaits, f.foothold, lp);
+    LockstepPlanner planner(c, 2);
+    JointCommand cmd;
+    RobotState s = pose;
+    s.t_s = 0.0;
+    c.reset(s);
+    Run r;
+    for (int k = 1; k <= 1200; ++k) {
+      s.t_s = k * kDt;
+      lockstepTick(c, planner, s, walk, cmd);
+      if (s.t_s > 2.2) {  // the gait runs (stand-up 1 s, settle 0.5 s, ramp 0.3 s)
+        r.min_vx = std::min(r.min_vx, c.smoothedCommand().x());
+        r.max_vx = std::max(r.max_vx, c.smoothedCommand().x());
+      }
+    }
+    r.n = c.counters();
+    return r;
+  };
+  const Run off = run(0.0, stretched), on = run(0.56, stretched), stand = run(0.56, standingState(0.0));
+  EXPECT_EQ(off.n.reach_limited_ticks, 0u);
+  EXPECT_NEAR(off.min_vx, 0.3, 1e-12);
+  EXPECT_GT(on.n.reach_limited_ticks, 100u);
+  EXPECT_EQ(on.n.min_reach_speed_mps, 0.05);  // no travel left: the floor
+  EXPECT_LT(on.min_vx, 0.1);
+  EXPECT_LE(on.max_vx, 0.3 + 1e-12);
+  // Standing legs (HFE 0.49 m above the foot, 0.11 m outboard) have sqrt(0.56² − 0.11² − 0.49²) ≈ 0.25 m
+  // of travel: only the first stance of the second pair, 0.84 s long, limits the speed, to about 0.25/0.84.
+  EXPECT_GT(stand.min_vx, 0.25);
+  EXPECT_LT(stand.n.reach_limited_ticks, on.n.reach_limited_ticks);
+  std::printf("reach limit: %llu limited ticks, smoothed vx in [%.3f, %.3f] m/s (off: [%.3f, %.3f])\n",
+              static_cast<unsigned long long>(on.n.reach_limited_ticks), on.min_vx, on.max_vx, off.min_vx, off.max_vx);
+}
+
 TEST(LocomotionControllerTest, InvalidStateGivesDamping) {
   auto c = makeController();
   JointCommand cmd;

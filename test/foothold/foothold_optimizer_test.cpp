@@ -448,7 +448,12 @@ FootholdQuery robotQuery(double base_height, double vx = 0.0) {
 }
 
 TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
-  const FootholdOptimizer opt(constrainedParams(true, true), 0.035);
+  // Also with the lift-off pose checked and a scaled eq. (2) (the second optimizer, every other pair of
+  // trials).
+  FootholdOptimizerParams p2 = constrainedParams(true, true);
+  p2.foothold.constraints.check_liftoff = true;
+  p2.foothold.dlc_vertical_scale = 0.3;
+  const FootholdOptimizer opt1(constrainedParams(true, true), 0.035), opt2(p2, 0.035);
   GridMap m = makeMap(0.035);
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -463,6 +468,7 @@ TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
       l.p_previous = l.p_stance + Vector3d(0.2 * u(rng), 0.0, 0.0);
     }
     FootholdSearchResult pruned, brute;
+    const FootholdOptimizer& opt = (trial / 2) % 2 ? opt2 : opt1;
     opt.search(q, m, pruned);
     opt.bruteForce(q, m, brute);
     for (std::size_t i = 0; i < kNumLegs; ++i) {
@@ -526,6 +532,137 @@ TEST(FootholdOptimizerConstraints, ShankClearanceKeepsAFrontFootAwayFromTheBlock
   EXPECT_GT(r.legs[0].cells_infeasible, 0u);
   EXPECT_EQ(r.legs[0].p.z(), 0.0);
   RecordProperty("clearance_moved_m", std::to_string(r.legs[0].p.x() - free_x));
+}
+
+}  // namespace
+}  // namespace perceptive
+
+namespace perceptive {
+namespace {
+
+/// Independent check of the shank collision model through the rigid-body model's forward kinematics: the
+/// least clearance (beyond radius + margin) of leg i's shank capsules over map `m`, the base at p_B (no
+/// rotation), the foot at terrain point p (IK as the optimizer solves it). Points within `skip` of the
+/// foot are not counted. Negative: the shank would touch the mapped terrain.
+double shankClearanceByFk(const GridMap& m, std::size_t i, const Vector3d& p, const Vector3d& p_B,
+                          const Vector3d& q_guess, double margin, double skip) {
+  const RobotModel& model = anymal();
+  const Leg leg = static_cast<Leg>(i);
+  const LegGeometry& g = model.legGeometry(leg);
+  const Vector3d foot = p + Vector3d(0, 0, 0.0075);
+  const LegIkResult ik = solveLegIk(g, foot - p_B, q_guess);
+  Vector19d q = model.neutralConfiguration();
+  q.head<3>() = p_B;
+  q.segment<4>(3) << 1.0, 0.0, 0.0, 0.0;
+  for (std::size_t k = 0; k < kJointsPerLeg; ++k) q(7 + jointIndex(leg, k)) = ik.q(static_cast<Eigen::Index>(k));
+  RobotData d(model);
+  forwardKinematics(model, d, q);
+  const std::size_t shank = bodyIndex(leg, 2);
+  const int e = m.layerIndex("elevation");
+  auto heightAt = [&](double x, double y) {
+    GridIndex c;
+    if (!m.index(Vector2d(x, y), c)) return -1e9;
+    const float h = m.at(e, c);
+    return std::isfinite(h) ? static_cast<double>(h) : -1e9;
+  };
+  double worst = 1e9;
+  for (std::size_t c = 0; c < g.num_shank_capsules; ++c) {
+    const ShankCapsule& cap = g.shank_capsules[c];
+    for (int s = 0; s <= 100; ++s) {
+      const Vector3d pt = d.p_WL[shank] + d.R_WL[shank] * (cap.a + (cap.b - cap.a) * (s / 100.0));
+      if ((pt - d.p_WF[i]).norm() < skip) continue;
+      worst = std::min(worst, pt.z() - cap.radius - margin - heightAt(pt.x(), pt.y()));
+      for (const Vector2d& o : {Vector2d(1, 0), Vector2d(-1, 0), Vector2d(0, 1), Vector2d(0, -1)}) {
+        worst = std::min(worst, pt.z() - margin - heightAt(pt.x() + cap.radius * o.x(), pt.y() + cap.radius * o.y()));
+      }
+    }
+  }
+  return worst;
+}
+
+// LF walks toward a 0.2 m step whose face lies 0.1 m behind its nominal foothold (the nominal is on the
+// top), with a long stance: the base moves 0.25 m between touch-down and lift-off. On the floor in front
+// of the face, the shank's adapter (ahead of the KFE–foot line on ANYmal C) would lean over the edge by
+// lift-off. The check is independent: the URDF capsules placed by the rigid-body model's forward
+// kinematics. Only the collision capsules checked at the lift-off pose keep the foot off that floor.
+TEST(FootholdOptimizerConstraints, LiftoffCheckWithTheShankCapsulesKeepsAFrontShankOffTheEdgeAhead) {
+  FootholdQuery q = robotQuery(0.52, 0.3);
+  for (auto& l : q.legs) {
+    l.p_thigh_liftoff = l.p_thigh_touchdown + Vector3d(0.25, 0, 0);
+    l.swinging = true;
+  }
+  const FootholdLegQuery& lf = q.legs[0];
+  const Vector3d base_td = lf.p_base_touchdown;
+  const Vector3d base_lo = base_td + (lf.p_thigh_liftoff - lf.p_thigh_touchdown);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdSearchResult r;
+  FootholdOptimizer(constrainedParams(false, false), 0.035).search(q, m, r);
+  const double face = r.legs[0].p_nom.x() - 0.1;
+  fill(m, [&](const Vector2d& p) { return p.x() > face ? 0.2 : 0.0; });
+  struct Mode {
+    const char* name;
+    bool shank, liftoff, capsules;
+  };
+  const Mode modes[] = {{"unconstrained", false, false, true},
+                        {"capsules at touch-down", true, false, true},
+                        {"KFE-foot segment, both poses", true, true, false},
+                        {"capsules, both poses", true, true, true}};
+  double clearance_td[4], clearance_lo[4], x[4];
+  for (int k = 0; k < 4; ++k) {
+    FootholdOptimizerParams p = constrainedParams(false, modes[k].shank);
+    p.foothold.constraints.check_liftoff = modes[k].liftoff;
+    if (!modes[k].capsules) {
+      for (LegGeometry& g : p.legs) g.num_shank_capsules = 0;
+    }
+    FootholdOptimizer(p, 0.035).search(q, m, r);
+    ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk) << modes[k].name;
+    const double margin = p.foothold.constraints.collision_margin_m, skip = p.foothold.constraints.shank_skip_m;
+    x[k] = r.legs[0].p.x();
+    clearance_td[k] = shankClearanceByFk(m, 0, r.legs[0].p, base_td, lf.q_leg, margin, skip);
+    clearance_lo[k] = shankClearanceByFk(m, 0, r.legs[0].p, base_lo, lf.q_leg, margin, skip);
+    std::printf("%-30s foothold x - face %+.3f m, z %.2f; shank clearance touch-down %+.3f, lift-off %+.3f m\n",
+                modes[k].name, x[k] - face, r.legs[0].p.z(), clearance_td[k], clearance_lo[k]);
+  }
+  // Without the lift-off pose, or with the straight KFE-foot segment, the foot stays on the floor in
+  // front of the face and the shank would cut into the edge by lift-off.
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_LT(x[k], face) << modes[k].name;
+    EXPECT_LT(clearance_lo[k], -0.05) << modes[k].name;
+  }
+  // The full check: a foothold whose shank clears the map at both poses (to the half-cell sampling).
+  EXPECT_GT(clearance_td[3], -0.005);
+  EXPECT_GT(clearance_lo[3], -0.005);
+  EXPECT_GT(x[3], face);
+  EXPECT_EQ(r.legs[0].p.z(), static_cast<double>(0.2f));
+}
+
+// dlc_vertical_scale (eq. (2)): with the paper's 3-D distance the predicted thighs (today's height) make
+// the top of a 0.2 m step under the nominal cost as much as a foothold 0.2 m short of it, so the search
+// stays on the floor; without the vertical part the foot goes onto the step. 1 is the default and gives
+// the unscaled distance exactly.
+TEST(FootholdOptimizer, DlcVerticalScaleDecidesBetweenTheStepTopAndTheFloorBeforeIt) {
+  FootholdQuery q = robotQuery(0.52, 0.3);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdSearchResult r;
+  FootholdOptimizerParams p = defaultParams();
+  FootholdOptimizer(p, 0.035).search(q, m, r);
+  const double face = r.legs[0].p_nom.x() - 0.05;
+  fill(m, [&](const Vector2d& pt) { return pt.x() > face ? 0.2 : 0.0; });
+  FootholdOptimizer(p, 0.035).search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_EQ(r.legs[0].p.z(), 0.0);
+  EXPECT_LT(r.legs[0].p.x(), face);
+  const double dlc_3d = r.legs[0].cost.default_leg_configuration;
+  p.foothold.dlc_vertical_scale = 0.0;
+  FootholdOptimizer(p, 0.035).search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_EQ(r.legs[0].p.z(), static_cast<double>(0.2f));
+  EXPECT_GT(r.legs[0].p.x(), face + 0.035);  // off the edge cell (its score is 1)
+  EXPECT_LT(r.legs[0].cost.default_leg_configuration, dlc_3d);
+  p.foothold.dlc_vertical_scale = 1.5;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
 }
 
 }  // namespace

@@ -172,6 +172,34 @@ TEST(RobotModelAnymal, ProjectUrdfMatchesParameterTables) {
   EXPECT_NEAR(d.p_WF[index(Leg::LF)].z(), -0.285 - 0.33797, 1e-12);
 }
 
+// The shank's collision model (LegGeometry::shank_capsules) from the URDF's <collision> shapes of the
+// shank link, the foot's sphere excluded: the KFE flange (cylinder r 0.06 along y), the link box (along x,
+// its cross-section's half-diagonal as radius) and the adapter (cylinder r 0.0175 down to the foot).
+TEST(RobotModelAnymal, ShankCapsulesBoundTheCollisionShapesOfTheShank) {
+  const RobotModel m = RobotModel::fromUrdfFile(kAnymalUrdf);
+  auto sameSegment = [](const ShankCapsule& c, const Vector3d& a, const Vector3d& b) {
+    return ((c.a - a).norm() < 1e-9 && (c.b - b).norm() < 1e-9) || ((c.a - b).norm() < 1e-9 && (c.b - a).norm() < 1e-9);
+  };
+  for (std::size_t l = 0; l < kNumLegs; ++l) {
+    const Leg leg = static_cast<Leg>(l);
+    const double sx = isFront(leg) ? 1.0 : -1.0;
+    const double sy = isLeft(leg) ? 1.0 : -1.0;
+    const LegGeometry& g = m.legGeometry(leg);
+    ASSERT_EQ(g.num_shank_capsules, 3u) << l;
+    const ShankCapsule &flange = g.shank_capsules[0], &link = g.shank_capsules[1], &adapter = g.shank_capsules[2];
+    EXPECT_TRUE(sameSegment(flange, Vector3d(0, 0, 0), Vector3d(0, sy * 0.04, 0))) << l;
+    EXPECT_DOUBLE_EQ(flange.radius, 0.06);
+    EXPECT_TRUE(sameSegment(link, Vector3d(0, sy * 0.02, 0), Vector3d(sx * 0.115, sy * 0.02, 0))) << l;
+    EXPECT_NEAR(link.radius, std::hypot(0.02, 0.03375), 1e-12);
+    EXPECT_TRUE(sameSegment(adapter, Vector3d(sx * 0.08795, sy * 0.01305, -0.168985 + 0.141252),
+                            Vector3d(sx * 0.08795, sy * 0.01305, -0.168985 - 0.141252)))
+        << l;
+    EXPECT_DOUBLE_EQ(adapter.radius, 0.0175);
+    // The adapter ends 2.8 cm above the foot point, straight above it.
+    EXPECT_NEAR((adapter.b - g.p_KFE_FOOT).head<2>().norm() + (adapter.a - g.p_KFE_FOOT).head<2>().norm(), 0.0, 1e-9);
+  }
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Errors: each names the file and the problem.
 

@@ -117,6 +117,14 @@ struct LocomotionConfig {
   /// Perceptive pipeline only: shaped swings that lift first / land last next to mapped obstacles
   /// (swing.path_clearance). Optional key, default true.
   bool swing_clearance = true;
+  /// Perceptive pipeline only: the stance-reach speed limit. The commanded speed is lowered (never
+  /// raised) so that no stance foot would be farther than reach_limit_m from its hip (HFE) at its
+  /// scheduled lift-off: v <= min_i s_i / τ_i, s_i the travel left before leg i reaches reach_limit_m,
+  /// τ_i the time to its lift-off. Eq. (14) lengthens the stance of the legs waiting for an extended
+  /// swing; at the commanded speed the body would stretch them backwards (and lower the torso onto the
+  /// other pair). Optional keys; 0 turns it off. [m], >= 0
+  double reach_limit_m = 0.0;
+  double reach_limit_min_speed_mps = 0.05;  ///< the limit never goes below this [m/s], >= 0
   bool early_touchdown = true;             ///< use measured contact flags for early touch-down
   double early_touchdown_min_phase = 0.6;  ///< swing phase after which a contact flag counts, in [0, 1]
   /// Late touch-down: a leg without a measured contact at its scheduled touch-down keeps swinging straight

@@ -35,6 +35,14 @@ struct FootholdOptionalConstraints {
   double shank_clearance_m = 0.03;  ///< [m], >= 0 (shank radius 0.0175 + margin)
   /// Part of the shank next to the foot that is not checked (the foot itself touches the ground) [m].
   double shank_skip_m = 0.05;
+  /// With the shank's collision capsules of the URDF (LegGeometry::shank_capsules), each capsule must stay
+  /// this far from the map (beyond its radius) [m], >= 0; shank_clearance_m is then not used (it is the
+  /// clearance of the KFE–foot segment of a leg without a collision model).
+  double collision_margin_m = 0.01;
+  /// Also check the shank and knee at the predicted base pose of the lift-off that ends the stance, not
+  /// only at touch-down: the body moves on over the foot, and a front shank tilts forward over an edge
+  /// ahead of the foot late in stance.
+  bool check_liftoff = false;
 };
 
 struct FootholdConfig {
@@ -44,6 +52,12 @@ struct FootholdConfig {
   /// h_max of eq. (10): max step height, also normalises the roughness term of eq. (5) [m], > 0.
   double max_step_height_m = 0.25;
   double min_foot_distance_m = 0.1;  ///< d_min of eq. (11): min distance to another foot [m], > 0
+  /// Scale of the vertical part of eq. (2)'s distances, in [0, 1]: ‖(Δx, Δy, γ Δz)‖. 1 is the paper's
+  /// 3-D distance. The predicted thighs of eq. (1) keep today's height, while the torso will follow the
+  /// terrain (Sec. V-C), so the vertical part measures the prediction's error rather than the leg's
+  /// configuration: with γ = 1 the top of a 0.2 m step costs as much as a foothold 0.2 m short of it.
+  /// Optional key `dlc_vertical_scale`, default 1.
+  double dlc_vertical_scale = 1.0;
   double k_o = 0.5;                  ///< k_o of eq. (14): swing time added per metre of h_max [s/m], >= 0
   /// Optional section `constraints` {reachability, shank_clearance, shank_clearance_m, shank_skip_m}.
   FootholdOptionalConstraints constraints;

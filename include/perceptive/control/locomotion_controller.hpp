@@ -40,6 +40,9 @@
 ///     above the control plane; orientation from the torso plane of Sec. V-C with the yaw of the integrated
 ///     command) and the WholeBodyController (friction cones along the terrain normal at each foot when
 ///     `terrain_normals` and the terrain is valid there, else along world z).
+///  Stage 1 also applies the stance-reach speed limit (reach_limit_m, perceptive pipeline): the target of
+///  the command smoothing is scaled down so that every stance leg can still reach its scheduled lift-off
+///  within reach_limit_m of its hip.
 ///  6. "impedance": joint impedance eq. (15) around IK references (JointImpedance), on/off from config.
 /// Start-up: reset() starts a StandController ramp (stand_up_duration_s) to the standing pose; the WBC
 /// then takes over standing; after settle_duration_s the gait starts when the command is non-zero and
@@ -53,6 +56,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -149,6 +153,10 @@ struct LocomotionCounters {
   /// Balance ticks on which the leg-reach rule (torso.max_leg_extension_m) lowered the torso target.
   std::uint64_t torso_reach_ticks = 0;
   double max_torso_lowering_m = 0.0;  ///< largest lowering applied [m]
+  /// Walking ticks on which the stance-reach speed limit (locomotion.reach_limit_m) lowered the
+  /// commanded speed, and the lowest limit applied [m/s] (infinity if never).
+  std::uint64_t reach_limited_ticks = 0;
+  double min_reach_speed_mps = std::numeric_limits<double>::infinity();
 };
 
 /// The locomotion controller (see the file comment).
@@ -222,6 +230,8 @@ class LocomotionController final : public Controller, public StageTimedControlle
   const WbcInput& wbcInput() const { return wbc_in_; }
   const WbcOutput& wbcOutput() const { return wbc_out_; }
   const LocomotionControllerParams& params() const { return params_; }
+  /// The smoothed command (vx, vy, wz) of the last tick, after the stance-reach speed limit.
+  const Eigen::Vector3d& smoothedCommand() const { return cmd_; }
   const RobotModel& model() const { return model_; }
   const GaitPattern& gait() const { return gait_; }
 
@@ -239,6 +249,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   static bool isValid(const RobotState& s) noexcept;
   // The six stages of update(), in order (file comment).
   void stageSchedule(const RobotState& state, const OperatorCommand& command, double dt) noexcept;
+  void limitSpeedByStanceReach(Eigen::Vector3d& goal) noexcept;
   void stageFootholds(const RobotState& state) noexcept;
   /// Touch-down counters of leg i: tracking error against `target`, foothold displacement from nominal.
   void countTouchdown(std::size_t i, const Eigen::Vector3d& target) noexcept;

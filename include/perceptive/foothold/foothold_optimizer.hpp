@@ -35,7 +35,10 @@
 /// (model/leg_kinematics.hpp) of the foot point p + foot_point_height_m e_z from the predicted base pose
 /// at touch-down, `reachability` rejects a candidate the leg cannot reach within its joint limits, and
 /// `shank_clearance` rejects one whose knee–foot segment (beyond shank_skip_m from the foot, sampled every
-/// half cell) passes less than shank_clearance_m above the map: a shank resting on a step's edge.
+/// half cell) passes less than shank_clearance_m above the map: a shank resting on a step's edge, or whose
+/// knee point passes less than knee_clearance_m above it. With `check_liftoff` the clearances are checked
+/// a second time with the base at the predicted pose of the lift-off that ends the stance: translated by
+/// p̃_thigh,lo − p̃_thigh,td (the thigh's predicted motion over the stance, eq. (1)), same orientation.
 /// Fallbacks (Sec. IV-F): nominal foothold off the map, no map, or no known cell in S_i → kNoTerrain, the
 /// nominal is the result; known cells but none feasible → kNoFeasibleCell, the nominal is the result.
 ///
@@ -53,6 +56,8 @@
 #include "perceptive/model/leg_geometry.hpp"
 
 namespace perceptive {
+
+struct LegIkResult;  // model/leg_kinematics.hpp
 
 /// One leg's part of the query; a plain struct another controller fills without the rest of the library.
 /// World frame W, foot positions are terrain points (the foot's contact point on the surface).
@@ -150,6 +155,9 @@ class FootholdOptimizer {
   /// The optional constraints for candidate p (terrain point) of leg i; true if none is enabled.
   bool optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev, std::size_t i,
                                const Eigen::Vector3d& p) const noexcept;
+  /// The shank (and knee) clearance of a leg in the IK solution `ik` (base frame) with the base at (p_B, R).
+  bool legClearsMap(const GridMap& map, const float* elev, const LegGeometry& g, const LegIkResult& ik,
+                    const Eigen::Vector3d& p_B, const Eigen::Matrix3d& R) const noexcept;
 
   FootholdOptimizerParams params_;
   double resolution_;
