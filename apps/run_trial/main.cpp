@@ -19,7 +19,9 @@
 #include <atomic>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -195,7 +197,8 @@ int main(int argc, char** argv) {
   CLI::App app("run_trial: one trial, sim_anymal, perceptive_controller and (--controller perceptive) "
                "elevation_mapper as LCM processes in a private network namespace, and its JSON report (always "
                "printed on stdout).\n"
-               "  run_trial (--scenario NAME | --scene FILE --start x,y,z,yaw --goal x,y) [options]",
+               "  run_trial (--scenario NAME [--start-offset dx,dy,dyaw] | --scene FILE --start x,y,z,yaw --goal x,y) "
+               "[options]",
                "run_trial");
   app.option_defaults()->always_capture_default();
   auto* scenario_opt = app.add_option("--scenario", scenario, "scenario of --scenarios-file")->default_str("none");
@@ -204,7 +207,14 @@ int main(int argc, char** argv) {
                         ->default_str("the scenario's");
   auto* goal_opt = cli::addNumberList(app, "--goal", goal, 2, 2, "x,y", "goal (overrides the scenario's)")
                        ->default_str("the scenario's");
+  std::vector<double> start_offset;
+  auto* start_offset_opt =
+      cli::addNumberList(app, "--start-offset", start_offset, 3, 3, "dx,dy,dyaw",
+                         "with --scenario: start pose moved by dx, dy [m] along the x and y axes of the scenario's "
+                         "start heading and turned by dyaw [rad] (the campaigns' start variation; the goal stays)")
+          ->default_str("0,0,0");
   scenario_opt->excludes(scene_opt);
+  start_offset_opt->excludes(scene_opt);
   scene_opt->needs(start_opt)->needs(goal_opt);
   app.add_option("--controller", pipeline, "pipeline of the controller")->check(CLI::IsMember({"perceptive", "blind"}));
   app.add_option("--controller-kind", kind, "controller: trot (the blind/perceptive trot) or stand")
@@ -305,6 +315,7 @@ int main(int argc, char** argv) {
   // The scenario's command and duration (for the controller and the wall-time guard).
   double scenario_duration = 10.0;
   std::vector<double> command = {0.0, 0.0, 0.0};
+  std::vector<double> offset_start;  // x, y, z, yaw for the simulator's --start with --start-offset
   if (!scenario.empty()) {
     try {
       bool found = false;
@@ -315,6 +326,14 @@ int main(int argc, char** argv) {
           found = true;
           scenario_duration = s.duration_s;
           command = {s.twist_command(0), s.twist_command(1), s.twist_command(2)};
+          if (start_offset_opt->count() > 0) {
+            // The start the simulator would use (a random family draws it from the seed), moved in its frame.
+            const perceptive::ScenarioConfig drawn = perceptive::drawScenario(s, static_cast<std::uint64_t>(seed));
+            const double c = std::cos(drawn.yaw_start), sn = std::sin(drawn.yaw_start);
+            offset_start = {drawn.p_W_start.x() + c * start_offset[0] - sn * start_offset[1],
+                            drawn.p_W_start.y() + sn * start_offset[0] + c * start_offset[1], drawn.p_W_start.z(),
+                            drawn.yaw_start + start_offset[2]};
+          }
         }
       }
       if (!found) return usageError("--scenario '" + scenario + "' is not in " + scenarios_file + " (have: " + names + ")");
@@ -454,6 +473,12 @@ int main(int argc, char** argv) {
                                     with_mapper && !realtime ? "on" : "off"};
   if (!scenario.empty()) {
     sargs.insert(sargs.end(), {"--scenario", scenario});
+    if (!offset_start.empty()) {
+      char s[160];
+      std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", offset_start[0], offset_start[1], offset_start[2],
+                    offset_start[3]);
+      sargs.insert(sargs.end(), {"--start", s});
+    }
   } else {
     char s[160];
     std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", start[0], start[1], start[2], start[3]);
@@ -592,6 +617,8 @@ int main(int argc, char** argv) {
   report["impedance"] = impedance;
   report["scenario"] = scenario.empty() ? scene : scenario;
   report["seed"] = seed;
+  // --start-offset [dx, dy, dyaw] (null without it); the start pose used is sim.start.
+  report["start_offset"] = start_offset_opt->count() > 0 ? Json(start_offset) : Json(nullptr);
   report["velocity_command"] = command;
   report["wall_time_s"] = wall_s;
   report["sim_exit"] = describeStatus(*sim_status);

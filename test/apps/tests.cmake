@@ -62,3 +62,16 @@ endif()
 if(TARGET perceptive_app_common)
   perceptive_add_test(apps/footholds_publisher_test.cpp LCM LIBS perceptive_app_common)
 endif()
+# The campaign runner (apps/run_experiments, issue #14) on a fake run_trial (test/apps/fake_run_trial.sh):
+# campaign files, records, CSV and table, resume after a kill, crashed/failed/hanging trials.
+if(TARGET run_experiments_core)
+  perceptive_add_test(apps/run_experiments_test.cpp LIBS run_experiments_core)
+  add_dependencies(test_apps_run_experiments_test run_experiments)
+endif()
+# With the real run_trial (integration): --start-offset moves the scenario's start; the ci campaign run as
+# two shards through GNU parallel and merged equals the single-process run.
+if(TARGET run_experiments_core AND TARGET run_trial AND TARGET sim_anymal AND TARGET perceptive_controller)
+  perceptive_add_test(apps/run_experiments_integration_test.cpp LABEL integration LIBS run_experiments_core)
+  add_dependencies(test_apps_run_experiments_integration_test run_experiments run_trial sim_anymal
+                   perceptive_controller elevation_mapper)
+endif()
