@@ -27,11 +27,6 @@ namespace {
 
 using namespace perceptive::app;
 
-int usageError(const std::string& msg) {
-  std::cerr << "run_experiments: " << msg << "\nRun with --help for more information.\n";
-  return 2;
-}
-
 int processorCount() {
   cpu_set_t set;
   if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
