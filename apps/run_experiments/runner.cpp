@@ -166,7 +166,7 @@ RunnerResult runTrials(const Campaign& campaign, const std::vector<Trial>& trial
   std::vector<Running> running;
   std::size_t next = 0;
   int failed = 0;
-  bool bar_drawn = false;
+  bool bar_drawn = false, redraw = false;
   auto last_bar = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   const auto eta = [&]() -> double {
     if (res.finished == 0) return std::nan("");
@@ -240,9 +240,13 @@ RunnerResult runTrials(const Campaign& campaign, const std::vector<Trial>& trial
                      total, t.id.c_str(), cause.c_str(),
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - r.started).count(),
                      clock(eta()).c_str());
-        if (o.progress_bar) drawBar();
+        redraw = true;
       }
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+    if (o.progress_bar && redraw) {
+      drawBar();
+      redraw = false;
     }
     if (o.progress_bar && std::chrono::steady_clock::now() - last_bar > std::chrono::milliseconds(500)) drawBar();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
