@@ -145,6 +145,14 @@ int main(int argc, char** argv) {
   }
 
   if (list) {
+    // The lines write their reports and plots there (on another host without a shared disk: mkdir -p them).
+    try {
+      makeDirs(out_dir + "/trials");
+      makeDirs(out_dir + "/plots");
+    } catch (const std::exception& e) {
+      std::cerr << "run_experiments: " << e.what() << "\n";
+      return 4;
+    }
     for (const Trial& t : mine) {
       const std::vector<std::string> cmd = trialCommand(campaign, t, run_trial, trialRecordPath(t), out_dir + "/");
       std::string line;

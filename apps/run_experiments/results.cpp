@@ -434,6 +434,9 @@ int mergeDirs(const Campaign& campaign, const std::vector<Trial>& trials, const 
   makeDirs(out_dir + "/trials");
   makeDirs(out_dir + "/plots");
   int copied = 0;
+  for (const std::string& dir : dirs) {
+    if (!pathExists(dir + "/trials")) std::cerr << "run_experiments: --merge: " << dir << " has no trials/ directory\n";
+  }
   char out_real[4096], dir_real[4096];
   const bool have_out_real = realpath(out_dir.c_str(), out_real) != nullptr;
   for (const Trial& t : trials) {

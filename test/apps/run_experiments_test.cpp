@@ -307,9 +307,8 @@ TEST(RunExperimentsRun, ListPrintsOneRunnableCommandLinePerTrial) {
   ASSERT_EQ(mine.size(), 2u);  // trials 1 and 4 (0-based) of 7
   EXPECT_EQ(mine[0], lines[1]);
   EXPECT_EQ(mine[1], lines[4]);
-  // Run two lines through the shell, then --merge the directory into itself: the summary reads them.
-  makeDirs(out + "/trials");
-  makeDirs(out + "/plots");
+  // Run two lines through the shell (--list made the directories), then --merge the directory into
+  // itself: the summary reads them.
   ASSERT_EQ(runCommand(lines[0] + " >/dev/null").exit_code, 0);
   ASSERT_EQ(runCommand(lines[3] + " >/dev/null").exit_code, 0);
   const CommandResult merged = runCommand(kRunExperiments + " " + dir.path + "/c.yaml --out " + out + " --merge " + out);
