@@ -1,7 +1,8 @@
 // Integration tests of issue #14 with the real run_trial (label integration): run_trial --start-offset
 // moves the scenario's start in its frame (also a random family's drawn start), and the ci campaign
-// (config/experiments/ci.yaml: four short lockstep trials) run as two shards through GNU parallel and
-// merged gives the same table and the same trial figures as the single-process run.
+// (config/experiments/ci.yaml: four short lockstep trials; 1.5 s each under AddressSanitizer) run as two
+// shards through GNU parallel and merged gives the same table and the same trial figures as the
+// single-process run.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -96,7 +97,21 @@ TEST(RunExperimentsIntegrationTest, TwoShardsThroughGnuParallelMergeToTheSingleR
     GTEST_SKIP() << "needs GNU parallel (Debian package parallel: ./setup.sh)";
   }
   const TempDir dir;
-  const std::string campaign = kSource + "/config/experiments/ci.yaml";
+  std::string campaign = kSource + "/config/experiments/ci.yaml";
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer a controller tick takes ~20 ms (~8x slower than real time): the same campaign
+  // with 1.5 s trials keeps the test near a minute and a half.
+  {
+    std::string text = readText(campaign);
+    for (const std::string d : {"duration_s: 3.0", "duration_s: 4.0"}) {
+      for (std::size_t at = text.find(d); at != std::string::npos; at = text.find(d)) {
+        text.replace(at, d.size(), "duration_s: 1.5");
+      }
+    }
+    campaign = dir.path + "/ci_short.yaml";
+    writeText(campaign, text);
+  }
+#endif
   const std::string base = kRunExperiments + " " + campaign + " --no-progress";
   const CommandResult single = runCommand(base + " --jobs 2 --out " + dir.path + "/single");
   ASSERT_EQ(single.exit_code, 0) << single.out;
@@ -119,7 +134,12 @@ TEST(RunExperimentsIntegrationTest, TwoShardsThroughGnuParallelMergeToTheSingleR
   for (const auto& row : a.rows) {
     const auto ra = a.row(row[0]);
     const auto rb = b.row(row[0]);
-    EXPECT_EQ(ra.at("status"), "ran") << row[0];
+    // A trial that did not run to its end (e.g. a process that did not come up) shows its log.
+    EXPECT_EQ(ra.at("status"), "ran") << row[0] << ": " << ra.at("campaign.exit") << "\n"
+                                      << readText(dir.path + "/single/logs/" + row[0] + ".log");
+    EXPECT_EQ(rb.at("status"), "ran") << row[0] << ": " << rb.at("campaign.exit") << "\n"
+                                      << readText(dir.path + "/shard1/logs/" + row[0] + ".log")
+                                      << readText(dir.path + "/shard2/logs/" + row[0] + ".log");
     for (const std::string& col : kDeterministicColumns) {
       ASSERT_TRUE(ra.count(col)) << col;
       EXPECT_EQ(ra.at(col), rb.at(col)) << row[0] << " " << col;
