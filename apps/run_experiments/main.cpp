@@ -9,7 +9,9 @@
 // after --help / --list / --merge; 2 usage error (also a malformed campaign file); 3 interrupted (the
 // trials not recorded run on the next invocation); 4 the campaign could not run (no run_trial, output
 // directory not writable).
+#include <limits.h>
 #include <sched.h>
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -118,8 +120,10 @@ int main(int argc, char** argv) {
         break;
       }
     }
-  } else {
-    run_trial = absolutePath(run_trial);
+  }
+  if (!run_trial.empty()) {
+    char resolved[4096];
+    run_trial = realpath(run_trial.c_str(), resolved) != nullptr ? std::string(resolved) : absolutePath(run_trial);
   }
 
   if (!merge_dirs.empty()) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -74,10 +75,8 @@ cv::Mat drawSuccessRates(const Campaign& campaign, const CampaignResults& result
       const int x = kLeft + kBarW * cell.paper.success / cell.paper.trials;
       cv::line(img, {x, y + 1}, {x, y + kRowH - 1}, kBlack, 3);
     }
-    char text[128];
-    std::snprintf(text, sizeof text, "%d/%d   paper %s", s.success, s.recorded, cell.paper.describe().c_str());
-    std::string t = text;
-    if (cell.paper.describe() == "—") t = std::to_string(s.success) + "/" + std::to_string(s.recorded);
+    std::string t = s.recorded > 0 ? std::to_string(s.success) + "/" + std::to_string(s.recorded) : "not run";
+    if (cell.paper.present()) t += "   paper " + cell.paper.describe();
     cv::putText(img, t, {kLeft + kBarW + 10, y + 18}, kFont, 0.45, kBlack, 1, cv::LINE_AA);
   }
   return img;

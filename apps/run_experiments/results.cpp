@@ -184,7 +184,17 @@ std::string recordCause(const Json& record) {
   return fr.empty() ? "no_goal" : fr;
 }
 
-std::string causeCategory(const std::string& cause) { return cause.substr(0, cause.find(':')); }
+std::string causeCategory(const std::string& cause) {
+  const std::string contact = "body_contact:";
+  if (cause.rfind(contact, 0) == 0) {
+    // The robot part without its leg: "body_contact:RH_shank_kfe_flange" → "body_contact:shank_kfe_flange".
+    const std::string geom = cause.substr(contact.size());
+    const bool leg = geom.size() > 3 && (geom[0] == 'L' || geom[0] == 'R') && (geom[1] == 'F' || geom[1] == 'H') &&
+                     geom[2] == '_';
+    return contact + (leg ? geom.substr(3) : geom);
+  }
+  return cause.substr(0, cause.find(':'));
+}
 
 void flattenJson(const Json& value, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
   const auto key = [&](const std::string& k) { return prefix.empty() ? k : prefix + "." + k; };

@@ -13,7 +13,7 @@
 /// report whose failure_reason is run_trial's own: sim_failed, sim_wall_timeout, interrupted), "crashed"
 /// (killed by a signal), "timed_out" (run_experiments' wall-time guard). Its cause: "goal" for a success;
 /// the status when it did not run; else the report's failure_reason ("body_contact:<geom>", "stuck",
-/// "base_height", "orientation", "timeout", …), whose part before ':' is its category.
+/// "base_height", "orientation", "timeout", …); its category (causeCategory) groups the failure-causes plot.
 #include <map>
 #include <optional>
 #include <string>
@@ -37,7 +37,9 @@ std::string recordStatus(const Json& record);
 bool recordSuccess(const Json& record);
 /// "goal", the status of a trial that did not run, or the report's failure_reason.
 std::string recordCause(const Json& record);
-/// The part of a cause before ':' ("body_contact:LF_SHANK" → "body_contact").
+/// The category of a cause: a body contact keeps the robot part without its leg
+/// ("body_contact:RH_shank_kfe_flange" → "body_contact:shank_kfe_flange"), any other cause its part
+/// before ':'.
 std::string causeCategory(const std::string& cause);
 
 /// `value` flattened: objects and arrays as "key.sub" / "key.0" paths (empty ones as one column with

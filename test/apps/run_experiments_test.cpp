@@ -186,7 +186,10 @@ TEST(RunExperimentsResults, CsvFieldsAndFlattening) {
   EXPECT_EQ(csvField("plain"), "plain");
   EXPECT_EQ(csvField("x,y"), "\"x,y\"");
   EXPECT_EQ(csvField("say \"hi\""), "\"say \"\"hi\"\"\"");
-  EXPECT_EQ(causeCategory("body_contact:LF_SHANK"), "body_contact");
+  EXPECT_EQ(causeCategory("body_contact:LF_SHANK"), "body_contact:SHANK");
+  EXPECT_EQ(causeCategory("body_contact:RH_shank_kfe_flange"), "body_contact:shank_kfe_flange");
+  EXPECT_EQ(causeCategory("body_contact:base"), "body_contact:base");
+  EXPECT_EQ(causeCategory("sim_failed: exit status 1"), "sim_failed");
   EXPECT_EQ(causeCategory("stuck"), "stuck");
   // A plain run_trial report (a --list command line) and the runner's records.
   EXPECT_EQ(recordStatus(Json::parse(R"({"success": true, "failure_reason": "", "sim_exit": "exit status 0"})")), "ran");
