@@ -332,7 +332,8 @@ int main(int argc, char** argv) {
             const double c = std::cos(drawn.yaw_start), sn = std::sin(drawn.yaw_start);
             offset_start = {drawn.p_W_start.x() + c * start_offset[0] - sn * start_offset[1],
                             drawn.p_W_start.y() + sn * start_offset[0] + c * start_offset[1], drawn.p_W_start.z(),
-                            drawn.yaw_start + start_offset[2]};
+                            std::atan2(std::sin(drawn.yaw_start + start_offset[2]),
+                                       std::cos(drawn.yaw_start + start_offset[2]))};  // in [-pi, pi]
           }
         }
       }
