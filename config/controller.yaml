@@ -52,10 +52,10 @@ swing:
 # Torso and default leg configuration, eqs. (3)-(4).
 torso:
   nominal_height_m: 0.52
-  kappa: 0.5       # eq. (3), in [0, 1]; < 1 leans the robot back when climbing
+  kappa: 0.3       # eq. (3), in [0, 1]; < 1 leans the robot back when climbing (paper Sec. VI-E: fewer knee collisions)
   l_nom_m: 0.52    # eq. (3), nominal leg extension
   k_v: 0.1         # eq. (4), velocity feedback gain [s]
-  max_leg_extension_m: 0.58   # lower the torso so no stance foot is farther than this from its hip (0 = off)
+  max_leg_extension_m: 0.55   # lower the torso so no stance foot (nor early swing's lift-off point) is farther than this from its hip (0 = off)
   height_rate_mps: 0.5        # ... at most this fast
 
 # ZMP-constrained COM planner.
@@ -95,7 +95,7 @@ locomotion:
   # Stance-reach speed limit: the commanded speed is lowered so that every stance foot is within this
   # of its hip (HFE) at its scheduled lift-off (0 = off). Eq. (14) lengthens the stance of the legs that
   # wait for an extended swing; at full speed the body would stretch them backwards.
-  reach_limit_m: 0.0
+  reach_limit_m: 0.55
   reach_limit_min_speed_mps: 0.05
   early_touchdown: true          # a measured contact late in the swing ends it
   early_touchdown_min_phase: 0.6

@@ -30,7 +30,7 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_EQ(c.swing.obstacle_clearance_m, 0.05);
   EXPECT_EQ(c.swing.touchdown_velocity_mps, 0.05);
   EXPECT_EQ(c.torso.nominal_height_m, 0.52);
-  EXPECT_EQ(c.torso.kappa, 0.5);
+  EXPECT_EQ(c.torso.kappa, 0.3);
   EXPECT_EQ(c.torso.l_nom_m, 0.52);
   EXPECT_EQ(c.torso.k_v, 0.1);
   EXPECT_EQ(c.zmp.horizon_s, 0.8);
@@ -139,7 +139,7 @@ TEST(ControllerConfig, GainVectorOfWrongLength) {
 }
 
 TEST(ControllerConfig, KappaOutsideUnitInterval) {
-  const std::string p = mutatedConfig("controller.yaml", "kappa: 0.5", "kappa: 1.5");
+  const std::string p = mutatedConfig("controller.yaml", "kappa: 0.3", "kappa: 1.5");
   EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
             p + ": key 'torso.kappa': expected a number in [0, 1], got 1.5");
 }
