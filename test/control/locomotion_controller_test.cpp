@@ -134,7 +134,16 @@ RobotState standingState(double t) {
   return s;
 }
 
-std::unique_ptr<LocomotionController> makeController(const LocomotionControllerParams& p = fixture().config.locomotion) {
+/// The shipped locomotion parameters without the stance-reach speed limit: these tests hold the state (the
+/// hips and feet) still while the gait runs, so the limit would read standing legs that never move (its own
+/// test, StanceReachLimitSlowsTheCommandWhileAStanceLegIsStretched, switches it on).
+LocomotionControllerParams harnessParams() {
+  LocomotionControllerParams p = fixture().config.locomotion;
+  p.reach_limit_m = 0.0;
+  return p;
+}
+
+std::unique_ptr<LocomotionController> makeController(const LocomotionControllerParams& p = harnessParams()) {
   const Fixture& f = fixture();
   return std::make_unique<LocomotionController>(f.model, f.robot, f.config, f.gaits, f.foothold, p);
 }
@@ -423,7 +432,7 @@ TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdow
     for (const bool lockstep : {false, true}) {
       SCOPED_TRACE(std::to_string(variant) + (lockstep ? " lockstep" : " realtime"));
       const bool measured_contact = variant == 0;
-      LocomotionControllerParams p = fixture().config.locomotion;
+      LocomotionControllerParams p = fixture().config.locomotion;  // shipped: the reach limit runs too
       p.late_touchdown = variant == 2;
       auto c = makeController(p);
       LockstepPlanner planner(*c, 2);
@@ -673,7 +682,7 @@ TEST(LocomotionTerrainTest, StepAndBoxDriveFootholdHeightsSwingOverAndGaitAdapta
     EXPECT_TRUE(step.wbc_ok);
 
     // The blind trot (footnote 4: no gait adaptation) keeps the nominal timing on the same terrain.
-    LocomotionControllerParams blind = f.config.locomotion;
+    LocomotionControllerParams blind = harnessParams();
     blind.gait_adaptation = false;
     blind.terrain_normals = false;
     auto b = makeController(blind);
@@ -704,7 +713,7 @@ TEST(LocomotionTerrainTest, FrictionConesFollowTheTerrainNormalInPerceptiveModeO
   const Eigen::Vector3d n = terrain.acquire()->normal(Eigen::Vector2d::Zero());
   ASSERT_NEAR(n.z(), std::cos(angle), 1e-12);
   for (const bool perceptive : {true, false}) {
-    LocomotionControllerParams p = fixture().config.locomotion;
+    LocomotionControllerParams p = harnessParams();
     p.terrain_normals = perceptive;
     auto c = makeController(p);
     c->setTerrainSource(&terrain);
