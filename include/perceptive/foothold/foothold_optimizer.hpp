@@ -12,7 +12,8 @@
 ///                 segment candidate – stance foot (supercover line, endpoints included);
 ///       eq. (11)  ‖p̂_j − p‖ > d_min for every other foot j.
 ///   objectives (Sec. IV-C), all ≥ 0, cost = Σ w_k J_k:
-///       eq. (2)  J_dlc  = ‖p̃_lo + d − p‖ + ‖p̃_td + d − p‖
+///       eq. (2)  J_dlc  = ‖p̃_lo + d − p‖_γ + ‖p̃_td + d − p‖_γ,  ‖(x, y, z)‖_γ = ‖(x, y, γ z)‖, γ =
+///                dlc_vertical_scale (1: the paper's distance; the ring bound below holds for any γ ≥ 0)
 ///       eq. (5)  J_score = s_f(p) (the map's "score" layer; an unknown score counts as 1)
 ///       eq. (6)  J_push = max s_f on the segment p*_prev – p if the leg swings and has a previous optimum,
 ///                else 0
@@ -34,9 +35,11 @@
 /// Optional constraints (config `constraints`, off by default; checked last): with the analytic leg IK
 /// (model/leg_kinematics.hpp) of the foot point p + foot_point_height_m e_z from the predicted base pose
 /// at touch-down, `reachability` rejects a candidate the leg cannot reach within its joint limits, and
-/// `shank_clearance` rejects one whose knee–foot segment (beyond shank_skip_m from the foot, sampled every
-/// half cell) passes less than shank_clearance_m above the map: a shank resting on a step's edge, or whose
-/// knee point passes less than knee_clearance_m above it. With `check_liftoff` the clearances are checked
+/// `shank_clearance` rejects one whose shank touches the map: each collision capsule of the shank
+/// (LegGeometry::shank_capsules, from the URDF; sampled every half cell, points within shank_skip_m of the
+/// foot skipped) must have the map below it by its radius + collision_margin_m, and below the four points
+/// of its equator (±radius along x and y) by collision_margin_m; a leg without capsules uses its KFE–foot
+/// segment and shank_clearance_m. With `check_liftoff` the clearance is checked
 /// a second time with the base at the predicted pose of the lift-off that ends the stance: translated by
 /// p̃_thigh,lo − p̃_thigh,td (the thigh's predicted motion over the stance, eq. (1)), same orientation.
 /// Fallbacks (Sec. IV-F): nominal foothold off the map, no map, or no known cell in S_i → kNoTerrain, the
