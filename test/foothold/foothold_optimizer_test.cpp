@@ -458,7 +458,7 @@ TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int cases = 0, infeasible_cells = 0;
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 120; ++trial) {
     const double a = 0.02 + 0.12 * u(rng), x0 = 0.2 + 0.3 * u(rng);
     fill(m, [&](const Vector2d& p) { return trial % 2 ? (std::abs(p.x()) > x0 ? a : 0.0) : a * std::sin(9 * p.x() + p.y()); });
     FootholdQuery q = robotQuery(0.45 + 0.2 * u(rng), 0.5 * u(rng));
@@ -478,8 +478,9 @@ TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
     }
     if (HasFatalFailure()) return;
   }
-  EXPECT_EQ(cases, 1200);
+  EXPECT_EQ(cases, 480);  // 120 trials: the capsule checks cost ~20 ms per trial in Release, ~1 s under ASan
   EXPECT_GT(infeasible_cells, 1000);  // the constraints did reject cells
+  std::printf("%d leg queries, %d cells rejected by the optional constraints\n", cases, infeasible_cells);
 }
 
 TEST(FootholdOptimizerConstraints, ReachabilityRejectsCellsTheLegCannotReach) {
