@@ -7,7 +7,10 @@
 ///     state from the schedule, plus early touch-down: a swinging leg whose measured contact flag is set
 ///     after `early_touchdown_min_phase` of its swing is treated as grounded for the rest of that swing;
 ///     late touch-down: a leg without measured contact at its scheduled touch-down keeps moving straight
-///     down (swing task, not a stance constraint) until contact or late_touchdown_max_s.
+///     down (swing task, not a stance constraint) until contact or late_touchdown_max_s. The command
+///     smoothing's target is first scaled down by the stance-reach speed limit (reach_limit_m, perceptive
+///     pipeline) so that every stance leg can still reach its scheduled lift-off within reach_limit_m of
+///     its hip.
 ///  2. "footholds": control frame C from the terrain plane of the stance feet (Sec. IV-A), smoothed
 ///     command twist, nominal footholds of eq. (12) with the eq. (4) velocity feedback (nominal_foothold
 ///     .hpp) for every leg; then, if a FootholdProvider is set (foothold/foothold_provider.hpp, the seam of
@@ -40,9 +43,6 @@
 ///     above the control plane; orientation from the torso plane of Sec. V-C with the yaw of the integrated
 ///     command) and the WholeBodyController (friction cones along the terrain normal at each foot when
 ///     `terrain_normals` and the terrain is valid there, else along world z).
-///  Stage 1 also applies the stance-reach speed limit (reach_limit_m, perceptive pipeline): the target of
-///  the command smoothing is scaled down so that every stance leg can still reach its scheduled lift-off
-///  within reach_limit_m of its hip.
 ///  6. "impedance": joint impedance eq. (15) around IK references (JointImpedance), on/off from config.
 /// Start-up: reset() starts a StandController ramp (stand_up_duration_s) to the standing pose; the WBC
 /// then takes over standing; after settle_duration_s the gait starts when the command is non-zero and
