@@ -292,23 +292,34 @@ TEST(LocomotionControllerTest, ReportsItsSixStagesEveryBalanceTickAndTheSearchOn
   }
 }
 
+/// LH's HFE -> foot distance in state `st` (forward kinematics into `d`).
+double lhReach(const RobotState& st, RobotData& d) {
+  Vector19d q;
+  q << st.p_WB, 1.0, 0.0, 0.0, 0.0, st.q_j;
+  forwardKinematics(fixture().model, d, q);
+  return (d.p_WL[bodyIndex(Leg::LH, 1)] - d.p_WF[index(Leg::LH)]).norm();
+}
+
+/// The standing state with LH's knee straightened until its HFE -> foot distance is 0.62 m (standing:
+/// ~0.5 m), as for a hind foot left below a step the others stand on.
+RobotState stretchedLhState() {
+  RobotState s = standingState(0.0);
+  RobotData d(fixture().model);
+  const std::size_t kfe = jointIndex(Leg::LH, 2);
+  const double q0 = s.q_j(kfe);
+  for (int k = 0; k < 400 && lhReach(s, d) < 0.62; ++k) s.q_j(kfe) = q0 * (1.0 - 0.0025 * k);
+  return s;
+}
+
 // Leg reach (torso.max_leg_extension_m): a hind foot stretched 0.6+ m below its hip (as on a step, the
 // others on top) lowers the torso target until that foot is within reach; the standing pose does not.
 TEST(LocomotionControllerTest, LegReachLowersTheTorsoTargetUntilAStretchedStanceFootIsWithinReach) {
   const Fixture& f = fixture();
-  // LH knee straightened until its HFE -> foot distance is 0.62 m (standing: ~0.5 m).
-  RobotState stretched = standingState(0.0);
+  const RobotState stretched = stretchedLhState();
   RobotData d(f.model);
-  const std::size_t kfe = jointIndex(Leg::LH, 2), hfe_body = bodyIndex(Leg::LH, 1);
-  auto reach = [&](const RobotState& st) {
-    Vector19d q;
-    q << st.p_WB, 1.0, 0.0, 0.0, 0.0, st.q_j;
-    forwardKinematics(f.model, d, q);
-    return (d.p_WL[hfe_body] - d.p_WF[index(Leg::LH)]).norm();
-  };
-  const double standing_reach = reach(stretched);
-  const double q0 = stretched.q_j(kfe);
-  for (int k = 0; k < 400 && reach(stretched) < 0.62; ++k) stretched.q_j(kfe) = q0 * (1.0 - 0.0025 * k);
+  const std::size_t hfe_body = bodyIndex(Leg::LH, 1);
+  auto reach = [&](const RobotState& st) { return lhReach(st, d); };
+  const double standing_reach = reach(standingState(0.0));
   ASSERT_GT(reach(stretched), 0.615);
   auto run = [&](double l_max, const RobotState& pose) {
     ControllerConfig cfg = f.config;
@@ -351,18 +362,9 @@ TEST(LocomotionControllerTest, LegReachLowersTheTorsoTargetUntilAStretchedStance
 // briefly (the long first stance of the gait).
 TEST(LocomotionControllerTest, StanceReachLimitSlowsTheCommandWhileAStanceLegIsStretched) {
   const Fixture& f = fixture();
-  RobotState stretched = standingState(0.0);
-  const std::size_t kfe = jointIndex(Leg::LH, 2);
+  const RobotState stretched = stretchedLhState();
   RobotData d(f.model);
-  auto reach = [&](const RobotState& st) {
-    Vector19d q;
-    q << st.p_WB, 1.0, 0.0, 0.0, 0.0, st.q_j;
-    forwardKinematics(f.model, d, q);
-    return (d.p_WL[bodyIndex(Leg::LH, 1)] - d.p_WF[index(Leg::LH)]).norm();
-  };
-  const double q0 = stretched.q_j(kfe);
-  for (int k = 0; k < 400 && reach(stretched) < 0.62; ++k) stretched.q_j(kfe) = q0 * (1.0 - 0.0025 * k);
-  ASSERT_GT(reach(stretched), 0.615);
+  ASSERT_GT(lhReach(stretched, d), 0.615);
   OperatorCommand walk;
   walk.vx_mps = 0.3;
   struct Run {
