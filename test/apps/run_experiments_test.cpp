@@ -335,10 +335,7 @@ TEST(RunExperimentsRun, ResumingAfterAKillRerunsNoFinishedTrial) {
                                  " 2>" + dir.path + "/run1.err");
   ASSERT_GT(pid, 0);
   // Kill the runner outright (no chance to clean up) once a few trials have started.
-  const auto t0 = std::chrono::steady_clock::now();
-  while (readLines(log1).size() < 5 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  waitForLines(log1, 5);
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -384,9 +381,7 @@ TEST(RunExperimentsRun, InterruptStopsRunningTrialsAndExitsThree) {
   const std::string cmd = kRunExperiments + " " + dir.path + "/c.yaml --out " + out + " --jobs 2 --run-trial " + kFake;
   const pid_t pid = startCommand("FAKE_RUN_TRIAL_SLEEP=30 FAKE_RUN_TRIAL_LOG=" + log + " exec " + cmd + " 2>/dev/null");
   const auto t0 = std::chrono::steady_clock::now();
-  while (readLines(log).size() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
+  waitForLines(log, 2);
   kill(pid, SIGINT);
   int status = 0;
   waitpid(pid, &status, 0);

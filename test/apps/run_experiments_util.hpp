@@ -7,12 +7,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "run_trial_process.hpp"
@@ -66,6 +68,14 @@ inline std::vector<std::string> splitLines(const std::string& text) {
 
 /// The non-empty lines of a file (none if it is missing).
 inline std::vector<std::string> readLines(const std::string& path) { return splitLines(readText(path)); }
+
+/// Waits until the file at `path` has at least `n` non-empty lines, or 30 s have passed.
+inline void waitForLines(const std::string& path, std::size_t n) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (readLines(path).size() < n && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
 
 /// runCommand (run_trial_process.hpp): stdout and stderr together in `out`.
 using CommandResult = TrialResult;
