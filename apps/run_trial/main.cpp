@@ -474,16 +474,15 @@ int main(int argc, char** argv) {
                                     with_mapper && !realtime ? "on" : "off"};
   if (!scenario.empty()) {
     sargs.insert(sargs.end(), {"--scenario", scenario});
-    if (!offset_start.empty()) {
-      char s[160];
-      std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", offset_start[0], offset_start[1], offset_start[2],
-                    offset_start[3]);
-      sargs.insert(sargs.end(), {"--start", s});
-    }
   } else {
+    sargs.insert(sargs.end(), {"--scene", scene});
+  }
+  // The start pose: --scene's, or a scenario's moved by --start-offset (else the simulator's own).
+  const std::vector<double>& sim_start = scenario.empty() ? start : offset_start;
+  if (!sim_start.empty()) {
     char s[160];
-    std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", start[0], start[1], start[2], start[3]);
-    sargs.insert(sargs.end(), {"--scene", scene, "--start", s});
+    std::snprintf(s, sizeof s, "%.17g,%.17g,%.17g,%.17g", sim_start[0], sim_start[1], sim_start[2], sim_start[3]);
+    sargs.insert(sargs.end(), {"--start", s});
   }
   if (have_goal) {
     char g[96];
