@@ -23,10 +23,13 @@ configure_release() {
 case "$mode" in
   main)
     configure_release
-    # The main job: the simulated ANYmal trotting across the default scenario (flat) with the perceptive
-    # controller on the elevation map of the third process, elevation_mapper (footholds stay nominal until
-    # the foothold search lands), lockstep.
-    if [ $# -eq 0 ]; then set -- --scenario flat; fi
+    # The main job (issue #13): the simulated ANYmal's perceptive trot up the paper's steep stairs
+    # (12 x 0.17 m), mapping from its own depth camera in the third process (elevation_mapper), the batch
+    # foothold search on that map, lockstep; prints the trial report. Options are run_trial's; the scene
+    # is stairs_steep_up unless one of them names another (--scenario or --scene).
+    scene_given=0
+    for a in "$@"; do case "$a" in --scenario|--scenario=*|--scene|--scene=*) scene_given=1 ;; esac; done
+    if [ "$scene_given" -eq 0 ]; then set -- --scenario stairs_steep_up "$@"; fi
     exec build/release/apps/run_trial/run_trial "$@"
     ;;
   test)
@@ -37,7 +40,10 @@ case "$mode" in
     # -fno-sanitize=vptr: UBSan's dynamic-type check fires inside LCM's own header (lcm-cpp-impl.hpp,
     # the C callback trampolines cb_func), which we compile but do not own; every other UBSan check and
     # AddressSanitizer stay on.
+    # -O1 (ASan's own advice) instead of Debug's -O0: Eigen at -O0 made the sanitizer suite the larger half
+    # of CI's hour; Debug's assertions (no NDEBUG, Eigen's range checks) stay on.
     cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DPERCEPTIVE_BUILD_BENCH=OFF \
+      -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" \
       -DCMAKE_CXX_FLAGS="$WARN -fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer -fno-sanitize-recover=undefined" \
       -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
       -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null

@@ -53,10 +53,12 @@ swing:
 torso:
   nominal_height_m: 0.52
   kappa: 0.3       # eq. (3), in [0, 1]; < 1 leans the robot back when climbing (paper Sec. VI-E: fewer knee collisions)
+  kappa_downhill: 0.3  # eq. (3) where the plane falls along the heading (0.5-0.8 tried on the steep stairs down: docs/results.md)
   l_nom_m: 0.52    # eq. (3), nominal leg extension
   k_v: 0.1         # eq. (4), velocity feedback gain [s]
   max_leg_extension_m: 0.55   # lower the torso so no stance foot (nor early swing's lift-off point) is farther than this from its hip (0 = off)
   height_rate_mps: 0.5        # ... at most this fast
+  torso_plane_swing_blend: false  # true: a swinging leg's torso-plane point slides from lift-off to its foothold with the swing phase (off: the paper, the foothold at once)
 
 # ZMP-constrained COM planner.
 zmp:

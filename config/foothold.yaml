@@ -36,3 +36,5 @@ constraints:
   shank_skip_m: 0.05       # the part next to the foot that is not checked
   collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius
   check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance
+  pit_radius_m: 0.0        # pit check: no map cell within this radius higher than the candidate ... (0 = off)
+  pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)

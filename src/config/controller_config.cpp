@@ -67,10 +67,12 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   const YamlSection torso = root.section("torso");
   c.torso.nominal_height_m = torso.number("nominal_height_m", ValueRange::positive());
   c.torso.kappa = torso.number("kappa", ValueRange::unitInterval());  // eq. (3)
+  c.torso.kappa_downhill = torso.numberOr("kappa_downhill", c.torso.kappa, ValueRange::unitInterval());
   c.torso.l_nom_m = torso.number("l_nom_m", ValueRange::positive());  // eq. (3)
   c.torso.k_v = torso.number("k_v", ValueRange::positive());  // eq. (4)
   c.torso.max_leg_extension_m = torso.numberOr("max_leg_extension_m", c.torso.max_leg_extension_m, ValueRange::closed(0.0, 2.0));
   c.torso.height_rate_mps = torso.numberOr("height_rate_mps", c.torso.height_rate_mps, ValueRange::positive());
+  c.torso.torso_plane_swing_blend = torso.booleanOr("torso_plane_swing_blend", c.torso.torso_plane_swing_blend);
 
   const YamlSection zmp = root.section("zmp");
   c.zmp.horizon_s = zmp.number("horizon_s", ValueRange::positive());

@@ -50,6 +50,8 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
     o.shank_skip_m = k.numberOr("shank_skip_m", o.shank_skip_m, ValueRange::nonNegative());
     o.collision_margin_m = k.numberOr("collision_margin_m", o.collision_margin_m, ValueRange::nonNegative());
     o.check_liftoff = k.booleanOr("check_liftoff", o.check_liftoff);
+    o.pit_radius_m = k.numberOr("pit_radius_m", o.pit_radius_m, ValueRange::closed(0.0, 0.5));
+    o.pit_depth_m = k.numberOr("pit_depth_m", o.pit_depth_m, ValueRange::nonNegative());
   }
 
   file.checkNoUnknownKeys();

@@ -570,6 +570,7 @@ void LocomotionController::stageFootholds(const RobotState& state) noexcept {
   FootholdBatchQuery& query = foothold_query_;
   query.t_s = state.t_s;
   query.n_plane_W = plane.normal();
+  query.heading_W = R_WC.col(0);
   query.terrain = terrain_;
   Matrix6x18d J;
   for (std::size_t i = 0; i < kNumLegs; ++i) {
@@ -767,7 +768,17 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   yaw_ref_ += cmd_.z() * dt;
   yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
                                     params_.max_yaw_lead_rad);
-  planes_.updateTorsoPlane(contact_, data_.p_WF, p_W_foothold_);  // Sec. V-C
+  if (config_.torso.torso_plane_swing_blend) {
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      const Leg leg = static_cast<Leg>(i);
+      // A leg the schedule has grounded but that has not touched down yet (late) counts as landed.
+      const double phi = schedule_.inContact(leg) ? 1.0 : schedule_.swingPhase(leg);
+      torso_points_[i] = swingTorsoPlanePoint(planes_.stanceFoot(leg), p_W_foothold_[i], phi);
+    }
+    planes_.updateTorsoPlane(contact_, data_.p_WF, torso_points_);  // Sec. V-C, blended with the swing
+  } else {
+    planes_.updateTorsoPlane(contact_, data_.p_WF, p_W_foothold_);  // Sec. V-C
+  }
   const Eigen::Matrix3d R_des = planes_.torsoOrientationTarget(yaw_ref_);
 
   wbc_in_.q = q_;

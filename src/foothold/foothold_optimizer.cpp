@@ -85,7 +85,13 @@ FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, doub
   check(nonNegative(w.leg_over_extension), "weights.leg_over_extension", "a finite number >= 0", w.leg_over_extension);
   check(positive(params_.l_nom_m), "l_nom_m", "a finite number > 0 [m]", params_.l_nom_m);
   check(params_.kappa >= 0.0 && params_.kappa <= 1.0, "kappa", "a number in [0, 1]", params_.kappa);
+  check(params_.kappa_downhill >= 0.0 && params_.kappa_downhill <= 1.0, "kappa_downhill", "a number in [0, 1]",
+        params_.kappa_downhill);
   check(nonNegative(params_.k_v_s), "k_v_s", "a finite number >= 0 [s]", params_.k_v_s);
+  check(nonNegative(f.constraints.pit_radius_m), "constraints.pit_radius_m", "a finite number >= 0 [m]",
+        f.constraints.pit_radius_m);
+  check(nonNegative(f.constraints.pit_depth_m), "constraints.pit_depth_m", "a finite number >= 0 [m]",
+        f.constraints.pit_depth_m);
   if (f.constraints.reachability || f.constraints.shank_clearance) {
     for (const LegGeometry& g : params_.legs) {
       check(g.p_HFE_KFE.norm() > 0.0 && g.p_KFE_FOOT.norm() > 0.0, "legs",
@@ -119,7 +125,7 @@ bool FootholdOptimizer::setup(const FootholdQuery& q, const GridMap& map, std::s
   const bool finite = lq.p_thigh_liftoff.allFinite() && lq.p_thigh_touchdown.allFinite() &&
                       lq.v_thigh_measured.allFinite() && lq.v_thigh_desired.allFinite() &&
                       lq.p_stance.allFinite() && (!lq.has_previous || lq.p_previous.allFinite()) &&
-                      q.n_plane.allFinite() && q.p_feet_measured[0].allFinite() &&
+                      q.n_plane.allFinite() && q.heading.allFinite() && q.p_feet_measured[0].allFinite() &&
                       q.p_feet_measured[1].allFinite() && q.p_feet_measured[2].allFinite() &&
                       q.p_feet_measured[3].allFinite();
   if (!finite) return false;
@@ -128,7 +134,8 @@ bool FootholdOptimizer::setup(const FootholdQuery& q, const GridMap& map, std::s
   e.z() = 0.0;
   s.thigh_lo = lq.p_thigh_liftoff + params_.k_v_s * e;
   s.thigh_td = lq.p_thigh_touchdown + params_.k_v_s * e;
-  const Eigen::Vector3d d = defaultFootVector(params_.l_nom_m, params_.kappa, q.n_plane);
+  const double kappa = kappaForHeading(params_.kappa, params_.kappa_downhill, q.n_plane, q.heading);
+  const Eigen::Vector3d d = defaultFootVector(params_.l_nom_m, kappa, q.n_plane);
   s.A = s.thigh_lo + d;
   s.B = s.thigh_td + d;
   s.p_nom = 0.5 * (s.thigh_lo + s.thigh_td) + d;
@@ -309,6 +316,15 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
 bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev,
                                                 std::size_t i, const Eigen::Vector3d& p) const noexcept {
   const FootholdOptionalConstraints& k = params_.foothold.constraints;
+  if (k.pit_radius_m > 0.0) {  // the pit check: no known cell near p higher than p + pit_depth_m
+    const double top = p.z() + k.pit_depth_m;
+    bool in_pit = false;
+    map.forEachInCircle(p.head<2>(), k.pit_radius_m, [&](const GridIndex& idx) {
+      const float h = elev[map.storageIndex(idx)];
+      in_pit = in_pit || (std::isfinite(h) && static_cast<double>(h) > top);
+    });
+    if (in_pit) return false;
+  }
   if (!k.reachability && !k.shank_clearance) return true;
   const LegGeometry& g = params_.legs[i];
   const Eigen::Vector3d p_foot = p + params_.foot_point_height_m * Eigen::Vector3d::UnitZ();
@@ -426,6 +442,7 @@ void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
     q_.p_feet_measured[i] = query.p_W_foot_measured[i] - up;
   }
   q_.n_plane = query.n_plane_W;
+  q_.heading = query.heading_W;
   optimizer_.search(q_, *map, last_);
   for (std::size_t i = 0; i < kNumLegs; ++i) {
     result.status[i] = last_.legs[i].status;

@@ -11,6 +11,7 @@ NominalFootholdParams makeNominalFootholdParams(const TorsoConfig& torso) {
   NominalFootholdParams p;
   p.l_nom_m = torso.l_nom_m;
   p.kappa = torso.kappa;
+  p.kappa_downhill = torso.kappa_downhill;
   p.k_v_s = torso.k_v;
   return p;
 }
@@ -23,6 +24,9 @@ void validateNominalFootholdParams(const NominalFootholdParams& params) {
   };
   if (!(std::isfinite(params.l_nom_m) && params.l_nom_m > 0.0)) fail("l_nom_m", "a finite number > 0", params.l_nom_m);
   if (!(params.kappa >= 0.0 && params.kappa <= 1.0)) fail("kappa", "a number in [0, 1]", params.kappa);
+  if (!(params.kappa_downhill >= 0.0 && params.kappa_downhill <= 1.0)) {
+    fail("kappa_downhill", "a number in [0, 1]", params.kappa_downhill);
+  }
   if (!(std::isfinite(params.k_v_s) && params.k_v_s >= 0.0)) fail("k_v_s", "a finite number >= 0", params.k_v_s);
   if (!(std::isfinite(params.max_prediction_s) && params.max_prediction_s > 0.0)) {
     fail("max_prediction_s", "a finite number > 0", params.max_prediction_s);
@@ -79,7 +83,8 @@ NominalFoothold computeNominalFoothold(const NominalFootholdParams& params, cons
       predictThigh(in.p_W_thigh, in.p_W_base, in.R_WC, in.v_C_des, in.wz_des_radps, t_td);
   out.p_W_thigh_liftoff = out.p_W_thigh_liftoff_predicted + params.k_v_s * e;
   out.p_W_thigh_touchdown = out.p_W_thigh_touchdown_predicted + params.k_v_s * e;
-  out.p_thigh_to_foot = defaultFootVector(params.l_nom_m, params.kappa, in.n_plane_W);  // eq. (3)
+  const double kappa = kappaForHeading(params.kappa, params.kappa_downhill, in.n_plane_W, in.R_WC.col(0));
+  out.p_thigh_to_foot = defaultFootVector(params.l_nom_m, kappa, in.n_plane_W);  // eq. (3)
   out.p_W = 0.5 * (out.p_W_thigh_liftoff + out.p_W_thigh_touchdown) + out.p_thigh_to_foot;  // eq. (12)
   if (terrain != nullptr) {
     const Eigen::Vector2d xy = out.p_W.head<2>();

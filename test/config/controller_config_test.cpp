@@ -31,6 +31,8 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_EQ(c.swing.touchdown_velocity_mps, 0.05);
   EXPECT_EQ(c.torso.nominal_height_m, 0.52);
   EXPECT_EQ(c.torso.kappa, 0.3);
+  EXPECT_EQ(c.torso.kappa_downhill, 0.3);
+  EXPECT_FALSE(c.torso.torso_plane_swing_blend);
   EXPECT_EQ(c.torso.l_nom_m, 0.52);
   EXPECT_EQ(c.torso.k_v, 0.1);
   EXPECT_EQ(c.zmp.horizon_s, 0.8);
@@ -142,6 +144,22 @@ TEST(ControllerConfig, KappaOutsideUnitInterval) {
   const std::string p = mutatedConfig("controller.yaml", "kappa: 0.3", "kappa: 1.5");
   EXPECT_EQ(configError([&] { loadControllerConfig(p); }),
             p + ": key 'torso.kappa': expected a number in [0, 1], got 1.5");
+}
+
+TEST(ControllerConfig, KappaDownhillIsOptionalAndDefaultsToKappa) {
+  // Without the key, kappa_downhill follows kappa (set to 0.45 here to tell the two apart).
+  const std::string absent = mutatedConfig("controller.yaml", "fewer knee collisions)\n  kappa_downhill: 0.3",
+                                           "fewer knee collisions)\n  #kappa_downhill: 0.3");
+  const std::string text = test::readText(absent);
+  const std::string k = "  kappa: 0.3 ";
+  ASSERT_NE(text.find(k), std::string::npos);
+  const std::string other = test::writeFixture("controller.yaml", std::string(text).replace(text.find(k), k.size(), "  kappa: 0.45 "));
+  const ControllerConfig c = loadControllerConfig(other);
+  EXPECT_EQ(c.torso.kappa, 0.45);
+  EXPECT_EQ(c.torso.kappa_downhill, 0.45);
+  const std::string bad = mutatedConfig("controller.yaml", "  kappa_downhill: 0.3", "  kappa_downhill: -0.1");
+  EXPECT_EQ(configError([&] { loadControllerConfig(bad); }),
+            bad + ": key 'torso.kappa_downhill': expected a number in [0, 1], got -0.1");
 }
 
 TEST(ControllerConfig, NonIntegerIterationCount) {

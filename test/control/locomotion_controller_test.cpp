@@ -494,6 +494,7 @@ TEST(LocomotionControllerTest, PerceptiveTickWithGridMapHandOffAndFootholdSearch
   fp.foothold = fixture().foothold;
   fp.l_nom_m = fixture().config.torso.l_nom_m;
   fp.kappa = fixture().config.torso.kappa;
+  fp.kappa_downhill = fixture().config.torso.kappa_downhill;
   fp.k_v_s = fixture().config.torso.k_v;
   FootholdSearchProvider provider(fp, 0.035, c->params().foot_point_height_m);
   c->setTerrainSource(&terrain);

@@ -185,6 +185,62 @@ TEST(FootholdOptimizer, FlatGroundOptimumIsTheNominalCellWhenStandingAndOnTheEq2
   }
 }
 
+TEST(FootholdOptimizer, TheNominalTakesKappaDownhillWhereThePlaneFallsAlongTheHeading) {
+  FootholdOptimizerParams p = defaultParams();
+  p.kappa = 0.3;
+  p.kappa_downhill = 0.8;
+  const FootholdOptimizer opt(p, 0.035);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  const double th = 0.5;
+  FootholdQuery q = standingQuery();
+  q.n_plane = Vector3d(std::sin(th), 0.0, std::cos(th));  // falls along +x
+  FootholdSearchResult down, up;
+  opt.search(q, m, down);
+  q.heading = -Vector3d::UnitX();  // the same plane, walked the other way: uphill
+  opt.search(q, m, up);
+  for (std::size_t i = 0; i < kNumLegs; ++i) {
+    ASSERT_EQ(down.legs[i].status, FootholdStatus::kOk) << i;
+    ASSERT_EQ(up.legs[i].status, FootholdStatus::kOk) << i;
+    // eq. (3): x = −l_nom (1 − κ) sin θ, κ = 0.8 downhill and 0.3 uphill.
+    EXPECT_NEAR(down.legs[i].p_nom.x() - up.legs[i].p_nom.x(), 0.52 * (0.7 - 0.2) * std::sin(th), 1e-12) << i;
+  }
+  p.kappa_downhill = -0.1;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
+}
+
+TEST(FootholdOptimizer, PitCheckKeepsTheFootOutOfATrenchBetweenBeams) {
+  // A 0.12 m wide, 0.1 m deep trench across the front legs' nominal footholds (x = 0.35), as between
+  // the beams of the stair gap. Eq. (2) without its vertical part (the shipped dlc_vertical_scale 0) and
+  // this test's edge score (zero on the trench floor away from its walls) make the trench floor the
+  // optimum; the pit check rejects it: its walls are within 0.07 m and 0.1 m higher.
+  FootholdOptimizerParams p = defaultParams();
+  p.foothold.dlc_vertical_scale = 0.0;
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d& xy) { return std::abs(xy.x() - 0.35) < 0.06 ? 0.0 : 0.1; });
+  const FootholdQuery q = standingQuery(0.1);
+  FootholdSearchResult plain, checked, brute;
+  FootholdOptimizer(p, 0.035).search(q, m, plain);
+  p.foothold.constraints.pit_radius_m = 0.07;
+  p.foothold.constraints.pit_depth_m = 0.03;
+  const FootholdOptimizer opt(p, 0.035);
+  opt.search(q, m, checked);
+  opt.bruteForce(q, m, brute);
+  for (std::size_t i : {0u, 1u}) {
+    ASSERT_EQ(plain.legs[i].status, FootholdStatus::kOk) << i;
+    EXPECT_EQ(plain.legs[i].p.z(), 0.0) << i;  // in the trench
+    ASSERT_EQ(checked.legs[i].status, FootholdStatus::kOk) << i;
+    EXPECT_FLOAT_EQ(checked.legs[i].p.z(), 0.1f) << i;  // on a beam top beside it
+    EXPECT_GT(std::abs(checked.legs[i].p.x() - 0.35), 0.06) << i;
+    EXPECT_GT(checked.legs[i].cells_infeasible, 0u) << i;
+    expectSameResult(checked.legs[i], brute.legs[i], "pit, leg " + std::to_string(i));
+  }
+  // The hind legs stand on flat ground away from it: the check changes nothing there.
+  for (std::size_t i : {2u, 3u}) EXPECT_EQ(checked.legs[i].p, plain.legs[i].p) << i;
+  p.foothold.constraints.pit_radius_m = -0.01;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
+}
+
 TEST(FootholdOptimizer, StepEdgeUnderTheNominalMovesTheFootOntoFlatGround) {
   // The nominal of LF lies on the edge of a 0.17 m step; the score layer comes from TerrainLayers (eq. (5)).
   MappingConfig mc;
@@ -453,6 +509,7 @@ TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
   FootholdOptimizerParams p2 = constrainedParams(true, true);
   p2.foothold.constraints.check_liftoff = true;
   p2.foothold.dlc_vertical_scale = 0.3;
+  p2.foothold.constraints.pit_radius_m = 0.07;
   const FootholdOptimizer opt1(constrainedParams(true, true), 0.035), opt2(p2, 0.035);
   GridMap m = makeMap(0.035);
   std::mt19937 rng(4);

@@ -103,6 +103,35 @@ TEST(NominalFootholdTest, DefaultFootVectorOnASlopeBlendsWorldZAndTheNormal) {
   EXPECT_NEAR(f.p_W.x(), 0.3 + 0.26 * std::sin(th), 1e-15);
 }
 
+TEST(NominalFootholdTest, APlaneFallingAlongTheHeadingTakesKappaDownhill) {
+  // A plane falling along +x by 0.5 rad (the steep stairs, 0.17/0.29, fall by 0.53): n = (sin θ, 0, cos θ).
+  NominalFootholdParams p = params();
+  p.kappa = 0.3;
+  p.kappa_downhill = 0.8;
+  NominalFootholdInput in = standingInput();
+  const double th = 0.5;
+  in.n_plane_W = Eigen::Vector3d(std::sin(th), 0.0, std::cos(th));
+  // Heading +x, downhill: κ_down = 0.8, the foot 0.52 · 0.2 · sin θ behind the thigh (κ = 0.3 would put
+  // it 0.52 · 0.7 · sin θ = 0.17 m behind: the robot leaning forward down the stairs).
+  auto f = computeNominalFoothold(p, in, nullptr);
+  EXPECT_NEAR(f.p_thigh_to_foot.x(), -0.52 * 0.2 * std::sin(th), 1e-15);
+  EXPECT_NEAR(f.p_thigh_to_foot.z(), -0.52 * (0.8 + 0.2 * std::cos(th)), 1e-15);
+  // Heading −x on the same plane, uphill: κ = 0.3, the foot 0.52 · 0.7 · sin θ ahead of the thigh (−x).
+  in.R_WC = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  f = computeNominalFoothold(p, in, nullptr);
+  EXPECT_NEAR(f.p_thigh_to_foot.x(), -0.52 * 0.7 * std::sin(th), 1e-15);
+  EXPECT_NEAR(f.p_thigh_to_foot.z(), -0.52 * (0.3 + 0.7 * std::cos(th)), 1e-15);
+  // Heading across the slope (+y): neither rises nor falls, κ applies; 60° off the fall line: half way.
+  in.R_WC = Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  f = computeNominalFoothold(p, in, nullptr);
+  EXPECT_NEAR(f.p_thigh_to_foot.x(), -0.52 * 0.7 * std::sin(th), 1e-12);
+  in.R_WC = Eigen::AngleAxisd(M_PI / 3.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  f = computeNominalFoothold(p, in, nullptr);
+  EXPECT_NEAR(f.p_thigh_to_foot.x(), -0.52 * (1.0 - 0.55) * std::sin(th), 1e-12);
+  p.kappa_downhill = 1.5;
+  EXPECT_THROW(perceptive::validateNominalFootholdParams(p), perceptive::ConfigError);
+}
+
 TEST(NominalFootholdTest, UnboundedLiftoffIsClampedToTheMaximumPrediction) {
   NominalFootholdInput in = standingInput();
   in.v_C_des = Eigen::Vector2d(0.3, 0.0);

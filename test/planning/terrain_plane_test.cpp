@@ -101,6 +101,24 @@ TEST(TerrainPlane, DegenerateInputsKeepThePreviousPlane) {
   EXPECT_EQ(plane.c, before.c);
 }
 
+TEST(TorsoPlane, SwingBlendPointSlidesFromLiftoffToTheFoothold) {
+  const Eigen::Vector3d lo(1.0, 0.2, 0.3), fh(1.3, 0.1, 0.13);
+  EXPECT_EQ(swingTorsoPlanePoint(lo, fh, 0.0), lo);
+  EXPECT_EQ(swingTorsoPlanePoint(lo, fh, -0.5), lo);  // clamped
+  EXPECT_TRUE(swingTorsoPlanePoint(lo, fh, 1.0).isApprox(fh, 1e-15));
+  EXPECT_TRUE(swingTorsoPlanePoint(lo, fh, 2.0).isApprox(fh, 1e-15));
+  EXPECT_TRUE(swingTorsoPlanePoint(lo, fh, 0.5).isApprox(0.5 * (lo + fh), 1e-15));  // smoothstep(½) = ½
+  // Smoothstep: a quarter of the way in phase is 3/16 − 2/64 = 0.15625 of the way in space, and the
+  // point moves monotonically.
+  EXPECT_TRUE(swingTorsoPlanePoint(lo, fh, 0.25).isApprox(lo + 0.15625 * (fh - lo), 1e-15));
+  double prev = lo.x();
+  for (int k = 1; k <= 20; ++k) {
+    const double x = swingTorsoPlanePoint(lo, fh, k / 20.0).x();
+    EXPECT_GT(x, prev);
+    prev = x;
+  }
+}
+
 TEST(ControlFrame, FlatGroundIsPureYaw) {
   const TerrainPlane flat{0.0, 0.0, 0.2};
   for (const double yaw : {0.0, 0.7, -2.5, 3.1}) {

@@ -67,6 +67,9 @@ struct SwingConfig {
 struct TorsoConfig {
   double nominal_height_m = 0.52;  ///< base height above the terrain plane while walking [m], > 0
   double kappa = 0.5;              ///< κ of eq. (3): blend world z / plane normal [-], in [0, 1]
+  /// κ of eq. (3) where the terrain plane falls along the heading (kappaForHeading()); in [0, 1].
+  /// Optional key, default = kappa (one κ for both directions, as in the paper).
+  double kappa_downhill = 0.5;
   double l_nom_m = 0.52;           ///< l_nom of eq. (3): nominal leg extension [m], > 0
   double k_v = 0.1;                ///< k_v of eq. (4): thigh velocity feedback gain [s], > 0
   /// Leg reach: the torso height target is lowered so that no stance foot (nor the foothold of a leg in
@@ -77,6 +80,11 @@ struct TorsoConfig {
   double max_leg_extension_m = 0.58;
   /// The lowering follows at most this vertical speed [m/s], > 0. Optional key, default 0.5.
   double height_rate_mps = 0.5;
+  /// Torso plane (Sec. V-C) of a swinging leg: false = its desired foothold for the whole swing (the
+  /// paper); true = its lift-off point moved toward the foothold with the swing phase φ
+  /// (swingTorsoPlanePoint()), so the torso tilts as the foot travels instead of at lift-off. Optional
+  /// key, default false.
+  bool torso_plane_swing_blend = false;
 };
 
 /// ZMP-constrained COM planner (paper Sec. II, after its refs. [8], [13]).

@@ -43,6 +43,12 @@ struct FootholdOptionalConstraints {
   /// only at touch-down: the body moves on over the foot, and a front shank tilts forward over an edge
   /// ahead of the foot late in stance.
   bool check_liftoff = false;
+  /// Pit check: the candidate is infeasible if a known cell whose centre lies within pit_radius_m of it
+  /// is higher than it by more than pit_depth_m: a trench between beams or the foot of a riser, where
+  /// the foot fits but its shank meets the wall (a foot in a 0.12 m gap between beams scores like the
+  /// beam tops next to it in eq. (5): every cell there is near an edge). 0 = off [m], >= 0.
+  double pit_radius_m = 0.0;
+  double pit_depth_m = 0.03;  ///< [m], >= 0
 };
 
 struct FootholdConfig {

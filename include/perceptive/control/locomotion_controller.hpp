@@ -318,6 +318,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   std::array<Eigen::Vector3d, kNumLegs> p_late_{};
   std::array<Eigen::Vector3d, kNumLegs> p_W_foothold_{};
   std::array<bool, kNumLegs> have_foothold_{};  // p_W_foothold_ holds this leg's previous optimum
+  std::array<Eigen::Vector3d, kNumLegs> torso_points_{};  // swinging legs' torso-plane points (blend)
   std::array<Eigen::Vector3d, kNumLegs> p_W_hold_{};  // stance foot hold points (touch-down positions)
   std::array<NominalFoothold, kNumLegs> nominal_{};
   SupportPhaseSequence phases_;

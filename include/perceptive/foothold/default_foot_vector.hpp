@@ -3,6 +3,8 @@
 /// Default foot vector of eq. (3) (paper Sec. IV-A): where a foot sits relative to its thigh on the local
 /// terrain plane. It lives in the foothold stage, which uses it for the nominal footholds (eq. (12));
 /// planning (terrain_plane.hpp, above foothold in the stage order) re-exports it. Header only, Eigen only.
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace perceptive {
@@ -14,6 +16,23 @@ namespace perceptive {
 inline Eigen::Vector3d defaultFootVector(double l_nom_m, double kappa,
                                          const Eigen::Vector3d& n_plane_W) {
   return -l_nom_m * (kappa * Eigen::Vector3d::UnitZ() + (1.0 - kappa) * n_plane_W);  // eq. (3)
+}
+
+/// The κ of eq. (3) for the walking direction. The paper picks κ < 1 so that the robot leans back when
+/// climbing (Sec. VI-E); the same κ makes it lean *forward* going down (the foot then sits behind its
+/// thigh by l_nom (1 − κ) sin(slope)), so descents get their own κ:
+///   κ = κ_up + s (κ_down − κ_up),  s = max(0, cos ∠(heading, fall line)),
+/// s = 1 walking straight down the plane, 0 across it or uphill. Continuous in the heading and the normal
+/// (on level ground κ does not matter: eq. (3) gives −l_nom e_z). \param heading_W the heading (x axis of
+/// the control frame C; only its horizontal part is used).
+inline double kappaForHeading(double kappa_uphill, double kappa_downhill, const Eigen::Vector3d& n_plane_W,
+                              const Eigen::Vector3d& heading_W) {
+  const double nh = std::hypot(n_plane_W.x(), n_plane_W.y());  // the fall line is the normal's horizontal part
+  const double hh = std::hypot(heading_W.x(), heading_W.y());
+  if (!(nh > 1e-12 && hh > 1e-12)) return kappa_uphill;
+  const double c = (n_plane_W.x() * heading_W.x() + n_plane_W.y() * heading_W.y()) / (nh * hh);
+  const double s = c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0;
+  return kappa_uphill + s * (kappa_downhill - kappa_uphill);
 }
 
 }  // namespace perceptive

@@ -86,6 +86,7 @@ struct FootholdQuery {
   std::array<FootholdLegQuery, kNumLegs> legs{};
   std::array<Eigen::Vector3d, kNumLegs> p_feet_measured{};  ///< p̂_j, eqs. (7), (11) [m]
   Eigen::Vector3d n_plane = Eigen::Vector3d::UnitZ();       ///< terrain-plane normal, eq. (3)
+  Eigen::Vector3d heading = Eigen::Vector3d::UnitX();       ///< horizontal heading (x of C), eq. (3)'s κ
 };
 
 /// Weighted objective values of a foothold (the weights applied), eqs. (2), (5)–(9).
@@ -123,7 +124,8 @@ struct FootholdSearchResult {
 struct FootholdOptimizerParams {
   FootholdConfig foothold;
   double l_nom_m = 0.52;  ///< eq. (3)
-  double kappa = 0.5;     ///< eq. (3)
+  double kappa = 0.5;     ///< eq. (3), uphill and level (kappaForHeading())
+  double kappa_downhill = 0.5;  ///< eq. (3) where the plane falls along FootholdQuery::heading
   double k_v_s = 0.1;     ///< eq. (4)
   /// For the optional constraints: the legs (RobotModel::legGeometry) and the foot point's height above
   /// the surface it stands on [m].
@@ -155,7 +157,8 @@ class FootholdOptimizer {
              FootholdLegResult& out) const noexcept;
   void searchLeg(const FootholdQuery& query, const GridMap& map, std::size_t leg, bool prune,
                  FootholdLegResult& out) const noexcept;
-  /// The optional constraints for candidate p (terrain point) of leg i; true if none is enabled.
+  /// The optional constraints for candidate p (terrain point) of leg i (pit check, reachability, shank
+  /// clearance); true if none is enabled.
   bool optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev, std::size_t i,
                                const Eigen::Vector3d& p) const noexcept;
   /// The shank (and knee) clearance of a leg in the IK solution `ik` (base frame) with the base at (p_B, R).

@@ -46,6 +46,7 @@ struct FootholdBatchQuery {
   std::array<Eigen::Matrix3d, kNumLegs> R_W_base_touchdown{};
   std::array<Eigen::Vector3d, kNumLegs> q_leg{};
   Eigen::Vector3d n_plane_W = Eigen::Vector3d::UnitZ();  ///< unit normal of the local terrain plane
+  Eigen::Vector3d heading_W = Eigen::Vector3d::UnitX();  ///< horizontal heading (x axis of the control frame C)
   const Terrain* terrain = nullptr;  ///< the terrain snapshot of this tick; null: no map (blind)
 };
 

@@ -28,7 +28,8 @@ namespace perceptive {
 /// Parameters of the nominal foothold (immutable). From TorsoConfig: l_nom, κ, k_v.
 struct NominalFootholdParams {
   double l_nom_m = 0.52;  ///< l_nom of eq. (3) [m], > 0
-  double kappa = 0.5;     ///< κ of eq. (3) [-], in [0, 1]
+  double kappa = 0.5;     ///< κ of eq. (3) [-], in [0, 1], uphill and level (kappaForHeading())
+  double kappa_downhill = 0.5;  ///< κ of eq. (3) where the plane falls along the heading [-], in [0, 1]
   double k_v_s = 0.1;     ///< k_v of eq. (4) [s], >= 0
   /// Upper bound on each eq. (1) duration used for the prediction [s], > 0: a stance without a scheduled
   /// end (stopping) has t_lift-off = ∞; it is then clamped so the foothold stays bounded.

@@ -49,6 +49,15 @@ enum class PlaneFitStatus {
 PlaneFitStatus fitTerrainPlane(const Eigen::Ref<const Eigen::Matrix3Xd>& p_W, TerrainPlane& plane,
                                double rel_tol = 1e-8);
 
+/// The point a swinging leg contributes to the torso plane (Sec. V-C) with the swing blend
+/// (TorsoConfig::torso_plane_swing_blend): its lift-off point moved toward its foothold by the smoothstep
+/// 3φ² − 2φ³ of the swing phase φ (clamped to [0, 1]): the lift-off point at φ = 0, the foothold at φ = 1.
+inline Eigen::Vector3d swingTorsoPlanePoint(const Eigen::Vector3d& p_W_liftoff, const Eigen::Vector3d& p_W_foothold,
+                                            double phase) {
+  const double phi = phase > 0.0 ? (phase < 1.0 ? phase : 1.0) : 0.0;
+  return p_W_liftoff + (phi * phi * (3.0 - 2.0 * phi)) * (p_W_foothold - p_W_liftoff);
+}
+
 /// Control-frame orientation R_WC (columns x_C, y_C, z_C in W): x_C = normalise(cos(yaw),
 /// sin(yaw), a cos(yaw) + b sin(yaw)) lies in the plane with yaw exactly `yaw_rad`, z_C =
 /// plane.normal(), y_C = z_C x x_C. A proper rotation for every finite plane.
