@@ -35,24 +35,32 @@ std::unique_ptr<LocomotionController> makeController(RobotState& stand) {
                                                 loadFootholdConfig(kRoot + "/config/foothold.yaml"));
 }
 
-// Ticks the controller on the kinematic standing state at ~4x real time while the planner thread runs.
-void walk(LocomotionController& c, RobotState s, int ticks) {
+// Ticks the controller on the kinematic standing state at ~4x real time while the planner thread runs:
+// `ticks` ticks, and then on while `more()` holds, up to `max_ticks` (the solver's share of a loaded
+// machine, e.g. under the sanitizers beside other tests, decides how many solves fit in a fixed number
+// of ticks; the test asks for a number of solves, not for a speed).
+template <class More>
+void walk(LocomotionController& c, RobotState s, int ticks, More&& more, int max_ticks) {
   JointCommand cmd;
   OperatorCommand command;
   command.vx_mps = 0.3;
   c.reset(s);
-  for (int k = 1; k <= ticks; ++k) {
+  for (int k = 1; k <= ticks || (k <= max_ticks && more()); ++k) {
     s.t_s = k * 0.0025;
     c.update(s, command, cmd);
     std::this_thread::sleep_for(std::chrono::microseconds(600));
   }
 }
 
+void walk(LocomotionController& c, RobotState s, int ticks) {
+  walk(c, s, ticks, [] { return false; }, ticks);
+}
+
 TEST(PlannerThreadTest, SolvesTheTicksRequestsAndTheTickUsesThePlans) {
   RobotState s;
   auto c = makeController(s);
   app::PlannerThread planner(*c, 1.0);  // a generous deadline: every solve completes
-  walk(*c, s, 400 + 800);
+  walk(*c, s, 400 + 800, [&] { return c->counters().plans_received <= 40u; }, 40000);
   planner.stop();
   EXPECT_GT(planner.solves(), 40u);
   EXPECT_EQ(planner.failures(), 0u);
