@@ -266,12 +266,7 @@ int main(int argc, char** argv) {
         loco->setTerrainSource(map_handoff.get());
         // The paper's batch foothold search (Sec. IV) on that map, every tick, for every leg; a leg it
         // cannot serve (no map there, no feasible cell) keeps its nominal foothold.
-        FootholdOptimizerParams fp;
-        fp.foothold = fcfg;
-        fp.l_nom_m = ccfg.torso.l_nom_m;
-        fp.kappa = ccfg.torso.kappa;
-        fp.kappa_downhill = ccfg.torso.kappa_downhill;
-        fp.k_v_s = ccfg.torso.k_v;
+        FootholdOptimizerParams fp = makeFootholdOptimizerParams(fcfg, ccfg.torso);
         for (std::size_t i = 0; i < kNumLegs; ++i) fp.legs[i] = model.legGeometry(static_cast<Leg>(i));  // optional IK constraints
         foothold_search = std::make_unique<FootholdSearchProvider>(fp, mapping.grid.resolution_m, lp.foot_point_height_m);
         loco->setFootholdProvider(foothold_search.get());

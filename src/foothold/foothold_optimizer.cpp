@@ -66,6 +66,16 @@ struct FootholdOptimizer::LegSetup {
   int elevation = -1, score = -1;
 };
 
+FootholdOptimizerParams makeFootholdOptimizerParams(const FootholdConfig& foothold, const TorsoConfig& torso) {
+  FootholdOptimizerParams p;
+  p.foothold = foothold;
+  p.l_nom_m = torso.l_nom_m;
+  p.kappa = torso.kappa;
+  p.kappa_downhill = torso.kappa_downhill;
+  p.k_v_s = torso.k_v;
+  return p;
+}
+
 FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, double map_resolution_m)
     : params_(params), resolution_(map_resolution_m) {
   const FootholdConfig& f = params_.foothold;

@@ -490,13 +490,8 @@ TEST(LocomotionControllerTest, PerceptiveTickWithGridMapHandOffAndFootholdSearch
   LockstepPlanner planner(*c, 2);
   const GridMap prototype(1.6, 1.6, 0.035, {"elevation", "score", "normal_x", "normal_y", "normal_z"});
   LatestTerrain<GridMap> terrain(prototype);
-  FootholdOptimizerParams fp;
-  fp.foothold = fixture().foothold;
-  fp.l_nom_m = fixture().config.torso.l_nom_m;
-  fp.kappa = fixture().config.torso.kappa;
-  fp.kappa_downhill = fixture().config.torso.kappa_downhill;
-  fp.k_v_s = fixture().config.torso.k_v;
-  FootholdSearchProvider provider(fp, 0.035, c->params().foot_point_height_m);
+  FootholdSearchProvider provider(makeFootholdOptimizerParams(fixture().foothold, fixture().config.torso), 0.035,
+                                  c->params().foot_point_height_m);
   c->setTerrainSource(&terrain);
   c->setFootholdProvider(&provider);
   // The mapper's side: fill the write slot in place (ground with 2 cm bumps, bad cells under the nominal

@@ -53,6 +53,7 @@
 #include <Eigen/Core>
 
 #include "perceptive/common/legs.hpp"
+#include "perceptive/config/controller_config.hpp"
 #include "perceptive/config/foothold_config.hpp"
 #include "perceptive/foothold/foothold_provider.hpp"
 #include "perceptive/map/grid_map.hpp"
@@ -132,6 +133,10 @@ struct FootholdOptimizerParams {
   std::array<LegGeometry, kNumLegs> legs{};
   double foot_point_height_m = 0.0075;
 };
+
+/// The parameters from config/foothold.yaml and controller.yaml's torso (l_nom_m, kappa, kappa_downhill,
+/// k_v); `legs` keeps its default (set it from RobotModel::legGeometry for the optional IK constraints).
+FootholdOptimizerParams makeFootholdOptimizerParams(const FootholdConfig& foothold, const TorsoConfig& torso);
 
 class FootholdOptimizer {
  public:

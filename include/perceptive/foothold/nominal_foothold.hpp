@@ -36,7 +36,7 @@ struct NominalFootholdParams {
   double max_prediction_s = 1.0;
 };
 
-/// Parameters from config/controller.yaml (torso.l_nom_m, torso.kappa, torso.k_v).
+/// Parameters from config/controller.yaml (torso.l_nom_m, torso.kappa, torso.kappa_downhill, torso.k_v).
 NominalFootholdParams makeNominalFootholdParams(const TorsoConfig& torso);
 
 /// Throws ConfigError naming the member if a parameter is out of range or not finite.
