@@ -32,6 +32,8 @@ variance:
 drift_compensation:
   enabled: true
   gain: 0.2
+  min_cells: 50       # fewer cells known in both scan and map: no estimate (a scan that sees little of the map)
+  max_offset_m: 0.1   # a larger median offset is an outlier, not drift: not applied
 
 # Visibility cleanup: a cell standing more than clearance_m above a ray that passed through it is cleared
 # (moved or removed obstacles; the paper's loose bricks). Every ray_stride-th point casts a ray; the

@@ -193,6 +193,10 @@ bool MapperNode::mapLatest() noexcept {
   points_range_ += st.rejected_range;
   points_invalid_ += st.rejected_invalid;
   points_off_map_ += st.off_map;
+  drift_offset_abs_max_m_ = std::max(drift_offset_abs_max_m_, std::abs(st.drift_offset_m));
+  drift_offset_sum_m_ += st.drift_offset_m;
+  drift_correction_sum_m_ += st.drift_correction_m;
+  if (st.drift_rejected) ++drift_rejected_;
 
   gridMapToMessage(mapping_.map(), source_, c.utime, out_);  // same size every time: no allocation
   const int size = out_.encode(out_buffer_.data(), 0, static_cast<int>(out_buffer_.size()));
@@ -234,6 +238,10 @@ MapperCounters MapperNode::counters() const {
   c.state_exact = state_exact_.load();
   c.state_older = state_older_.load();
   c.state_none = state_none_.load();
+  c.drift_offset_abs_max_m = drift_offset_abs_max_m_;
+  c.drift_offset_sum_m = drift_offset_sum_m_;
+  c.drift_correction_sum_m = drift_correction_sum_m_;
+  c.drift_rejected = drift_rejected_;
   return c;
 }
 
@@ -254,6 +262,11 @@ Json MapperNode::summaryJson() const {
   j["map_cycle_ms"] = percentiles(cycle_us_);
   j["points"] = {{"received", points_received_}, {"used", points_used_},       {"rejected_body", points_body_},
                  {"rejected_range", points_range_}, {"rejected_invalid", points_invalid_}, {"off_map", points_off_map_}};
+  j["drift"] = {{"offset_abs_max_m", c.drift_offset_abs_max_m},
+                {"offset_mean_m", c.map_updates > 0 ? Json(c.drift_offset_sum_m / static_cast<double>(c.map_updates))
+                                                    : Json(nullptr)},
+                {"correction_sum_m", c.drift_correction_sum_m},
+                {"rejected", c.drift_rejected}};
   const GridMap& m = mapping_.map();
   j["grid"] = {{"rows", m.sizeX()}, {"cols", m.sizeY()}, {"resolution_m", m.resolution()}};
   return j;

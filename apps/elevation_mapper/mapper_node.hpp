@@ -74,6 +74,12 @@ struct MapperCounters {
   std::uint64_t state_exact = 0;  ///< clouds with the state of their capture time
   std::uint64_t state_older = 0;  ///< clouds with the newest older state (no exact one in the ring)
   std::uint64_t state_none = 0;   ///< clouds without a state: no body points rejected, map at the sensor
+  // Drift compensation (Sec. III) over the updates: the estimated offsets (median scan - map) and the
+  // shifts applied to the map, summed with sign (a ground-truth pose should give ~0).
+  double drift_offset_abs_max_m = 0.0;
+  double drift_offset_sum_m = 0.0;
+  double drift_correction_sum_m = 0.0;
+  std::uint64_t drift_rejected = 0;  ///< estimates not applied (too few common cells, or an outlier)
 };
 
 class MapperNode {
@@ -110,7 +116,8 @@ class MapperNode {
   const GridMap& map() const { return mapping_.map(); }
   const perceptive_lcm::elevation_map_t& lastMessage() const { return out_; }
   /// The summary JSON: counters, map_update_ms / map_cycle_ms {p50, max} (null before any update),
-  /// points {received, used, rejected_body, rejected_range, rejected_invalid, off_map} summed over updates.
+  /// points {received, used, rejected_body, rejected_range, rejected_invalid, off_map} summed over updates,
+  /// drift {offset_abs_max_m, offset_mean_m, correction_sum_m, rejected} (Sec. III drift compensation).
   Json summaryJson() const;
 
  private:
@@ -136,6 +143,8 @@ class MapperNode {
   perceptive_lcm::robot_state_t state_scratch_{};
   std::uint64_t cloud_seq_ = 0;
   std::uint64_t mapped_seq_ = 0;
+  double drift_offset_abs_max_m_ = 0.0, drift_offset_sum_m_ = 0.0, drift_correction_sum_m_ = 0.0;
+  std::uint64_t drift_rejected_ = 0;
   perceptive_lcm::elevation_map_t out_{};
   std::vector<std::uint8_t> out_buffer_;
   LatencyHistogram update_us_{50.0, 3.0e7};  // 50 µs bins up to 30 s (a Debug + ASan build takes ~4 s)

@@ -34,6 +34,8 @@ MappingConfig loadMappingConfig(const std::string& path) {
   const YamlSection drift = root.section("drift_compensation");
   c.drift_compensation.enabled = drift.booleanOr("enabled", c.drift_compensation.enabled);
   c.drift_compensation.gain = drift.number("gain", ValueRange::unitInterval());
+  c.drift_compensation.min_cells = drift.integerOr("min_cells", c.drift_compensation.min_cells, ValueRange::atLeast(1));
+  c.drift_compensation.max_offset_m = drift.numberOr("max_offset_m", c.drift_compensation.max_offset_m, ValueRange::positive());
 
   const YamlSection vis = root.section("visibility_cleanup");
   c.visibility_cleanup.enabled = vis.boolean("enabled");

@@ -149,7 +149,10 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
     const auto mid = drift_diff_.begin() + static_cast<std::ptrdiff_t>(drift_diff_.size() / 2);
     std::nth_element(drift_diff_.begin(), mid, drift_diff_.end());
     st.drift_offset_m = *mid;
-    if (config_.drift_compensation.enabled) {
+    const auto& dc = config_.drift_compensation;
+    st.drift_rejected = static_cast<std::int64_t>(drift_diff_.size()) < dc.min_cells ||
+                        !(std::abs(st.drift_offset_m) <= dc.max_offset_m);
+    if (dc.enabled && !st.drift_rejected) {
       st.drift_correction_m = config_.drift_compensation.gain * st.drift_offset_m;
       const auto shift = static_cast<float>(st.drift_correction_m);
       for (std::size_t c = 0; c < n_cells; ++c) {

@@ -55,6 +55,21 @@ TEST(MappingConfig, DriftCompensationEnabledDefaultsToTrue) {
   EXPECT_FALSE(loadMappingConfig(q).drift_compensation.enabled);
 }
 
+TEST(MappingConfig, DriftCompensationGatesAreOptionalAndChecked) {
+  const MappingConfig shipped = loadMappingConfig(test::repoPath("config/mapping.yaml"));
+  EXPECT_EQ(shipped.drift_compensation.min_cells, 50);
+  EXPECT_EQ(shipped.drift_compensation.max_offset_m, 0.1);
+  const std::string absent =
+      mutatedConfig("mapping.yaml", "  min_cells: 50 ", "  # min_cells: 50 ");
+  EXPECT_EQ(loadMappingConfig(absent).drift_compensation.min_cells, DriftCompensationConfig{}.min_cells);
+  const std::string zero = mutatedConfig("mapping.yaml", "  min_cells: 50 ", "  min_cells: 0 ");
+  EXPECT_NE(configError([&] { loadMappingConfig(zero); }).find(zero + ": key 'drift_compensation.min_cells'"),
+            std::string::npos);
+  const std::string neg = mutatedConfig("mapping.yaml", "  max_offset_m: 0.1 ", "  max_offset_m: -0.1 ");
+  EXPECT_NE(configError([&] { loadMappingConfig(neg); }).find(neg + ": key 'drift_compensation.max_offset_m'"),
+            std::string::npos);
+}
+
 TEST(MappingConfig, NonBooleanSwitch) {
   const std::string p = mutatedConfig("mapping.yaml", "  enabled: true\n", "  enabled: yes\n");
   EXPECT_EQ(configError([&] { loadMappingConfig(p); }),

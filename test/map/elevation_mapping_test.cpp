@@ -205,6 +205,44 @@ TEST(ElevationMappingTest, ConstantZDriftOfTheSensorPoseIsRemovedWithinAFewScans
   }
 }
 
+TEST(ElevationMappingTest, DriftEstimatesFromFewCellsOrBeyondTheOutlierBoundAreNotApplied) {
+  // Seen in a steep-stairs trial: at the top, the pitched-up camera had 1 of 32 571 points on the map, its
+  // one cell 0.41 m above the map; the median of that one difference shifted the whole map up 8 cm.
+  const MappingConfig c = config();
+  ASSERT_EQ(c.drift_compensation.min_cells, 50);
+  ASSERT_EQ(c.drift_compensation.max_offset_m, 0.1);
+  ElevationMapping m(c);
+  std::mt19937 rng(9);
+  const auto flat = [](double, double) { return 0.0; };
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+  integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng), 0.0);
+  // A few points 0.4 m up in one small patch (a handful of cells in common): estimated, not applied.
+  const Eigen::Vector2d patch(0.2, 0.2);
+  const ElevationUpdateStats few =
+      integrate(m, s, cloud(s, [](double, double) { return 0.4; }, patch, patch + Eigen::Vector2d(0.1, 0.1), 40, m, rng),
+                1.0 / 6.0);
+  EXPECT_GT(few.drift_cells, 0u);
+  EXPECT_LT(few.drift_cells, 50u);
+  EXPECT_NEAR(few.drift_offset_m, 0.4, 0.01);
+  EXPECT_TRUE(few.drift_rejected);
+  EXPECT_EQ(few.drift_correction_m, 0.0);
+  EXPECT_NEAR(m.map().height(Eigen::Vector2d(-0.5, -0.5)), 0.0, 0.01);  // applied, it would be 0.08 up
+  // A whole scan 0.2 m up (beyond max_offset_m 0.1): an outlier, not applied.
+  const ElevationUpdateStats high = integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng, 0.2), 2.0 / 6.0);
+  EXPECT_GT(high.drift_cells, 1000u);
+  EXPECT_NEAR(high.drift_offset_m, 0.2, 0.01);
+  EXPECT_TRUE(high.drift_rejected);
+  EXPECT_EQ(high.drift_correction_m, 0.0);
+  // Higher beyond the gate, the scan replaced the cells (a new obstacle), so the map is at 0.2 now.
+  EXPECT_NEAR(m.map().height(Eigen::Vector2d(-0.5, -0.5)), 0.2, 0.01);
+  // A whole scan 2 cm below that: drift, applied with the gain.
+  const ElevationUpdateStats low = integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng, 0.18), 3.0 / 6.0);
+  EXPECT_FALSE(low.drift_rejected);
+  EXPECT_NEAR(low.drift_offset_m, -0.02, 0.005);
+  EXPECT_NEAR(low.drift_correction_m, c.drift_compensation.gain * low.drift_offset_m, 1e-9);
+}
+
 TEST(ElevationMappingTest, ANewObstacleReplacesTheGroundAndUnseenCellsExpire) {
   ElevationMapping m(config());
   std::mt19937 rng(6);

@@ -44,7 +44,14 @@ struct HeightVarianceConfig {
 /// Height drift compensation (paper Sec. III): shift the map height to agree with the latest scan.
 struct DriftCompensationConfig {
   bool enabled = true;  ///< on/off. Optional key, default true.
-  double gain = 0.2;    ///< fraction of the mean scan/map height offset corrected per scan [-], in [0, 1]
+  double gain = 0.2;    ///< fraction of the median scan/map height offset corrected per scan [-], in [0, 1]
+  /// An estimate from fewer cells known in both scan and map is not applied (a scan that sees almost
+  /// nothing of the map: e.g. the body pitched up at the top of a stair, one cell in common) [-], >= 1.
+  /// Optional key, default 50.
+  std::int64_t min_cells = 50;
+  /// An estimate beyond this magnitude is an outlier, not drift, and is not applied [m], > 0. Optional
+  /// key, default 0.1 (z drift of the state estimate is millimetres per scan).
+  double max_offset_m = 0.1;
 };
 
 /// Visibility cleanup: a map cell whose height lies above a ray that passed through it is cleared (moving
@@ -83,7 +90,7 @@ struct MappingConfig {
 
 /// Loads config/mapping.yaml (or a file of the same layout: sections grid, sensor, variance,
 /// drift_compensation, visibility_cleanup, edge_sharpening whose keys mirror the fields above). Optional:
-/// `drift_compensation.enabled` (default true) and the section `edge_sharpening` and each of its keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
+/// `drift_compensation.enabled` (default true), `.min_cells`, `.max_offset_m`, and the section `edge_sharpening` and each of its keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
 /// `variance.min_m2`.
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown.

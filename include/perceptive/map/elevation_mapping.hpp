@@ -17,7 +17,8 @@
 ///     holding an edge takes its higher side.
 ///  4. Drift compensation (Sec. III, footnote 1: only z drifts): the median over cells known in both of
 ///     (scan height − map height) is the map's offset from the latest scan; the map is shifted by
-///     gain × that offset so that it agrees with the scan.
+///     gain × that offset so that it agrees with the scan. An estimate from fewer than min_cells cells or
+///     larger than max_offset_m is not applied (drift_rejected): one cell in common once gave 0.41 m.
 ///  4b. Visibility cleanup (visibility_cleanup section): every ray_stride-th point's ray from the sensor is
 ///     walked over the map (supercover line); a known cell standing more than clearance_m above the ray
 ///     at that cell is cleared, except the skip_cells cells around the point's own (grazing rays). A ray
@@ -72,6 +73,7 @@ struct ElevationUpdateStats {
   std::size_t drift_cells = 0;       ///< cells known in scan and map (drift estimate)
   double drift_offset_m = 0.0;       ///< median scan − map height over them [m]
   double drift_correction_m = 0.0;   ///< shift applied to the map [m]
+  bool drift_rejected = false;       ///< an estimate was made but not applied (too few cells, or an outlier)
 };
 
 class ElevationMapping {
