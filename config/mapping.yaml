@@ -20,6 +20,7 @@ sensor:
   quad_offset_m: 0.4
   sigma_lateral: 0.0014
   foot_rejection_radius_m: 0.1   # Sec. III: reject points on the feet
+  body_margin_m: 0.03            # and points within this of a leg link's capsule (thighs, shanks)
 
 # Per-cell height variance.
 variance:

@@ -45,6 +45,17 @@ const std::array<Eigen::Vector3d, BodyPoints::kCount>& BodyPoints::compute(
     p_W_[leg] = data_.p_WF[leg];
     p_W_[kNumLegs + leg] = data_.p_WL[bodyIndex(static_cast<Leg>(leg), 2)];  // KFE joint: the knee
   }
+  num_capsules_ = 0;
+  for (std::size_t leg = 0; leg < kNumLegs; ++leg) {
+    const LegGeometry& g = model_.legGeometry(static_cast<Leg>(leg));
+    const auto add = [&](std::size_t body, const ShankCapsule* caps, std::size_t n) {
+      const Eigen::Matrix3d& R = data_.R_WL[body];
+      const Eigen::Vector3d& p = data_.p_WL[body];
+      for (std::size_t c = 0; c < n; ++c) capsules_[num_capsules_++] = {p + R * caps[c].a, p + R * caps[c].b, caps[c].radius};
+    };
+    add(bodyIndex(static_cast<Leg>(leg), 1), g.thigh_capsules.data(), g.num_thigh_capsules);
+    add(bodyIndex(static_cast<Leg>(leg), 2), g.shank_capsules.data(), g.num_shank_capsules);
+  }
   return p_W_;
 }
 
@@ -172,6 +183,8 @@ bool MapperNode::mapLatest() noexcept {
     const auto& body = body_.compute(slot.state);
     in.p_W_body = body.data();
     in.num_body = body.size();
+    in.body_capsules = body_.capsules();
+    in.num_body_capsules = body_.numCapsules();
     // Robot-centric, center_ahead_m ahead of the base along its heading.
     const Eigen::Quaterniond q_WB(slot.state.quat_WB[0], slot.state.quat_WB[1], slot.state.quat_WB[2],
                                   slot.state.quat_WB[3]);

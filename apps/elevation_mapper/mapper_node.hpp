@@ -44,7 +44,8 @@
 namespace perceptive::app {
 
 /// Feet then knees (LF, RF, LH, RH each) in W from a robot state: forwardKinematics on
-/// q = [p_WB, quat_WB, joint angles]. The knee is the origin of the KFE body (the KFE joint).
+/// q = [p_WB, quat_WB, joint angles]. The knee is the origin of the KFE body (the KFE joint). Also the
+/// thigh and shank collision capsules in W.
 class BodyPoints {
  public:
   static constexpr std::size_t kCount = 2 * kNumLegs;
@@ -53,12 +54,18 @@ class BodyPoints {
   /// Computes the eight points. Never allocates or throws.
   const std::array<Eigen::Vector3d, kCount>& compute(const perceptive_lcm::robot_state_t& state) noexcept;
   const std::array<Eigen::Vector3d, kCount>& points() const noexcept { return p_W_; }
+  /// The legs' thigh and shank collision capsules (LegGeometry, from the URDF) in W, as of the last
+  /// compute(): LF, RF, LH, RH, each its thigh's then its shank's.
+  const BodyCapsule* capsules() const noexcept { return capsules_.data(); }
+  std::size_t numCapsules() const noexcept { return num_capsules_; }
 
  private:
   const RobotModel& model_;
   RobotData data_;
   Vector19d q_ = Vector19d::Zero();
   std::array<Eigen::Vector3d, kCount> p_W_{};
+  std::array<BodyCapsule, kNumLegs * 2 * LegGeometry::kMaxShankCapsules> capsules_{};
+  std::size_t num_capsules_ = 0;
 };
 
 /// What the node counted. The LCM-thread counters are atomics (read from any thread).

@@ -24,6 +24,7 @@ MappingConfig loadMappingConfig(const std::string& path) {
   c.sensor.quad_offset_m = sensor.number("quad_offset_m", ValueRange::nonNegative());
   c.sensor.sigma_lateral = sensor.number("sigma_lateral", ValueRange::nonNegative());
   c.sensor.foot_rejection_radius_m = sensor.number("foot_rejection_radius_m", ValueRange::nonNegative());
+  c.sensor.body_margin_m = sensor.numberOr("body_margin_m", c.sensor.body_margin_m, ValueRange::nonNegative());
 
   const YamlSection var = root.section("variance");
   c.variance.min_m2 = var.number("min_m2", ValueRange::positive());

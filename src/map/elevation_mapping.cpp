@@ -100,6 +100,31 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
     const double d2 = p_S.squaredNorm();
     return d2 >= dmin2 && d2 <= dmax2;
   };
+  // Body capsules grown by the margin, each with its bounding box (most points skip the distance test).
+  const double margin = config_.sensor.body_margin_m;
+  const std::size_t n_caps = in.body_capsules == nullptr ? 0 : std::min(in.num_body_capsules, kMaxBodyCapsules);
+  Eigen::Vector3d caps_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d caps_hi = -caps_lo;
+  for (std::size_t b = 0; b < n_caps; ++b) {
+    const BodyCapsule& cap = in.body_capsules[b];
+    const double r = cap.radius + margin;
+    caps_[b] = {cap.a, cap.b - cap.a, r * r, (cap.a.cwiseMin(cap.b).array() - r).matrix(),
+                (cap.a.cwiseMax(cap.b).array() + r).matrix()};
+    caps_lo = caps_lo.cwiseMin(caps_[b].lo);
+    caps_hi = caps_hi.cwiseMax(caps_[b].hi);
+  }
+  const auto onCapsule = [&](const Eigen::Vector3d& p) {
+    if (n_caps == 0 || (p.array() < caps_lo.array()).any() || (p.array() > caps_hi.array()).any()) return false;
+    for (std::size_t b = 0; b < n_caps; ++b) {
+      const GrownCapsule& c = caps_[b];
+      if ((p.array() < c.lo.array()).any() || (p.array() > c.hi.array()).any()) continue;
+      const Eigen::Vector3d d = p - c.a;
+      const double len2 = c.ab.squaredNorm();
+      const double t = len2 > 0.0 ? std::clamp(d.dot(c.ab) / len2, 0.0, 1.0) : 0.0;
+      if ((d - t * c.ab).squaredNorm() < c.r2) return true;
+    }
+    return false;
+  };
   scan_cells_.clear();
   for (std::size_t k = 0; k < in.num_points; ++k) {
     const Eigen::Vector3d p_S(in.points_S[3 * k], in.points_S[3 * k + 1], in.points_S[3 * k + 2]);
@@ -114,6 +139,7 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
     const Eigen::Vector3d p_W = in.p_WS + R * p_S;
     bool on_body = false;
     for (std::size_t b = 0; b < in.num_body && !on_body; ++b) on_body = (p_W - in.p_W_body[b]).squaredNorm() < r_body2;
+    on_body = on_body || onCapsule(p_W);
     if (on_body) {
       ++st.rejected_body;
       continue;

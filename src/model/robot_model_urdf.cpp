@@ -272,41 +272,47 @@ RobotModel RobotModelBuilder::build(const std::string& xml, const std::string& s
                  model.body_names_[bodyIndex(leg, 2)] + ", found it on body " + model.body_names_[it->second.body]);
     }
     geo.p_KFE_FOOT = it->second.X_BodyLink.p;
-    // Shank collision model: bounding capsules of the collision shapes on the shank body, foot excluded.
-    for (const auto& [name, info] : links) {
-      if (info.body != bodyIndex(leg, 2) || name == foot) continue;
-      const urdf::LinkConstSharedPtr link = urdf_model->getLink(name);
-      for (const urdf::CollisionSharedPtr& col : link->collision_array) {
-        if (!col || !col->geometry) continue;
-        const Transform X = info.X_BodyLink * toTransform(col->origin);
-        ShankCapsule c;
-        const urdf::Geometry& g = *col->geometry;
-        if (g.type == urdf::Geometry::CYLINDER) {
-          const auto& cyl = static_cast<const urdf::Cylinder&>(g);
-          const Eigen::Vector3d half = X.R.col(2) * (0.5 * cyl.length);
-          c = {X.p - half, X.p + half, cyl.radius};
-        } else if (g.type == urdf::Geometry::BOX) {
-          const auto& box = static_cast<const urdf::Box&>(g);
-          const Eigen::Vector3d size(box.dim.x, box.dim.y, box.dim.z);
-          Eigen::Index k = 0;
-          size.maxCoeff(&k);
-          // Segment along the longest side; the radius covers the cross-section's corners.
-          const Eigen::Vector3d half = X.R.col(k) * (0.5 * size(k));
-          Eigen::Vector3d rest = 0.5 * size;
-          rest(k) = 0.0;
-          c = {X.p - half, X.p + half, rest.norm()};
-        } else if (g.type == urdf::Geometry::SPHERE) {
-          c = {X.p, X.p, static_cast<const urdf::Sphere&>(g).radius};
-        } else {
-          continue;  // meshes: no primitive bound here
+    // Collision models of the shank (foot excluded) and the thigh: bounding capsules of the collision
+    // shapes of the links on each body.
+    const auto addCapsules = [&](std::size_t body, const char* what, std::array<ShankCapsule, LegGeometry::kMaxShankCapsules>& out,
+                                 std::size_t& count) {
+      for (const auto& [name, info] : links) {
+        if (info.body != body || name == foot) continue;
+        const urdf::LinkConstSharedPtr link = urdf_model->getLink(name);
+        for (const urdf::CollisionSharedPtr& col : link->collision_array) {
+          if (!col || !col->geometry) continue;
+          const Transform X = info.X_BodyLink * toTransform(col->origin);
+          ShankCapsule c;
+          const urdf::Geometry& g = *col->geometry;
+          if (g.type == urdf::Geometry::CYLINDER) {
+            const auto& cyl = static_cast<const urdf::Cylinder&>(g);
+            const Eigen::Vector3d half = X.R.col(2) * (0.5 * cyl.length);
+            c = {X.p - half, X.p + half, cyl.radius};
+          } else if (g.type == urdf::Geometry::BOX) {
+            const auto& box = static_cast<const urdf::Box&>(g);
+            const Eigen::Vector3d size(box.dim.x, box.dim.y, box.dim.z);
+            Eigen::Index k = 0;
+            size.maxCoeff(&k);
+            // Segment along the longest side; the radius covers the cross-section's corners.
+            const Eigen::Vector3d half = X.R.col(k) * (0.5 * size(k));
+            Eigen::Vector3d rest = 0.5 * size;
+            rest(k) = 0.0;
+            c = {X.p - half, X.p + half, rest.norm()};
+          } else if (g.type == urdf::Geometry::SPHERE) {
+            c = {X.p, X.p, static_cast<const urdf::Sphere&>(g).radius};
+          } else {
+            continue;  // meshes: no primitive bound here
+          }
+          if (count == LegGeometry::kMaxShankCapsules) {
+            throw fail("link " + name + ": more than " + std::to_string(LegGeometry::kMaxShankCapsules) +
+                       " collision shapes on the " + what + " body " + model.body_names_[body]);
+          }
+          out[count++] = c;
         }
-        if (geo.num_shank_capsules == LegGeometry::kMaxShankCapsules) {
-          throw fail("link " + name + ": more than " + std::to_string(LegGeometry::kMaxShankCapsules) +
-                     " collision shapes on the shank body " + model.body_names_[bodyIndex(leg, 2)]);
-        }
-        geo.shank_capsules[geo.num_shank_capsules++] = c;
       }
-    }
+    };
+    addCapsules(bodyIndex(leg, 2), "shank", geo.shank_capsules, geo.num_shank_capsules);
+    addCapsules(bodyIndex(leg, 1), "thigh", geo.thigh_capsules, geo.num_thigh_capsules);
     for (std::size_t k = 0; k < kJointsPerLeg; ++k) {
       const JointLimits& lim = model.limits_[jointIndex(leg, k)];
       if (std::isfinite(lim.lower)) geo.q_min[k] = lim.lower;

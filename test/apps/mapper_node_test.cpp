@@ -10,9 +10,11 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -157,6 +159,30 @@ TEST(MapperNode, FeetFromTheStateAgreeWithMujocoAndFootPointsAreNotMapped) {
     EXPECT_LT((p[4 + leg] - knee_mj).norm(), 1e-6) << leg;
   }
 
+  // The thigh and shank capsules in W: each centred on its MuJoCo collision geom (the MJCF's shapes are
+  // the URDF's), in the order of LegGeometry: thigh hfe_flange, link, kfe_drive; shank kfe_flange, link,
+  // adapter.
+  ASSERT_EQ(body.numCapsules(), 24u);
+  const char* legs[4] = {"LF", "RF", "LH", "RH"};
+  const char* shapes[6] = {"thigh_hfe_flange", "thigh_link", "thigh_kfe_drive", "shank_kfe_flange", "shank_link",
+                           "shank_adapter"};
+  for (std::size_t leg = 0; leg < 4; ++leg) {
+    for (std::size_t k = 0; k < 6; ++k) {
+      const std::string name = std::string(legs[leg]) + "_" + shapes[k];
+      const int g = mj_name2id(&core.model(), mjOBJ_GEOM, name.c_str());
+      ASSERT_GE(g, 0) << name;
+      const perceptive::BodyCapsule& c = body.capsules()[6 * leg + k];
+      const Eigen::Vector3d mid = 0.5 * (c.a + c.b);
+      const Eigen::Vector3d geom = Eigen::Map<const Eigen::Vector3d>(core.data().geom_xpos + 3 * g);
+      EXPECT_LT((mid - geom).norm(), 1e-6) << name;
+    }
+  }
+  const auto distanceToSegment = [](const Eigen::Vector3d& q, const perceptive::BodyCapsule& c) {
+    const Eigen::Vector3d ab = c.b - c.a;
+    const double t = ab.squaredNorm() > 0.0 ? std::clamp((q - c.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (q - c.a - t * ab).norm();
+  };
+
   // A cloud of the ground plus a blob of points on each foot: the blob is rejected, the ground kept.
   MapperNode node(f.lcm, f.mapping, f.foothold, f.model, 100000);
   msgs::point_cloud_t c = groundCloud(state.utime, 4000);
@@ -178,21 +204,25 @@ TEST(MapperNode, FeetFromTheStateAgreeWithMujocoAndFootPointsAreNotMapped) {
   node.receiveCloud(cb.data(), cb.size());
   ASSERT_TRUE(node.mapLatest());
   EXPECT_EQ(node.counters().state_exact, 1u);
-  // Rejected: exactly the points within foot_rejection_radius_m of one of the eight body points (brute
-  // force here): the blobs on the feet and the ground right below them.
+  // Rejected: exactly the points within foot_rejection_radius_m of one of the eight body points or within
+  // body_margin_m of a capsule (brute force here): the blobs on the feet and the ground right below them.
   int near_body = 0, blob_near = 0;
   for (std::size_t k = 0; 3 * k < c.xyz.size(); ++k) {
     const Eigen::Vector3d p_S(c.xyz[3 * k], c.xyz[3 * k + 1], c.xyz[3 * k + 2]);
     const Eigen::Vector3d p_W = p_WS + R_SW.transpose() * p_S;
     bool near = false;
     for (const Eigen::Vector3d& b : p) near = near || (p_W - b).norm() <= f.mapping.sensor.foot_rejection_radius_m;
+    for (std::size_t b = 0; b < body.numCapsules(); ++b) {
+      const perceptive::BodyCapsule& cap = body.capsules()[b];
+      near = near || distanceToSegment(p_W, cap) < cap.radius + f.mapping.sensor.body_margin_m;
+    }
     near_body += near ? 1 : 0;
     if (near && 3 * k >= 3 * 4000) ++blob_near;
   }
   EXPECT_EQ(blob_near, foot_points);  // every blob point is within the radius of its foot point
   const perceptive::app::Json j = node.summaryJson();
   EXPECT_EQ(j.at("points").at("rejected_body").get<int>(), near_body);
-  std::printf("[ info ] %d of %zu points rejected near the feet and knees (%d on the feet)\n", near_body,
+  std::printf("[ info ] %d of %zu points rejected near the feet, knees and leg links (%d on the feet)\n", near_body,
               c.xyz.size() / 3, foot_points);
   // Every cell near a foot holds the ground (0), not the foot (~0.02 m above it, foot radius up).
   const perceptive::GridMap& map = node.map();

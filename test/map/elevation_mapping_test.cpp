@@ -172,6 +172,49 @@ TEST(ElevationMappingTest, InvalidOutOfRangeAndFootPointsAreRejected) {
   EXPECT_EQ(m.update(bad).rejected_invalid, 10u);
 }
 
+TEST(ElevationMappingTest, PointsOnABodyCapsuleAreRejectedTheGroundBelowItIsKept) {
+  // A leg link 0.3-0.6 m above the ground in view (a vertical capsule of radius 4 cm at (0.2, 0)): its
+  // surface points are rejected (within radius + body_margin_m); the ground below it is mapped.
+  const MappingConfig c = config();
+  ASSERT_EQ(c.sensor.body_margin_m, 0.03);
+  std::mt19937 rng(11);
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  BodyCapsule cap;
+  cap.a = Eigen::Vector3d(0.2, 0.0, 0.3);
+  cap.b = Eigen::Vector3d(0.2, 0.0, 0.6);
+  cap.radius = 0.04;
+  ElevationMapping probe(c);
+  const Eigen::Vector2d lo = probe.map().corner(), hi = lo + Eigen::Vector2d(probe.map().lengthX(), probe.map().lengthY());
+  std::vector<float> pts = cloud(s, [](double, double) { return 0.0; }, lo, hi, 20000, probe, rng);
+  const Eigen::Matrix3d R_SW = s.q_WS.toRotationMatrix().transpose();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n_link = 500;
+  for (int k = 0; k < n_link; ++k) {  // on the surface, radius 4-6 cm (inside radius + margin)
+    const double z = 0.3 + 0.3 * u(rng), phi = 2.0 * M_PI * u(rng), r = 0.04 + 0.02 * u(rng);
+    const Eigen::Vector3d p_S = R_SW * (Eigen::Vector3d(0.2 + r * std::cos(phi), r * std::sin(phi), z) - s.p_WS);
+    pts.insert(pts.end(), {static_cast<float>(p_S.x()), static_cast<float>(p_S.y()), static_cast<float>(p_S.z())});
+  }
+  for (const bool with : {true, false}) {
+    ElevationMapping m(c);
+    PointCloudInput in;
+    in.p_WS = s.p_WS;
+    in.q_WS = s.q_WS;
+    in.points_S = pts.data();
+    in.num_points = pts.size() / 3;
+    in.body_capsules = with ? &cap : nullptr;
+    in.num_body_capsules = with ? 1 : 0;
+    const ElevationUpdateStats st = m.update(in);
+    const double h = m.map().height(Eigen::Vector2d(0.2, 0.0));
+    if (with) {
+      EXPECT_EQ(st.rejected_body, static_cast<std::size_t>(n_link));  // the ground is 0.23 m below the grown capsule
+      EXPECT_NEAR(h, 0.0, 0.01);
+    } else {
+      EXPECT_EQ(st.rejected_body, 0u);
+      EXPECT_GT(h, 0.3);  // the link would be a 0.3-0.6 m spike in the map
+    }
+  }
+}
+
 TEST(ElevationMappingTest, ConstantZDriftOfTheSensorPoseIsRemovedWithinAFewScans) {
   // The map is built with the true pose, then the pose estimate drifts 2 cm down (every measured height
   // 2 cm lower). Without compensation the lower scans are gated out (kept: the map might hide an occluded

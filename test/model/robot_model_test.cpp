@@ -200,6 +200,31 @@ TEST(RobotModelAnymal, ShankCapsulesBoundTheCollisionShapesOfTheShank) {
   }
 }
 
+// The thigh's, the same way (the mapper rejects depth points on them): the HFE flange (cylinder r 0.065
+// along y), the link box (along z) and the KFE drive (cylinder r 0.05 along y at the knee).
+TEST(RobotModelAnymal, ThighCapsulesBoundTheCollisionShapesOfTheThigh) {
+  const RobotModel m = RobotModel::fromUrdfFile(kAnymalUrdf);
+  auto sameSegment = [](const ShankCapsule& c, const Vector3d& a, const Vector3d& b) {
+    return ((c.a - a).norm() < 1e-9 && (c.b - b).norm() < 1e-9) || ((c.a - b).norm() < 1e-9 && (c.b - a).norm() < 1e-9);
+  };
+  for (std::size_t l = 0; l < kNumLegs; ++l) {
+    const Leg leg = static_cast<Leg>(l);
+    const double sy = isLeft(leg) ? 1.0 : -1.0;
+    const LegGeometry& g = m.legGeometry(leg);
+    ASSERT_EQ(g.num_thigh_capsules, 3u) << l;
+    const ShankCapsule &flange = g.thigh_capsules[0], &link = g.thigh_capsules[1], &drive = g.thigh_capsules[2];
+    EXPECT_TRUE(sameSegment(flange, Vector3d(0, 0, 0), Vector3d(0, sy * 0.08, 0))) << l;
+    EXPECT_DOUBLE_EQ(flange.radius, 0.065);
+    EXPECT_TRUE(sameSegment(link, Vector3d(0, sy * 0.03, -0.1413135 + 0.1413135), Vector3d(0, sy * 0.03, -0.1413135 - 0.1413135)))
+        << l;
+    EXPECT_NEAR(link.radius, std::hypot(0.0375, 0.03), 1e-12);
+    EXPECT_TRUE(sameSegment(drive, Vector3d(0, sy * 0.0303 - 0.07, -0.285), Vector3d(0, sy * 0.0303 + 0.07, -0.285))) << l;
+    EXPECT_DOUBLE_EQ(drive.radius, 0.05);
+    // The thigh's shapes end at the knee: its body frame's KFE joint offset lies on the drive's axis.
+    EXPECT_NEAR(std::abs(g.p_HFE_KFE.z() - drive.a.z()), 0.0, 1e-9) << l;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Errors: each names the file and the problem.
 

@@ -31,6 +31,9 @@ struct SensorConfig {
   double sigma_lateral = 0.0014;  ///< lateral σ per metre of depth [-], >= 0
   /// Points within this distance of a foot are rejected (paper Sec. III) [m], >= 0.
   double foot_rejection_radius_m = 0.1;
+  /// Points within this distance of a robot body capsule (the legs' links: PointCloudInput::body_capsules)
+  /// beyond the capsule's own radius are rejected [m], >= 0. Optional key, default 0.03.
+  double body_margin_m = 0.03;
 };
 
 /// Per-cell height variance (Kalman-style fusion of measurements).
@@ -90,7 +93,7 @@ struct MappingConfig {
 
 /// Loads config/mapping.yaml (or a file of the same layout: sections grid, sensor, variance,
 /// drift_compensation, visibility_cleanup, edge_sharpening whose keys mirror the fields above). Optional:
-/// `drift_compensation.enabled` (default true), `.min_cells`, `.max_offset_m`, and the section `edge_sharpening` and each of its keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
+/// `sensor.body_margin_m`, `drift_compensation.enabled` (default true), `.min_cells`, `.max_offset_m`, and the section `edge_sharpening` and each of its keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
 /// `variance.min_m2`.
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown.

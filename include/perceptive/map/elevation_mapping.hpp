@@ -10,7 +10,9 @@
 ///     exceeds variance.max_m2 becomes unknown (NaN).
 ///  2. Point rejection: non-finite points; points whose distance from the sensor is outside
 ///     [min_range_m, max_range_m]; points within foot_rejection_radius_m of a given robot body point
-///     (feet and knees: the paper's spikes when walking down); points off the map.
+///     (feet and knees: the paper's spikes when walking down); points within body_margin_m of a given
+///     body capsule (the legs' links: a front thigh in view when the body pitches up a stair once put a
+///     0.4 m spike into the map); points off the map.
 ///  3. The scan, per cell: each point p_W = p_WS + R_WS p_S measures the cell's height z = p_W.z with
 ///     σ_z(d) = sigma_const + sigma_quad · (d − quad_offset)², d the point's depth along the sensor's
 ///     optical axis (its z in S). Points of one cell are fused with the same gate as below, so a cell
@@ -45,6 +47,13 @@
 
 namespace perceptive {
 
+/// A capsule of the robot's body (segment a–b swept by a sphere of `radius`), world frame [m].
+struct BodyCapsule {
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+
 /// One point cloud and the robot's body points to reject (world frame W unless named).
 struct PointCloudInput {
   double t_s = 0.0;                                          ///< capture time [s]
@@ -54,6 +63,8 @@ struct PointCloudInput {
   std::size_t num_points = 0;
   const Eigen::Vector3d* p_W_body = nullptr;  ///< feet, knees, ... [m]
   std::size_t num_body = 0;
+  const BodyCapsule* body_capsules = nullptr;  ///< leg links (thighs, shanks) [m]
+  std::size_t num_body_capsules = 0;
 };
 
 /// What one update did (counts of points, then of cells).
@@ -78,6 +89,8 @@ struct ElevationUpdateStats {
 
 class ElevationMapping {
  public:
+  /// Body capsules beyond this many are ignored (four legs, up to eight thigh and eight shank shapes each).
+  static constexpr std::size_t kMaxBodyCapsules = 64;
   /// Layer names of the map.
   static constexpr const char* kElevation = "elevation";
   static constexpr const char* kVariance = "variance";
@@ -104,6 +117,12 @@ class ElevationMapping {
   std::vector<float> scan_h_, scan_var_;      // per storage cell, NaN: not in this scan
   std::vector<int> scan_cells_;               // storage indices touched by this scan
   std::vector<float> drift_diff_;             // scan − map over common cells (median)
+  struct GrownCapsule {
+    Eigen::Vector3d a, ab;  // segment start, start -> end
+    double r2 = 0.0;        // (radius + margin)^2
+    Eigen::Vector3d lo, hi; // bounding box
+  };
+  std::array<GrownCapsule, kMaxBodyCapsules> caps_{};
   std::vector<float> col_max_, row_max_;      // highest known cell per map column / row (visibility cleanup)
   double t_last_ = 0.0;
   bool have_last_ = false;

@@ -10,8 +10,8 @@
 
 namespace perceptive {
 
-/// A capsule (segment a–b swept by a sphere of `radius`) bounding one collision shape of the shank, in
-/// the shank frame (origin at KFE) [m].
+/// A capsule (segment a–b swept by a sphere of `radius`) bounding one collision shape of a leg link, in
+/// that link's body frame (shank: origin at KFE; thigh: origin at HFE) [m].
 struct ShankCapsule {
   Eigen::Vector3d a = Eigen::Vector3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
@@ -31,6 +31,10 @@ struct LegGeometry {
   /// kMaxShankCapsules). Empty: only the KFE–foot segment is known.
   std::array<ShankCapsule, kMaxShankCapsules> shank_capsules{};
   std::size_t num_shank_capsules = 0;
+  /// The thigh's collision model, the same way (the shapes of the links on the thigh body; at most
+  /// kMaxShankCapsules). Used to reject the robot's own thighs from depth clouds.
+  std::array<ShankCapsule, kMaxShankCapsules> thigh_capsules{};
+  std::size_t num_thigh_capsules = 0;
 };
 
 }  // namespace perceptive
