@@ -18,6 +18,7 @@ score:
   lambda_slope: 0.3
   lambda_roughness: 0.3
   window_radius_m: 0.07   # neighbourhood (2 cells) for the slope std. dev. and the means
+  unobserved_score: 0.0   # a cell never measured (in-painted) scores at least this (0: off, the paper)
 
 max_step_height_m: 0.25    # h_max, eq. (10); also normalises the roughness term of eq. (5)
 min_foot_distance_m: 0.10  # d_min, eq. (11)

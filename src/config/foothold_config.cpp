@@ -36,6 +36,7 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
            YamlSection::formatNumber(sum));
   }
   c.score.window_radius_m = s.number("window_radius_m", ValueRange::positive());
+  c.score.unobserved_score = s.numberOr("unobserved_score", c.score.unobserved_score, ValueRange::unitInterval());
 
   c.max_step_height_m = root.number("max_step_height_m", ValueRange::positive());      // eq. (10)
   c.min_foot_distance_m = root.number("min_foot_distance_m", ValueRange::positive());  // eq. (11)

@@ -176,8 +176,9 @@ void TerrainLayers::compute(GridMap& map) noexcept {
         map.at(slope_, i) = static_cast<float>(sr[ix] * 0.5 * M_PI);
         const double sigma = std::sqrt(std::max(0.0, static_cast<double>(ms2r[ix]) - msr[ix] * msr[ix]));
         const double rough = std::abs(fr[ix] - mhr[ix]) / max_step_m_;
-        const double sf = score_.lambda_edges * clamp01(2.0 * sigma) + score_.lambda_slope * clamp01(msr[ix] * msr[ix]) +
-                          score_.lambda_roughness * clamp01(rough);  // eq. (5)
+        double sf = score_.lambda_edges * clamp01(2.0 * sigma) + score_.lambda_slope * clamp01(msr[ix] * msr[ix]) +
+                    score_.lambda_roughness * clamp01(rough);  // eq. (5)
+        if (unknown_mask_.ptr<unsigned char>(iy)[ix] != 0) sf = std::max(sf, score_.unobserved_score);  // in-painted
         map.at(score_layer_, i) = static_cast<float>(clamp01(sf));
       }
     }

@@ -25,6 +25,7 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_EQ(c.score.lambda_slope, 0.3);
   EXPECT_EQ(c.score.lambda_roughness, 0.3);
   EXPECT_EQ(c.score.window_radius_m, 0.07);
+  EXPECT_EQ(c.score.unobserved_score, 0.0);
   EXPECT_EQ(c.max_step_height_m, 0.25);
   EXPECT_EQ(c.min_foot_distance_m, 0.10);
   EXPECT_EQ(c.k_o, 0.5);

@@ -115,6 +115,30 @@ TEST(TerrainLayersTest, AnOccludedStripIsInpaintedFromItsSurroundings) {
   EXPECT_TRUE(std::isnan(m.at(m.layerIndex("score"), {5, 5})));
 }
 
+// score.unobserved_score: a cell never measured (in-painted) scores at least that value; measured cells
+// keep their eq. (5) score. Off (0) as shipped, where the in-painted strip on flat ground scores ~0.
+TEST(TerrainLayersTest, UnobservedCellsScoreAtLeastTheUnobservedScore) {
+  for (const double u : {0.0, 0.7}) {
+    GridMap m = sampled([](const Eigen::Vector2d&) { return 0.1; });
+    const int e = m.layerIndex("elevation");
+    for (int iy = 0; iy < m.sizeY(); ++iy) {
+      for (int ix = 20; ix < 23; ++ix) m.at(e, {ix, iy}) = std::numeric_limits<float>::quiet_NaN();
+    }
+    FootholdConfig f = foothold();
+    EXPECT_EQ(f.score.unobserved_score, 0.0);
+    f.score.unobserved_score = u;
+    TerrainLayers layers(m, f);
+    layers.compute(m);
+    const int s = m.layerIndex("score");
+    for (int iy = 0; iy < m.sizeY(); ++iy) {
+      for (int ix = 17; ix < 26; ++ix) {
+        const bool unobserved = ix >= 20 && ix < 23;
+        ASSERT_NEAR(m.at(s, {ix, iy}), unobserved ? u : 0.0, 1e-3) << ix << "," << iy << " u " << u;
+      }
+    }
+  }
+}
+
 // Edge sharpening (Sec. III): a step whose edge lies in an occluded strip. In-painting alone leaves a ramp
 // across the strip; the filter turns it into a step at the measured upper level's edge (every in-painted
 // cell on the lower level: an occlusion shadow lies below the grazing ray), and leaves the measured cells,

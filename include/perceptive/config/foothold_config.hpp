@@ -23,6 +23,11 @@ struct FootholdScoreConfig {
   double lambda_roughness = 0.3;  ///< λ3, weight of the height deviation [-], in [0, 1]
   /// Radius of the neighbourhood over which σ(s), s̄ and h̄ are taken [m], > 0.
   double window_radius_m = 0.07;
+  /// The score of a cell the map has never measured (its height in-painted: an occlusion behind an edge,
+  /// the bottom of a narrow gap between beams) is at least this [-], in [0, 1]. Not in the paper (its
+  /// map in-paints occlusions, its eq. (5) then scores them like the surface around). 0: off. Optional
+  /// key, default 0.
+  double unobserved_score = 0.0;
 };
 
 /// Immutable foothold optimisation parameters.
