@@ -20,6 +20,7 @@ wbc:
     weight: 10.0
   force_regularization_weight: 1.0e-4
   min_normal_force_N: 5.0
+  joint_damping_feedforward: false   # tau_ff += robot.yaml joint damping x qd_des (off: inverse dynamics without it)
 
 # Joint impedance on top of the WBC torques, eq. (15); gains per joint type.
 impedance:
@@ -58,6 +59,7 @@ torso:
   k_v: 0.1         # eq. (4), velocity feedback gain [s]
   max_leg_extension_m: 0.55   # lower the torso so no stance foot (nor early swing's lift-off point) is farther than this from its hip (0 = off)
   height_rate_mps: 0.5        # ... at most this fast
+  downhill_height_gain_m: 0.0 # taller going down: + this x sin(downhill slope along the heading) (0: off, the paper)
   torso_plane_swing_blend: false  # true: a swinging leg's torso-plane point slides from lift-off to its foothold with the swing phase (off: the paper, the foothold at once)
 
 # ZMP-constrained COM planner.

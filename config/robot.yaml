@@ -7,6 +7,8 @@ urdf: models/anymal_c/anymal_c.urdf
 # Reflected rotor inertia per joint type [kg m^2]. No public figure exists; 0.01 is the project's choice
 # and must equal the armature of models/anymal_c/anymal_c.xml.
 armature_kgm2: {HAA: 0.01, HFE: 0.01, KFE: 0.01}
+# Viscous joint damping of the actuators (anymal_c_parameters.md S2; the MJCF's joint damping).
+joint_damping_Nms_per_rad: {HAA: 1.0, HFE: 1.0, KFE: 1.0}
 
 # ANYdrive limits (S1 URDF, S5).
 torque_limit_Nm: 80.0

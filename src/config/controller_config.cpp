@@ -38,6 +38,7 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   c.wbc.swing_foot = readTask(wbc.section("swing_foot"));
   c.wbc.force_regularization_weight = wbc.number("force_regularization_weight", ValueRange::nonNegative());
   c.wbc.min_normal_force_N = wbc.number("min_normal_force_N", ValueRange::nonNegative());
+  c.wbc.joint_damping_feedforward = wbc.booleanOr("joint_damping_feedforward", c.wbc.joint_damping_feedforward);
 
   // eq. (15)
   const YamlSection imp = root.section("impedance");
@@ -73,6 +74,8 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   c.torso.max_leg_extension_m = torso.numberOr("max_leg_extension_m", c.torso.max_leg_extension_m, ValueRange::closed(0.0, 2.0));
   c.torso.height_rate_mps = torso.numberOr("height_rate_mps", c.torso.height_rate_mps, ValueRange::positive());
   c.torso.torso_plane_swing_blend = torso.booleanOr("torso_plane_swing_blend", c.torso.torso_plane_swing_blend);
+  c.torso.downhill_height_gain_m =
+      torso.numberOr("downhill_height_gain_m", c.torso.downhill_height_gain_m, ValueRange::nonNegative());
 
   const YamlSection zmp = root.section("zmp");
   c.zmp.horizon_s = zmp.number("horizon_s", ValueRange::positive());

@@ -22,6 +22,9 @@ RobotConfig loadRobotConfig(const std::string& path) {
   RobotConfig c;
   c.urdf = root.string("urdf");
   c.armature_kgm2 = readPerJoint(root.section("armature_kgm2"), ValueRange::nonNegative());
+  if (root.has("joint_damping_Nms_per_rad")) {
+    c.joint_damping_Nms_per_rad = readPerJoint(root.section("joint_damping_Nms_per_rad"), ValueRange::nonNegative());
+  }
   c.torque_limit_Nm = root.number("torque_limit_Nm", ValueRange::positive());
   c.velocity_limit_rad_s = root.number("velocity_limit_rad_s", ValueRange::positive());
 

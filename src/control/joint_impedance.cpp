@@ -38,6 +38,11 @@ JointImpedance::JointImpedance(const RobotModel& model, const JointImpedancePara
       throwParam("kd[" + std::to_string(j) + "]", "a finite number > 0", params.kd(j));
     }
   }
+  for (std::size_t j = 0; j < kNumJoints; ++j) {
+    if (!(std::isfinite(params.damping_ff(j)) && params.damping_ff(j) >= 0.0)) {
+      throwParam("damping_ff[" + std::to_string(j) + "]", "a finite number >= 0", params.damping_ff(j));
+    }
+  }
   if (!(std::isfinite(params.dls_damping_m) && params.dls_damping_m >= 0.0)) {
     throwParam("dls_damping_m", "a finite number >= 0", params.dls_damping_m);
   }
@@ -69,7 +74,7 @@ std::array<LegIkStatus, kNumLegs> JointImpedance::writeCommand(const JointImpeda
                                                               JointCommand& out) const noexcept {
   const auto status = computeReferences(in, out.q_des, out.qd_des);
   out.mode = JointCommand::Mode::kTorque;
-  out.tau_ff = tau_wbc;
+  out.tau_ff = tau_wbc + params_.damping_ff.cwiseProduct(out.qd_des);
   if (params_.enabled) {
     out.kp = params_.kp;
     out.kd = params_.kd;

@@ -157,7 +157,16 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
               SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction))}},
       clearance_(clearanceParams(config.swing, params)),
       wbc_(model_, makeWbcParams(config, robot)),
-      impedance_(model_, makeJointImpedanceParams(config.impedance)),
+      impedance_(model_,
+                 [&] {
+                   JointImpedanceParams p = makeJointImpedanceParams(config.impedance);
+                   if (config.wbc.joint_damping_feedforward) {
+                     for (std::size_t j = 0; j < kNumJoints; ++j) {
+                       p.damping_ff(j) = robot.joint_damping_Nms_per_rad[j % kJointsPerLeg];
+                     }
+                   }
+                   return p;
+                 }()),
       planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp))),
       zmp_request_(ComPlan::kMaxPhases) {
   validateGaitPattern(gait_, "gaits");
@@ -726,6 +735,13 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   Eigen::Vector3d p_des;
   p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
   p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
+  {
+    // Taller going down (torso.downhill_height_gain_m): the sine of the plane's slope along the heading
+    // where it falls (its normal leans forward), 0 level or uphill.
+    const Eigen::Vector3d n = plane.normal();
+    const double downhill = std::max(0.0, n.x() * std::cos(yaw_meas_) + n.y() * std::sin(yaw_meas_));
+    p_des.z() += config_.torso.downhill_height_gain_m * downhill;
+  }
   // Leg reach: no stance foot, nor the lift-off point of a leg in the first half of its swing (a stretched
   // leg cannot lift its foot: it swings it forward instead), nor the foothold of a leg landing soon,
   // farther than max_leg_extension_m from its hip at the target base position (hips shifted with the

@@ -14,10 +14,16 @@ namespace {
 using test::configError;
 using test::mutatedConfig;
 
+TEST(RobotConfig, JointDampingIsOptional) {
+  const std::string p = mutatedConfig("robot.yaml", "joint_damping_Nms_per_rad: {HAA: 1.0, HFE: 1.0, KFE: 1.0}", "");
+  EXPECT_EQ(loadRobotConfig(p).joint_damping_Nms_per_rad, (std::array<double, 3>{0.0, 0.0, 0.0}));
+}
+
 TEST(RobotConfig, ShippedFileLoads) {
   const RobotConfig c = loadRobotConfig(test::repoPath("config/robot.yaml"));
   EXPECT_EQ(c.urdf, "models/anymal_c/anymal_c.urdf");
   EXPECT_EQ(c.armature_kgm2, (std::array<double, 3>{0.01, 0.01, 0.01}));
+  EXPECT_EQ(c.joint_damping_Nms_per_rad, (std::array<double, 3>{1.0, 1.0, 1.0}));  // = the MJCF (model_files_test: kDamping)
   EXPECT_EQ(c.torque_limit_Nm, 80.0);
   EXPECT_EQ(c.velocity_limit_rad_s, 7.5);
   EXPECT_EQ(c.nominal_base_height_m, 0.54);

@@ -171,6 +171,27 @@ TEST(JointImpedanceTest, CommandHasRestoringSignAndSwitchesOff) {
   EXPECT_EQ(perceptive::jointImpedanceTorque(off, q, qd), tau_wbc);
 }
 
+// The joint damping feed-forward (wbc.joint_damping_feedforward): tau_ff = τ_wbc + b ⊙ q̇_des, with the
+// impedance on and off; a negative b is rejected.
+TEST(JointImpedanceTest, DampingFeedForwardAddsDampingTimesTheReferenceVelocity) {
+  const Fixture& f = fixture();
+  const JointImpedanceInput in = inputFrom(sampleMotion());
+  JointVector tau_wbc;
+  tau_wbc << 1, -2, 3, -4, 5, -6, 7, -8, 9, -10, 11, -12;
+  JointImpedanceParams p = perceptive::makeJointImpedanceParams(f.controller.impedance);
+  p.damping_ff = JointVector::Constant(1.0);
+  p.damping_ff(4) = 0.5;
+  for (const bool enabled : {true, false}) {
+    p.enabled = enabled;
+    JointCommand cmd;
+    JointImpedance(f.model, p).writeCommand(in, tau_wbc, cmd);
+    ASSERT_GT(cmd.qd_des.cwiseAbs().maxCoeff(), 0.1);  // the sample motion moves the joints
+    EXPECT_LT((cmd.tau_ff - tau_wbc - p.damping_ff.cwiseProduct(cmd.qd_des)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  p.damping_ff(7) = -0.1;
+  EXPECT_THROW(JointImpedance(f.model, p), perceptive::ConfigError);
+}
+
 TEST(JointImpedanceTest, InvalidGainsThrowAndWriteCommandDoesNotAllocate) {
   const Fixture& f = fixture();
   JointImpedanceParams p = perceptive::makeJointImpedanceParams(f.controller.impedance);

@@ -356,6 +356,35 @@ TEST(LocomotionControllerTest, LegReachLowersTheTorsoTargetUntilAStretchedStance
               reach(stretched), z_off.z(), z_on.z(), hipFootAt(z_off), hipFootAt(z_on));
 }
 
+// torso.downhill_height_gain_m: the robot standing pitched nose-down by 15° (its feet on a plane that falls
+// along the heading) gets a torso target higher by gain · sin 15° above the same plane; nose-up (uphill)
+// and with the gain 0 it is unchanged.
+TEST(LocomotionControllerTest, DownhillHeightGainRaisesTheTorsoTargetOnlyWhereThePlaneFallsAlongTheHeading) {
+  const Fixture& f = fixture();
+  const double angle = 15.0 * M_PI / 180.0;
+  auto target = [&](double gain, double pitch) {
+    ControllerConfig cfg = f.config;
+    cfg.torso.downhill_height_gain_m = gain;
+    cfg.torso.max_leg_extension_m = 0.0;  // the reach rule would mix in
+    LocomotionController c(f.model, f.robot, cfg, f.gaits, f.foothold, harnessParams());
+    LockstepPlanner planner(c, 2);
+    JointCommand cmd;
+    RobotState s = standingState(0.0);
+    s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));  // + pitch: nose down
+    c.reset(s);
+    for (int k = 1; k <= 400; ++k) {
+      s.t_s = k * kDt;
+      lockstepTick(c, planner, s, OperatorCommand{}, cmd);
+    }
+    return c.wbcInput().p_WB_des.z();
+  };
+  const double gain = 0.08;
+  EXPECT_NEAR(target(gain, angle) - target(0.0, angle), gain * std::sin(angle), 1e-3);
+  EXPECT_NEAR(target(gain, -angle), target(0.0, -angle), 1e-9);
+  EXPECT_NEAR(target(gain, 0.0), target(0.0, 0.0), 1e-9);
+  EXPECT_EQ(f.config.torso.downhill_height_gain_m, 0.0);  // shipped: off
+}
+
 // Stance-reach speed limit (locomotion.reach_limit_m): a stance foot already farther than the limit from its
 // hip (LH stretched to 0.62 m) leaves no travel, so while LH stands with a lift-off ahead the smoothed
 // command is driven toward reach_limit_min_speed_mps; off it is not limited, and the standing pose only

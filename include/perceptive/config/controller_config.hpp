@@ -28,6 +28,11 @@ struct WbcConfig {
   double force_regularization_weight = 1e-4;
   /// Minimum normal contact force of a stance foot [N], >= 0.
   double min_normal_force_N = 5.0;
+  /// Feed-forward of the actuators' viscous joint damping (robot.yaml joint_damping_Nms_per_rad) at the
+  /// reference joint velocity: tau_ff = τ_wbc + b ⊙ q̇_des. Inverse dynamics without it leave a fast
+  /// swing behind its reference (a step-down swing's foot 4-7 cm above it at 1-2 m/s). Optional key,
+  /// default false.
+  bool joint_damping_feedforward = false;
 };
 
 /// Joint impedance around the inverse-kinematics reference, eq. (15):
@@ -85,6 +90,10 @@ struct TorsoConfig {
   /// (swingTorsoPlanePoint()), so the torso tilts as the foot travels instead of at lift-off. Optional
   /// key, default false.
   bool torso_plane_swing_blend = false;
+  /// The torso's target height above the control plane grows by this times the sine of the plane's slope
+  /// where it falls along the heading (0 level or uphill): a taller stance going down keeps ANYmal C's
+  /// backward front knees off the edge behind a front foot [m], >= 0. 0: off (the paper). Optional key.
+  double downhill_height_gain_m = 0.0;
 };
 
 /// ZMP-constrained COM planner (paper Sec. II, after its refs. [8], [13]).

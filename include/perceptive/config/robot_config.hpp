@@ -18,6 +18,9 @@ struct RobotConfig {
   /// Reflected rotor inertia added to each joint's diagonal of the mass matrix, per joint type
   /// [kg·m²], each >= 0. Must equal the MJCF's armature so that model and simulator agree.
   std::array<double, kJointsPerLeg> armature_kgm2{0.01, 0.01, 0.01};
+  /// Viscous damping of each joint type's actuator [N·m·s/rad], each >= 0 (the MJCF's joint damping,
+  /// anymal_c_parameters.md S2). Optional key `joint_damping_Nms_per_rad`, default 0 (none known).
+  std::array<double, kJointsPerLeg> joint_damping_Nms_per_rad{0.0, 0.0, 0.0};
   /// Symmetric joint torque limit |τ| <= torque_limit_Nm [N·m], > 0 (ANYdrive: 80).
   double torque_limit_Nm = 80.0;
   /// Symmetric joint velocity limit |q̇| <= velocity_limit_rad_s [rad/s], > 0 (ANYdrive: 7.5).

@@ -34,6 +34,9 @@ struct JointImpedanceParams {
   JointVector kd = JointVector::Constant(1.0);   ///< K_d diagonal [N·m·s/rad], each > 0
   bool enabled = true;                           ///< false: kp = kd = 0 in the command
   double dls_damping_m = 0.02;                   ///< λ of the DLS differential IK [m], >= 0
+  /// Joint damping compensated feed-forward: tau_ff = τ_wbc + damping_ff ⊙ q̇_des [N·m·s/rad], each >= 0
+  /// (0: none). Applied with the impedance on or off (it belongs to the inverse dynamics, not eq. (15)).
+  JointVector damping_ff = JointVector::Zero();
 };
 
 /// JointImpedanceParams from config/controller.yaml (impedance.kp/kd per joint type, impedance.enabled).
@@ -67,7 +70,7 @@ class JointImpedance {
   std::array<LegIkStatus, kNumLegs> computeReferences(const JointImpedanceInput& in, JointVector& q_des,
                                                       JointVector& qd_des) const noexcept;
 
-  /// Writes the torque-mode command: tau_ff = tau_wbc (12) [N·m], q_des, qd_des from computeReferences,
+  /// Writes the torque-mode command: tau_ff = tau_wbc + damping_ff ⊙ qd_des (12) [N·m], q_des, qd_des from computeReferences,
   /// kp, kd from the parameters (zero if disabled). Returns the per-leg IK statuses.
   std::array<LegIkStatus, kNumLegs> writeCommand(const JointImpedanceInput& in, const JointVector& tau_wbc,
                                                  JointCommand& out) const noexcept;
