@@ -61,6 +61,7 @@ torso:
   height_rate_mps: 0.5        # ... at most this fast
   downhill_height_gain_m: 0.0 # taller going down: + this x sin(downhill slope along the heading) (0: off, the paper)
   torso_plane_swing_blend: false  # true: a swinging leg's torso-plane point slides from lift-off to its foothold with the swing phase (off: the paper, the foothold at once)
+  torso_plane_swing_blend_downhill_only: false  # with the blend: only as much as the plane falls along the heading
 
 # ZMP-constrained COM planner.
 zmp:

@@ -74,6 +74,8 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   c.torso.max_leg_extension_m = torso.numberOr("max_leg_extension_m", c.torso.max_leg_extension_m, ValueRange::closed(0.0, 2.0));
   c.torso.height_rate_mps = torso.numberOr("height_rate_mps", c.torso.height_rate_mps, ValueRange::positive());
   c.torso.torso_plane_swing_blend = torso.booleanOr("torso_plane_swing_blend", c.torso.torso_plane_swing_blend);
+  c.torso.torso_plane_swing_blend_downhill_only =
+      torso.booleanOr("torso_plane_swing_blend_downhill_only", c.torso.torso_plane_swing_blend_downhill_only);
   c.torso.downhill_height_gain_m =
       torso.numberOr("downhill_height_gain_m", c.torso.downhill_height_gain_m, ValueRange::nonNegative());
 

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "perceptive/common/errors.hpp"
+#include "perceptive/foothold/default_foot_vector.hpp"
 #include "perceptive/gait/swing_over_height.hpp"
 
 namespace perceptive {
@@ -785,10 +786,13 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
                                     params_.max_yaw_lead_rad);
   if (config_.torso.torso_plane_swing_blend) {
+    const double w = config_.torso.torso_plane_swing_blend_downhill_only
+                         ? downhillWeight(plane.normal(), Eigen::Vector3d(std::cos(yaw_meas_), std::sin(yaw_meas_), 0.0))
+                         : 1.0;
     for (std::size_t i = 0; i < kNumLegs; ++i) {
       const Leg leg = static_cast<Leg>(i);
       // A leg the schedule has grounded but that has not touched down yet (late) counts as landed.
-      const double phi = schedule_.inContact(leg) ? 1.0 : schedule_.swingPhase(leg);
+      const double phi = 1.0 - w * (1.0 - (schedule_.inContact(leg) ? 1.0 : schedule_.swingPhase(leg)));
       torso_points_[i] = swingTorsoPlanePoint(planes_.stanceFoot(leg), p_W_foothold_[i], phi);
     }
     planes_.updateTorsoPlane(contact_, data_.p_WF, torso_points_);  // Sec. V-C, blended with the swing

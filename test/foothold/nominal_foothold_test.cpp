@@ -103,6 +103,18 @@ TEST(NominalFootholdTest, DefaultFootVectorOnASlopeBlendsWorldZAndTheNormal) {
   EXPECT_NEAR(f.p_W.x(), 0.3 + 0.26 * std::sin(th), 1e-15);
 }
 
+// downhillWeight(): the clamped cosine between the heading and the fall line (kappaForHeading's weight;
+// also torso.torso_plane_swing_blend_downhill_only's).
+TEST(NominalFootholdTest, DownhillWeightIsTheClampedCosineBetweenHeadingAndFallLine) {
+  const double th = 0.5;
+  const Eigen::Vector3d n(std::sin(th), 0.0, std::cos(th));  // falls along +x
+  EXPECT_DOUBLE_EQ(perceptive::downhillWeight(n, Eigen::Vector3d::UnitX()), 1.0);
+  EXPECT_DOUBLE_EQ(perceptive::downhillWeight(n, -Eigen::Vector3d::UnitX()), 0.0);  // uphill
+  EXPECT_NEAR(perceptive::downhillWeight(n, Eigen::Vector3d::UnitY()), 0.0, 1e-15);  // across
+  EXPECT_NEAR(perceptive::downhillWeight(n, Eigen::Vector3d(0.5, std::sqrt(3.0) / 2.0, 0.0)), 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(perceptive::downhillWeight(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), 0.0);  // level
+}
+
 TEST(NominalFootholdTest, APlaneFallingAlongTheHeadingTakesKappaDownhill) {
   // A plane falling along +x by 0.5 rad (the steep stairs, 0.17/0.29, fall by 0.53): n = (sin θ, 0, cos θ).
   NominalFootholdParams p = params();

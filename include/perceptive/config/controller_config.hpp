@@ -90,6 +90,10 @@ struct TorsoConfig {
   /// (swingTorsoPlanePoint()), so the torso tilts as the foot travels instead of at lift-off. Optional
   /// key, default false.
   bool torso_plane_swing_blend = false;
+  /// With the blend on: blend only as much as the control plane falls along the heading (downhillWeight()
+  /// of default_foot_vector.hpp: φ_eff = 1 − w (1 − φ)), so uphill and level the paper's torso plane is
+  /// kept. Optional key, default false.
+  bool torso_plane_swing_blend_downhill_only = false;
   /// The torso's target height above the control plane grows by this times the sine of the plane's slope
   /// where it falls along the heading (0 level or uphill): a taller stance going down keeps ANYmal C's
   /// backward front knees off the edge behind a front foot [m], >= 0. 0: off (the paper). Optional key.

@@ -25,14 +25,19 @@ inline Eigen::Vector3d defaultFootVector(double l_nom_m, double kappa,
 /// s = 1 walking straight down the plane, 0 across it or uphill. Continuous in the heading and the normal
 /// (on level ground κ does not matter: eq. (3) gives −l_nom e_z). \param heading_W the heading (x axis of
 /// the control frame C; only its horizontal part is used).
-inline double kappaForHeading(double kappa_uphill, double kappa_downhill, const Eigen::Vector3d& n_plane_W,
-                              const Eigen::Vector3d& heading_W) {
+/// The downhill weight of kappaForHeading(): the cosine between the heading and the plane's fall line
+/// (the normal's horizontal part) clamped to [0, 1]; 0 for a level plane or a horizontal-less heading.
+inline double downhillWeight(const Eigen::Vector3d& n_plane_W, const Eigen::Vector3d& heading_W) {
   const double nh = std::hypot(n_plane_W.x(), n_plane_W.y());  // the fall line is the normal's horizontal part
   const double hh = std::hypot(heading_W.x(), heading_W.y());
-  if (!(nh > 1e-12 && hh > 1e-12)) return kappa_uphill;
+  if (!(nh > 1e-12 && hh > 1e-12)) return 0.0;
   const double c = (n_plane_W.x() * heading_W.x() + n_plane_W.y() * heading_W.y()) / (nh * hh);
-  const double s = c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0;
-  return kappa_uphill + s * (kappa_downhill - kappa_uphill);
+  return c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0;
+}
+
+inline double kappaForHeading(double kappa_uphill, double kappa_downhill, const Eigen::Vector3d& n_plane_W,
+                              const Eigen::Vector3d& heading_W) {
+  return kappa_uphill + downhillWeight(n_plane_W, heading_W) * (kappa_downhill - kappa_uphill);
 }
 
 }  // namespace perceptive
