@@ -1,10 +1,12 @@
 // Closed loop on the paper's scenes (issue #13): the perceptive trot (mapper + foothold search + shaped
-// swings + leg reach, lockstep, three processes) walks down the 0.17 m `step_down` (5/5 sim seeds in
-// docs/results.md; `stair_gap_up`, which the issue names for this test, is crossed on 1 of 7 seeds only);
-// the blind trot (footnote 4) fails on `stair_gap_up`. Label closed_loop: run by `./run.sh test` (Release),
+// swings + leg reach, lockstep, three processes) climbs `stairs_steep_up` (15 of 18 start poses in
+// docs/results.md, fourth round) and walks down the 0.17 m `step_down` (5/5 sim seeds; `stair_gap_up`,
+// which the issue names for this test, is crossed on 1 of 12 campaign trials only); the blind trot
+// (footnote 4) fails on `stair_gap_up`. Label closed_loop: run by `./run.sh test` (Release),
 // not under the sanitizers (8-11 s simulated each; under ASan that would take most of the CI budget).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "json_file.hpp"
@@ -30,6 +32,15 @@ TEST(PaperScenesClosedLoop, PerceptiveTrotWalksDownTheStep) {
   // The pipeline really ran: maps in the loop, footholds from the search.
   EXPECT_GT(rep.at("maps").at("received_by_controller").get<double>(), 20);
   EXPECT_GT(rep.at("controller_stats").at("locomotion").at("foothold_provider_calls").get<double>(), 1000);
+}
+
+TEST(PaperScenesClosedLoop, PerceptiveTrotClimbsTheSteepStairs) {
+  const Json rep = trial("stairs_steep_up", "perceptive");
+  ASSERT_TRUE(rep.is_object());
+  EXPECT_EQ(rep.at("outcome"), "goal") << rep.dump().substr(0, 2000);
+  EXPECT_GT(rep.at("distance_m").get<double>(), 4.0);  // the 12 steps (3.48 m) and onto the top floor
+  // The map was not shifted by a bad drift estimate (fourth round: 8 cm at the top before the gates).
+  EXPECT_LT(std::abs(rep.at("mapper").at("drift").at("correction_sum_m").get<double>()), 0.01);
 }
 
 TEST(PaperScenesClosedLoop, BlindTrotFailsOnTheStairGap) {
