@@ -172,14 +172,16 @@ TEST(RobotModelAnymal, ProjectUrdfMatchesParameterTables) {
   EXPECT_NEAR(d.p_WF[index(Leg::LF)].z(), -0.285 - 0.33797, 1e-12);
 }
 
+// A capsule's segment is a–b in either order.
+bool sameSegment(const ShankCapsule& c, const Vector3d& a, const Vector3d& b) {
+  return ((c.a - a).norm() < 1e-9 && (c.b - b).norm() < 1e-9) || ((c.a - b).norm() < 1e-9 && (c.b - a).norm() < 1e-9);
+}
+
 // The shank's collision model (LegGeometry::shank_capsules) from the URDF's <collision> shapes of the
 // shank link, the foot's sphere excluded: the KFE flange (cylinder r 0.06 along y), the link box (along x,
 // its cross-section's half-diagonal as radius) and the adapter (cylinder r 0.0175 down to the foot).
 TEST(RobotModelAnymal, ShankCapsulesBoundTheCollisionShapesOfTheShank) {
   const RobotModel m = RobotModel::fromUrdfFile(kAnymalUrdf);
-  auto sameSegment = [](const ShankCapsule& c, const Vector3d& a, const Vector3d& b) {
-    return ((c.a - a).norm() < 1e-9 && (c.b - b).norm() < 1e-9) || ((c.a - b).norm() < 1e-9 && (c.b - a).norm() < 1e-9);
-  };
   for (std::size_t l = 0; l < kNumLegs; ++l) {
     const Leg leg = static_cast<Leg>(l);
     const double sx = isFront(leg) ? 1.0 : -1.0;
@@ -204,9 +206,6 @@ TEST(RobotModelAnymal, ShankCapsulesBoundTheCollisionShapesOfTheShank) {
 // along y), the link box (along z) and the KFE drive (cylinder r 0.05 along y at the knee).
 TEST(RobotModelAnymal, ThighCapsulesBoundTheCollisionShapesOfTheThigh) {
   const RobotModel m = RobotModel::fromUrdfFile(kAnymalUrdf);
-  auto sameSegment = [](const ShankCapsule& c, const Vector3d& a, const Vector3d& b) {
-    return ((c.a - a).norm() < 1e-9 && (c.b - b).norm() < 1e-9) || ((c.a - b).norm() < 1e-9 && (c.b - a).norm() < 1e-9);
-  };
   for (std::size_t l = 0; l < kNumLegs; ++l) {
     const Leg leg = static_cast<Leg>(l);
     const double sy = isLeft(leg) ? 1.0 : -1.0;
