@@ -255,6 +255,11 @@ int main(int argc, char** argv) {
         lp.gait_adaptation = false;
         lp.swing_clearance = false;
         lp.reach_limit_m = 0.0;
+        // ... and the paper's torso and eq. (3): one κ both ways, the torso plane at the footholds, the
+        // nominal height (the downhill adaptations of controller.yaml's torso section are perceptive only).
+        ccfg.torso.kappa_downhill = ccfg.torso.kappa;
+        ccfg.torso.torso_plane_swing_blend = false;
+        ccfg.torso.downhill_height_gain_m = 0.0;
       }
       auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, lp);
       if (pipeline == "perceptive" && map_arg == "on") {
