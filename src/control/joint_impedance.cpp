@@ -18,11 +18,13 @@ namespace {
 
 }  // namespace
 
-JointImpedanceParams makeJointImpedanceParams(const ImpedanceConfig& config) {
+JointImpedanceParams makeJointImpedanceParams(const ImpedanceConfig& config,
+                                              const std::array<double, kJointsPerLeg>& damping_ff_per_type) {
   JointImpedanceParams p;
   for (std::size_t j = 0; j < kNumJoints; ++j) {
     p.kp(j) = config.kp[j % kJointsPerLeg];
     p.kd(j) = config.kd[j % kJointsPerLeg];
+    p.damping_ff(j) = damping_ff_per_type[j % kJointsPerLeg];
   }
   p.enabled = config.enabled;
   return p;

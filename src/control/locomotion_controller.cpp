@@ -158,16 +158,9 @@ LocomotionController::LocomotionController(const RobotModel& model, const RobotC
               SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction)), SwingTrajectory(swingParams(config.swing, params.swing_apex_fraction))}},
       clearance_(clearanceParams(config.swing, params)),
       wbc_(model_, makeWbcParams(config, robot)),
-      impedance_(model_,
-                 [&] {
-                   JointImpedanceParams p = makeJointImpedanceParams(config.impedance);
-                   if (config.wbc.joint_damping_feedforward) {
-                     for (std::size_t j = 0; j < kNumJoints; ++j) {
-                       p.damping_ff(j) = robot.joint_damping_Nms_per_rad[j % kJointsPerLeg];
-                     }
-                   }
-                   return p;
-                 }()),
+      impedance_(model_, makeJointImpedanceParams(config.impedance, config.wbc.joint_damping_feedforward
+                                                                        ? robot.joint_damping_Nms_per_rad
+                                                                        : std::array<double, kJointsPerLeg>{})),
       planner_(std::make_unique<ZmpPlanner>(plannerParams(config.zmp))),
       zmp_request_(ComPlan::kMaxPhases) {
   validateGaitPattern(gait_, "gaits");
@@ -736,13 +729,12 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   Eigen::Vector3d p_des;
   p_des.head<2>() = com_ref_.p_W.head<2>() + com_offset_.head<2>();
   p_des.z() = plane.height(p_des.x(), p_des.y()) + config_.torso.nominal_height_m - params_.foot_point_height_m;
-  {
-    // Taller going down (torso.downhill_height_gain_m): the sine of the plane's slope along the heading
-    // where it falls (its normal leans forward), 0 level or uphill.
-    const Eigen::Vector3d n = plane.normal();
-    const double downhill = std::max(0.0, n.x() * std::cos(yaw_meas_) + n.y() * std::sin(yaw_meas_));
-    p_des.z() += config_.torso.downhill_height_gain_m * downhill;
-  }
+  // Taller going down (torso.downhill_height_gain_m): the sine of the plane's slope times how straight the
+  // heading runs down its fall line (downhillWeight(), also the swing blend's below), 0 level or uphill.
+  const Eigen::Vector3d n_plane = plane.normal();
+  const double w_downhill =
+      downhillWeight(n_plane, Eigen::Vector3d(std::cos(yaw_meas_), std::sin(yaw_meas_), 0.0));
+  p_des.z() += config_.torso.downhill_height_gain_m * std::hypot(n_plane.x(), n_plane.y()) * w_downhill;
   // Leg reach: no stance foot, nor the lift-off point of a leg in the first half of its swing (a stretched
   // leg cannot lift its foot: it swings it forward instead), nor the foothold of a leg landing soon,
   // farther than max_leg_extension_m from its hip at the target base position (hips shifted with the
@@ -786,9 +778,7 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
                                     params_.max_yaw_lead_rad);
   if (config_.torso.torso_plane_swing_blend) {
-    const double w = config_.torso.torso_plane_swing_blend_downhill_only
-                         ? downhillWeight(plane.normal(), Eigen::Vector3d(std::cos(yaw_meas_), std::sin(yaw_meas_), 0.0))
-                         : 1.0;
+    const double w = config_.torso.torso_plane_swing_blend_downhill_only ? w_downhill : 1.0;
     for (std::size_t i = 0; i < kNumLegs; ++i) {
       const Leg leg = static_cast<Leg>(i);
       // A leg the schedule has grounded but that has not touched down yet (late) counts as landed.

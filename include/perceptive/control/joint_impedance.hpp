@@ -40,7 +40,10 @@ struct JointImpedanceParams {
 };
 
 /// JointImpedanceParams from config/controller.yaml (impedance.kp/kd per joint type, impedance.enabled).
-JointImpedanceParams makeJointImpedanceParams(const ImpedanceConfig& config);
+/// With `damping_ff_per_type` (HAA, HFE, KFE) [N·m·s/rad]: damping_ff of every joint of that type
+/// (wbc.joint_damping_feedforward with robot.yaml joint_damping_Nms_per_rad); default none.
+JointImpedanceParams makeJointImpedanceParams(const ImpedanceConfig& config,
+                                              const std::array<double, kJointsPerLeg>& damping_ff_per_type = {});
 
 /// Desired torso and foot motion from which the joint references are computed (world frame W).
 struct JointImpedanceInput {
