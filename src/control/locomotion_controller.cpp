@@ -734,7 +734,9 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   const Eigen::Vector3d n_plane = plane.normal();
   const double w_downhill =
       downhillWeight(n_plane, Eigen::Vector3d(std::cos(yaw_meas_), std::sin(yaw_meas_), 0.0));
-  p_des.z() += config_.torso.downhill_height_gain_m * std::hypot(n_plane.x(), n_plane.y()) * w_downhill;
+  if (w_downhill > 0.0) {  // (a level or non-finite normal gives 0: nothing added)
+    p_des.z() += config_.torso.downhill_height_gain_m * std::hypot(n_plane.x(), n_plane.y()) * w_downhill;
+  }
   // Leg reach: no stance foot, nor the lift-off point of a leg in the first half of its swing (a stretched
   // leg cannot lift its foot: it swings it forward instead), nor the foothold of a leg landing soon,
   // farther than max_leg_extension_m from its hip at the target base position (hips shifted with the
