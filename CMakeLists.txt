@@ -9,6 +9,7 @@ option(BUILD_SHARED_LIBS "Build libperceptive as a shared library" ON)
 option(PERCEPTIVE_BUILD_APPS "Build the simulator and controller apps (need MuJoCo and LCM)" ON)
 option(PERCEPTIVE_BUILD_TESTS "Build the unit tests" ON)
 option(PERCEPTIVE_BUILD_BENCH "Build the Google Benchmark executables" ON)
+option(PERCEPTIVE_BUILD_FUZZ "Build the libFuzzer targets of test/fuzz (clang only; ./run.sh fuzz)" OFF)
 
 # Pipeline stages, in layering order: each stage may include only itself and the stages before it in this
 # list (checked by the ctest layering.include_order, test/common/include_layering_test.sh, which reads the
@@ -66,6 +67,11 @@ endif()
 
 if(PERCEPTIVE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(PERCEPTIVE_BUILD_FUZZ)
+  enable_testing()
+  add_subdirectory(test/fuzz)
 endif()
 
 include(PerceptiveInstall)

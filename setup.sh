@@ -16,6 +16,8 @@ PACKAGES=(
   nlohmann-json3-dev libcli11-dev
   # tests and benchmarks; iproute2 gives `ip` for the private network namespaces of multi-process tests
   libgtest-dev libbenchmark-dev iproute2 util-linux
+  # fuzzing (./run.sh fuzz): clang with libFuzzer and the sanitizer runtimes
+  clang-14 libclang-rt-14-dev
   # experiment campaigns: GNU parallel (run_experiments' shards in the tests; across hosts: apps/run_experiments)
   parallel
 )

@@ -35,3 +35,9 @@ lockstep:
   # (a map lost on the way to the controller). Below the simulator's --lockstep-timeout (5 s), inside
   # whose wait for the answer it runs.
   controller_map_timeout_s: 2.0
+
+# The controller's real-time loop when no fresh state arrives (issue #15): a tick on the same state as the
+# previous one re-sends the last command for up to this many ticks (20 = 50 ms at 400 Hz, as the
+# simulator's watchdog), then damps (controller.yaml kd_damping) until a fresh state arrives.
+realtime:
+  stale_state_hold_ticks: 20

@@ -18,6 +18,8 @@ AppConfig loadAppConfig(const std::string& path) {
   c.lockstep_map_latency_s = lockstep.number("map_latency_s", ValueRange::nonNegative());
   c.lockstep_map_wait_timeout_s = lockstep.number("map_wait_timeout_s", ValueRange::positive());
   c.lockstep_controller_map_timeout_s = lockstep.number("controller_map_timeout_s", ValueRange::positive());
+  const YamlSection realtime = root.section("realtime");
+  c.realtime_stale_state_hold_ticks = realtime.integer("stale_state_hold_ticks", ValueRange::closed(0.0, 1e6));
   file.checkNoUnknownKeys();
   return c;
 }

@@ -24,6 +24,9 @@ struct AppConfig {
   /// lockstep.controller_map_timeout_s: the controller's wall-clock hold of a state whose map has not
   /// reached it [s], > 0; must stay below the simulator's lockstep timeout (5 s by default).
   double lockstep_controller_map_timeout_s = 2.0;
+  /// realtime.stale_state_hold_ticks: ticks on a repeated state that re-send the last command before the
+  /// controller damps [ticks], >= 0 (ControlTick::StalePolicy).
+  std::int64_t realtime_stale_state_hold_ticks = 20;
 };
 
 /// Loads config/apps.yaml (or a file of the same layout).

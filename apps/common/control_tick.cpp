@@ -102,6 +102,12 @@ Json LoopStats::toJson() const {
   }
   j["stale_state_ticks"] = stale_state_ticks_;
   j["no_state_ticks"] = no_state_ticks_;
+  Json faults = Json::object();  // issue #15: {kind: {count, first_tick}}, first_tick null if none
+  for (std::size_t f = 0; f < faults_.size(); ++f) {
+    faults[tickFaultName(static_cast<TickFault>(f))] = {
+        {"count", faults_[f].count}, {"first_tick", faults_[f].count > 0 ? Json(faults_[f].first_tick) : Json(nullptr)}};
+  }
+  j["faults"] = std::move(faults);
   Json stages = Json::object();
   j["foothold_search_us"] = nullptr;  // no foothold search ran (blind, or no provider): no figure, not 0
   for (std::size_t i = 0; i < stages_.size(); ++i) {
@@ -144,6 +150,41 @@ std::string LoopStats::summaryText() const {
 
 // ---------------------------------------------------------------------------------------------------
 
+const char* tickFaultName(TickFault f) {
+  switch (f) {
+    case TickFault::kInvalidState: return "invalid_state";
+    case TickFault::kNonFiniteCommand: return "nonfinite_command";
+    case TickFault::kStaleStateDamped: return "stale_state_damped";
+    case TickFault::kCount: break;
+  }
+  return "unknown";
+}
+
+void LoopStats::recordFault(TickFault f, std::uint64_t tick) noexcept {
+  FaultRecord& r = faults_[static_cast<std::size_t>(f)];
+  if (r.count++ == 0) {
+    r.first_tick = tick;
+    unreported_faults_.fetch_or(1u << static_cast<unsigned>(f), std::memory_order_acq_rel);
+  }
+}
+
+namespace {
+
+bool finiteCommand(const JointCommand& c) {
+  return c.q_des.allFinite() && c.qd_des.allFinite() && c.tau_ff.allFinite() && c.kp.allFinite() && c.kd.allFinite();
+}
+
+void dampingCommand(double kd, JointCommand& c) {
+  c.mode = JointCommand::Mode::kDamping;
+  c.q_des.setZero();
+  c.qd_des.setZero();
+  c.tau_ff.setZero();
+  c.kp.setZero();
+  c.kd.setConstant(kd);
+}
+
+}  // namespace
+
 ControlTick::ControlTick(Controller& controller, LoopStats& stats, NowFn now)
     : controller_(controller), stats_(stats), now_(now) {
   if (auto* timed = dynamic_cast<StageTimedController*>(&controller)) timed->attachStageTimer(stats);
@@ -151,18 +192,33 @@ ControlTick::ControlTick(Controller& controller, LoopStats& stats, NowFn now)
 
 double ControlTick::run(const perceptive_lcm::robot_state_t& state, CommandSink& sink) noexcept {
   const std::int64_t t0 = now_();
+  ++count_;
   decodeState(state, state_);
   const std::int64_t t1 = now_();
+  const bool repeated = started_ && state.seq == last_seq_;
   if (!started_ || state.seq < last_seq_) {
     controller_.reset(state_);
     started_ = true;
     ++resets_;
-  } else if (state.seq == last_seq_) {
-    stats_.recordStaleState();
   }
   last_seq_ = state.seq;
-  status_ = controller_.update(state_, operator_command_, command_);
-  stats_.recordStatus(status_);
+  if (repeated) {
+    // No fresh state: hold the last command, then damp (StalePolicy). The controller does not run.
+    stats_.recordStaleState();
+    if (++repeats_ > stale_policy_.hold_ticks) {
+      dampingCommand(stale_policy_.damping_kd, command_);
+      stats_.recordFault(TickFault::kStaleStateDamped, count_);
+    }
+  } else {
+    repeats_ = 0;
+    status_ = controller_.update(state_, operator_command_, command_);
+    stats_.recordStatus(status_);
+    if (status_ == ControlStatus::kInvalidState) stats_.recordFault(TickFault::kInvalidState, count_);
+    if (!finiteCommand(command_)) {
+      dampingCommand(stale_policy_.damping_kd, command_);
+      stats_.recordFault(TickFault::kNonFiniteCommand, count_);
+    }
+  }
   const std::int64_t t2 = now_();
   encodeCommand(command_, state.seq, state.utime, message_);
   sink.publish(message_);

@@ -9,6 +9,7 @@
 #include <perceptive_lcm/robot_state_t.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -61,6 +62,16 @@ class LcmCommandSink final : public CommandSink {
   std::uint64_t errors_ = 0;
 };
 
+/// Faults the tick handles safely (issue #15); each is counted, and logged once (ControllerNode::poll
+/// prints the first of each kind from outside the tick: the tick itself never writes to a stream).
+enum class TickFault : std::uint8_t {
+  kInvalidState = 0,    ///< the controller refused the state (non-finite or implausible): damping
+  kNonFiniteCommand,    ///< the controller's command held NaN/Inf: replaced by damping
+  kStaleStateDamped,    ///< no fresh state for longer than the hold: damping until one arrives
+  kCount
+};
+const char* tickFaultName(TickFault f);
+
 /// Timing and outcome statistics of the loop: per-stage histograms, whole-tick histogram, ticks over the
 /// period, real-time overruns, controller status counts. Implements StageTimer for controller sub-stages.
 /// Lockstep has no deadline (the simulator waits for every answer), so it has no overruns: its figure is
@@ -93,6 +104,13 @@ class LoopStats final : public StageTimer {
   void recordStaleState() noexcept { ++stale_state_ticks_; }
   /// Counts a real-time tick skipped because no state had arrived yet.
   void recordNoState() noexcept { ++no_state_ticks_; }
+  /// Counts one fault at tick `tick` (the loop's tick count); the first of each kind is left for
+  /// takeUnreportedFaults(). Never allocates, blocks or throws (an atomic bit per kind).
+  void recordFault(TickFault f, std::uint64_t tick) noexcept;
+  /// Bits (1 << kind) of the faults seen for the first time since the last call; clears them. Any thread.
+  std::uint32_t takeUnreportedFaults() noexcept { return unreported_faults_.exchange(0u, std::memory_order_acq_rel); }
+  std::uint64_t faultCount(TickFault f) const { return faults_[static_cast<std::size_t>(f)].count; }
+  std::uint64_t faultFirstTick(TickFault f) const { return faults_[static_cast<std::size_t>(f)].first_tick; }
 
   TimeMode timeMode() const { return mode_; }
   std::uint64_t ticks() const { return tick_.count(); }
@@ -128,6 +146,12 @@ class LoopStats final : public StageTimer {
   std::uint64_t stale_state_ticks_ = 0;
   std::uint64_t no_state_ticks_ = 0;
   std::array<std::uint64_t, 3> status_counts_{};
+  struct FaultRecord {
+    std::uint64_t count = 0;
+    std::uint64_t first_tick = 0;
+  };
+  std::array<FaultRecord, static_cast<std::size_t>(TickFault::kCount)> faults_{};
+  std::atomic<std::uint32_t> unreported_faults_{0u};
 };
 
 /// decode → Controller::update → encode → publish, timed into a LoopStats. The first state, and any
@@ -141,8 +165,18 @@ class ControlTick {
   /// Operator command used from the next tick on.
   void setOperatorCommand(const OperatorCommand& command) { operator_command_ = command; }
 
+  /// What the tick does when no fresh state arrives (real time; issue #15). A tick on the same state as the
+  /// last one (same seq) re-sends the last command unchanged for up to `hold_ticks` ticks, then sends
+  /// damping (kd = `damping_kd` on every joint) until a fresh state arrives; the controller is not run on
+  /// a repeated state. The simulator's watchdog does the same on its side when commands stop.
+  struct StalePolicy {
+    std::int64_t hold_ticks = 20;  ///< config/apps.yaml realtime.stale_state_hold_ticks, >= 0
+    double damping_kd = 5.0;       ///< [N·m·s/rad] (controller.yaml kd_damping)
+  };
+  void setStalePolicy(const StalePolicy& policy) { stale_policy_ = policy; }
+
   /// Runs one tick on `state` and hands the command, with state_seq = state.seq and utime = state.utime,
-  /// to `sink`. Returns the compute+publish duration [µs] (also recorded as stages). The caller records
+  /// to `sink` (a repeated state: see StalePolicy; a non-finite command is replaced by damping). Returns the compute+publish duration [µs] (also recorded as stages). The caller records
   /// the tick (LoopStats::recordTick), since only it knows the period and the start lateness.
   /// Never allocates (given a controller and a sink that do not), never throws.
   double run(const perceptive_lcm::robot_state_t& state, CommandSink& sink) noexcept;
@@ -162,6 +196,9 @@ class ControlTick {
   JointCommand command_;
   perceptive_lcm::joint_command_t message_{};
   ControlStatus status_ = ControlStatus::kOk;
+  StalePolicy stale_policy_;
+  std::int64_t repeats_ = 0;  // consecutive ticks on the same state
+  std::uint64_t count_ = 0;   // ticks run
   std::int64_t last_seq_ = -1;
   bool started_ = false;
   std::uint64_t resets_ = 0;

@@ -1,5 +1,7 @@
 #include "controller_node.hpp"
 
+#include <cstdio>
+
 #include <pthread.h>
 #include <sched.h>
 #include <time.h>
@@ -108,7 +110,18 @@ void ControllerNode::onMap(const lcm::ReceiveBuffer* rbuf, const std::string& /*
   }
 }
 
+void ControllerNode::reportFaults() {
+  const std::uint32_t bits = stats_.takeUnreportedFaults();
+  for (std::size_t f = 0; f < static_cast<std::size_t>(TickFault::kCount); ++f) {
+    if ((bits & (1u << f)) == 0) continue;
+    const auto kind = static_cast<TickFault>(f);
+    std::fprintf(stderr, "controller: %s at tick %llu (handled safely; further ones are only counted)\n",
+                 tickFaultName(kind), static_cast<unsigned long long>(stats_.faultFirstTick(kind)));
+  }
+}
+
 void ControllerNode::poll() {
+  reportFaults();
   if (!held_) return;
   if (1e-9 * static_cast<double>(steadyNowNs() - held_since_ns_) < map_timeout_s_) return;
   held_ = false;

@@ -84,7 +84,13 @@ class ControllerNode {
   /// startRealtime.
   void setTickListener(TickListener* listener) { listener_ = listener; }
   /// Lockstep: call after every lcm.handle*(); runs a held tick once its map is map_timeout_s overdue.
+  /// Both modes: prints the first fault of each kind the tick handled (reportFaults).
   void poll();
+  /// Prints (stderr, one line each) the faults of the tick seen for the first time since the last call.
+  /// Never call it from the tick's thread in real time.
+  void reportFaults();
+  /// The tick's policy on repeated states (before start*).
+  void setStalePolicy(const ControlTick::StalePolicy& policy) { tick_.setStalePolicy(policy); }
 
   const LoopStats& stats() const { return stats_; }
   const ControlTick& tick() const { return tick_; }

@@ -1,5 +1,6 @@
 #include "map_handoff.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -59,7 +60,7 @@ bool MessageMapLayers::resolve(const GridMap& map) noexcept {
 }
 
 MapFit messageToGridMap(const perceptive_lcm::elevation_map_t& msg, const MessageMapLayers& layers,
-                        GridMap& map) noexcept {
+                        GridMap& map, std::uint64_t* sanitized_cells) noexcept {
   const int nx = map.sizeX(), ny = map.sizeY();
   const auto n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   if (msg.rows != nx || msg.cols != ny || msg.num_cells != nx * ny) return MapFit::kWrongSize;
@@ -84,18 +85,47 @@ MapFit messageToGridMap(const perceptive_lcm::elevation_map_t& msg, const Messag
   float* n_x = map.data(layers.normal_x);
   float* n_y = map.data(layers.normal_y);
   float* n_z = map.data(layers.normal_z);
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  std::uint64_t sanitized = 0;
   for (int ix = 0; ix < nx; ++ix) {
     for (int iy = 0; iy < ny; ++iy) {
       const int k = map.storageIndex(GridIndex{ix, iy});
       const auto in = static_cast<std::size_t>(ix) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(iy);
-      elevation[k] = msg.elevation[in];
-      variance[k] = msg.variance[in];
-      score[k] = msg.score[in];
-      n_x[k] = msg.normal_x[in];
-      n_y[k] = msg.normal_y[in];
-      n_z[k] = msg.normal_z[in];
+      const float h = msg.elevation[in], var = msg.variance[in];
+      if (std::isnan(h)) {  // unknown: every layer NaN (elevation_map_t.lcm)
+        elevation[k] = variance[k] = score[k] = n_x[k] = n_y[k] = n_z[k] = kNaN;
+        continue;
+      }
+      if (!(std::abs(h) <= kMaxAbsMapHeight_m) || !(std::isfinite(var) && var > 0.0f)) {
+        elevation[k] = variance[k] = score[k] = n_x[k] = n_y[k] = n_z[k] = kNaN;
+        ++sanitized;
+        continue;
+      }
+      bool changed = false;
+      float s = msg.score[in];
+      if (!std::isfinite(s)) {
+        s = 1.0f;
+        changed = true;
+      } else if (s < 0.0f || s > 1.0f) {
+        s = std::clamp(s, 0.0f, 1.0f);
+        changed = true;
+      }
+      float a = msg.normal_x[in], b = msg.normal_y[in], c = msg.normal_z[in];
+      const double norm = std::sqrt(static_cast<double>(a) * a + static_cast<double>(b) * b + static_cast<double>(c) * c);
+      if (!(norm >= 0.5 && norm <= 2.0 && c > 0.0f)) {  // NaN fails too
+        if (!(std::isnan(a) && std::isnan(b) && std::isnan(c))) changed = true;
+        a = b = c = kNaN;
+      }
+      elevation[k] = h;
+      variance[k] = var;
+      score[k] = s;
+      n_x[k] = a;
+      n_y[k] = b;
+      n_z[k] = c;
+      if (changed) ++sanitized;
     }
   }
+  if (sanitized_cells != nullptr) *sanitized_cells += sanitized;
   return MapFit::kOk;
 }
 
@@ -146,7 +176,7 @@ bool MapHandoff::receive(const void* data, std::size_t size) noexcept {
 bool MapHandoff::handOver() noexcept {
   if (!staged_) return false;
   Slot& slot = buffer_.writeSlot();
-  if (messageToGridMap(staging_, layers_, slot.map) != MapFit::kOk) {
+  if (messageToGridMap(staging_, layers_, slot.map, &counters_.cells_sanitized) != MapFit::kOk) {
     ++counters_.rejected_geometry;
     staged_ = false;
     return false;

@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -60,12 +61,21 @@ struct MessageMapLayers {
   bool resolve(const GridMap& map) noexcept;
 };
 
+/// A received height beyond this magnitude is corrupt [m] (the cell is made unknown).
+inline constexpr float kMaxAbsMapHeight_m = 1e4f;
+
 /// Writes `msg` into `map` (which has the messageMapLayers()): checks rows == sizeX, cols == sizeY,
 /// num_cells and the layer sizes, the resolution (relative 1e-9) and that the centre lies on the map's
 /// lattice (within 1e-6 m), moves the map to it and writes every cell. On a mismatch nothing is written.
-/// Never allocates or throws.
+/// Cells are not trusted (issue #15; the fuzzer found downward normals reaching the friction cones):
+///  * a height that is not finite or beyond kMaxAbsMapHeight_m, or a variance that is not finite and
+///    positive, makes the whole cell unknown (every layer NaN);
+///  * a score that is not finite becomes 1 (the worst), one outside [0, 1] is clamped;
+///  * a normal that is not finite, not of norm in [0.5, 2] or not upward (n_z > 0) becomes NaN (the map
+///    then takes the normal from its heights, GridMap::normal).
+/// Each cell changed so counts once in `*sanitized_cells` (if given). Never allocates or throws.
 MapFit messageToGridMap(const perceptive_lcm::elevation_map_t& msg, const MessageMapLayers& layers,
-                        GridMap& map) noexcept;
+                        GridMap& map, std::uint64_t* sanitized_cells = nullptr) noexcept;
 
 /// Counters of a MapHandoff (LCM thread).
 struct MapHandoffCounters {
@@ -75,6 +85,7 @@ struct MapHandoffCounters {
   std::uint64_t rejected_geometry = 0; ///< resolution or centre did not fit the map (not handed over)
   std::uint64_t staged = 0;            ///< decoded into the staging message
   std::uint64_t handed_over = 0;       ///< published to the tick
+  std::uint64_t cells_sanitized = 0;   ///< cells of handed-over maps made unknown or repaired (messageToGridMap)
 };
 
 class MapHandoff final : public TerrainSource {
@@ -105,6 +116,10 @@ class MapHandoff final : public TerrainSource {
   const Terrain* acquire() noexcept override;
   /// utime of the map returned by the last acquire(), -1 if it returned none.
   std::int64_t acquiredUtime() const noexcept { return acquired_utime_; }
+  /// The same in seconds (RobotState::t_s = utime · 1e-6), NaN if none: the controller's map age.
+  double acquiredStampS() const noexcept override {
+    return acquired_utime_ >= 0 ? 1e-6 * static_cast<double>(acquired_utime_) : std::numeric_limits<double>::quiet_NaN();
+  }
   /// Number of acquire() calls (lets the caller tell whether a tick acquired).
   std::uint64_t acquires() const noexcept { return acquires_; }
 

@@ -231,9 +231,12 @@ int main(int argc, char** argv) {
   std::unique_ptr<MapHandoff> map_handoff;
   std::unique_ptr<FootholdSearchProvider> foothold_search;
   double map_timeout_s = 2.0;
+  ControlTick::StalePolicy stale_policy;
   try {
     const RobotConfig robot = loadRobotConfig(config_dir + "/robot.yaml");
     ControllerConfig ccfg = loadControllerConfig(config_dir + "/controller.yaml");
+    stale_policy.hold_ticks = loadAppConfig(config_dir + "/apps.yaml").realtime_stale_state_hold_ticks;
+    stale_policy.damping_kd = ccfg.locomotion.kd_damping;
     period_s = 1.0 / ccfg.control_rate_hz;
     const std::string urdf = repoPath(repo, robot.urdf);
     RobotModelOptions mopt;
@@ -303,6 +306,7 @@ int main(int argc, char** argv) {
   }
   ControllerNode node(lcm, tracer ? static_cast<Controller&>(*tracer) : *controller, command, period_s, lockstep ? TimeMode::kLockstep : TimeMode::kRealtime);
   if (map_handoff) node.setMapHandoff(map_handoff.get(), map_timeout_s);
+  node.setStalePolicy(stale_policy);
   std::unique_ptr<FootholdsPublisher> footholds_publisher;
   if (publish_footholds == "on" && locomotion != nullptr) {
     footholds_publisher = std::make_unique<FootholdsPublisher>(lcm.getUnderlyingLCM(), *locomotion, foothold_search.get());
@@ -418,6 +422,7 @@ int main(int argc, char** argv) {
       lat["histogram"] = c.plan_latency_ticks_histogram;
       l["plan_latency_ticks"] = lat;
       l["terrain_ticks"] = c.terrain_ticks;
+      l["map_stale_ticks"] = c.map_stale_ticks;
       l["foothold_provider_calls"] = c.foothold_provider_calls;
       Json fs = Json::object();
       for (std::size_t k = 0; k < kNumFootholdStatus; ++k) {

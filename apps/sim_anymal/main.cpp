@@ -110,6 +110,26 @@ int main(int argc, char** argv) {
   app.add_option("--stuck-window", run.monitor.stuck_window_s,
                  "stuck = < 0.1 m progress toward the goal in this many seconds; 0 = off")
       ->check(cli::atLeast(0.0));
+  // Fault injection and the more honest robot (issue #15).
+  std::string payload_arg, actuator = "off";
+  double depth_noise_scale = 1.0;
+  app.add_option("--friction", core_config.friction, "sliding friction of every contact (terrain and feet); 0: the scene's")
+      ->check(CLI::Range(0.0, 10.0));
+  app.add_option("--payload", payload_arg, "a rigid payload on the base: mass [kg], position x, y, z in the base frame [m]")
+      ->check(cli::numberList(4, 4, "kg,x,y,z"));
+  app.add_option("--depth-noise-scale", depth_noise_scale, "multiplies the depth camera's noise model sigma(z) = a + b z^2")
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--cloud-drop", run.cloud_drop_probability, "lockstep: probability that a captured cloud is not published")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--actuator-model", actuator, "drive model: torque-speed limit (80 N m to 7.5 rad/s, 0 at "
+                 "--no-load-speed) and a first-order torque lag (--actuator-time-constant)")
+      ->check(CLI::IsMember({"on", "off"}));
+  double actuator_tc = 0.0025;
+  app.add_option("--actuator-time-constant", actuator_tc, "with --actuator-model on: torque lag [s]")->check(CLI::Range(0.0, 1.0));
+  app.add_option("--no-load-speed", core_config.no_load_speed_radps, "with --actuator-model on: speed of zero torque [rad/s]")
+      ->check(CLI::Range(7.6, 1000.0));
+  app.add_option("--command-latency", core_config.command_latency_ticks, "commands take effect this many control periods late")
+      ->check(CLI::Range(0, 8));
   app.add_option("--push", pushes, "force on the base: start [s], duration [s], force [N] (repeatable)")
       ->type_name("T0,DUR,FX,FY,FZ")
       ->check(cli::numberList(5, 5, "T0,DUR,FX,FY,FZ"))
@@ -166,6 +186,16 @@ int main(int argc, char** argv) {
   run.lockstep = realtime_flag->count() == 0;
   run.camera_enabled = camera == "on";
   core_config.watchdog_timeout_s = 1e-3 * watchdog_ms;
+  run.camera.noise_a_m *= depth_noise_scale;
+  run.camera.noise_b_per_m *= depth_noise_scale;
+  core_config.torque_speed_limit = actuator == "on";
+  core_config.actuator_time_constant_s = actuator == "on" ? actuator_tc : 0.0;
+  Payload payload;
+  if (!payload_arg.empty()) {
+    const std::vector<double> v = *cli::toNumberList(payload_arg, 4, 4);
+    payload.mass_kg = v[0];
+    payload.p_B = Eigen::Vector3d(v[1], v[2], v[3]);
+  }
   for (const std::string& p : pushes) {
     const std::vector<double> v = *cli::toNumberList(p, 5, 5);
     core_config.pushes.push_back(ForcePush{v[0], v[1], Eigen::Vector3d(v[2], v[3], v[4])});
@@ -229,7 +259,7 @@ int main(int argc, char** argv) {
       if (map_timeout_opt->count() == 0) run.map_timeout_s = apps.lockstep_map_wait_timeout_s;
       checkMapSync(run);
     }
-    SimScene sim_scene = loadScene(scene, repo);
+    SimScene sim_scene = loadScene(scene, repo, payload);
     SimCore core(std::move(sim_scene), run.start, core_config);
     lcm::LCM lcm(lcm_url);
     if (!lcm.good()) throw ConfigError("--lcm-url '" + lcm_url + "': LCM failed to initialise");

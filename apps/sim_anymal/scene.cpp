@@ -403,8 +403,32 @@ void writeTerrainFile(const SceneConfig& scene, const std::string& path) {
   writeFile(path, generateTerrainXml(scene));
 }
 
+namespace {
+
+// The robot text with the payload body inserted into the base (after its free joint).
+void addPayload(const fs::path& robot_xml_path, const Payload& payload, std::string& robot_xml) {
+  if (!(payload.mass_kg > 0.0)) return;
+  if (!std::isfinite(payload.mass_kg) || !payload.p_B.allFinite()) {
+    throw ConfigError("payload: expected a finite mass > 0 and a finite position, got " + fmt(payload.mass_kg) + " kg");
+  }
+  if (robot_xml.empty()) robot_xml = readFile(robot_xml_path);
+  const std::string anchor = "<freejoint name=\"base_free\"/>";
+  const std::size_t at = robot_xml.find(anchor);
+  if (at == std::string::npos) {
+    throw ModelError(robot_xml_path.string() + ": expected " + anchor + " in the base body (payload), found none");
+  }
+  const double i = payload.mass_kg * 0.2 * 0.2 / 6.0;  // uniform cube of side 0.2 m
+  std::ostringstream body;
+  body << "\n      <body name=\"payload\" pos=\"" << fmt(payload.p_B.x()) << " " << fmt(payload.p_B.y()) << " "
+       << fmt(payload.p_B.z()) << "\">\n        <inertial pos=\"0 0 0\" mass=\"" << fmt(payload.mass_kg)
+       << "\" diaginertia=\"" << fmt(i) << " " << fmt(i) << " " << fmt(i) << "\"/>\n      </body>";
+  robot_xml.insert(at + anchor.size(), body.str());
+}
+
+}  // namespace
+
 ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,
-                           const std::string& robot_xml_path, const std::string& main_dir) {
+                           const std::string& robot_xml_path, const std::string& main_dir, const Payload& payload) {
   ComposedScene out;
   // MuJoCo 2.2 prefixes every include / asset path with the main file's directory, absolute or not.
   const auto relative = [&](const fs::path& p) { return fs::relative(p, main_dir).generic_string(); };
@@ -425,6 +449,7 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
     out.terrain_file = file.string();
     out.floor_added = !has_plane;
     if (alone->nq > 0) out.robot_xml = robotWithKeyframeFor(robot_xml_path, *alone);
+    addPayload(robot_xml_path, payload, out.robot_xml);
     const std::string dir = relative(file.parent_path());
     main << "  <compiler meshdir=\"" << dir << "\" texturedir=\"" << dir << "\"/>\n";
     main << "  <include file=\"" << (out.robot_xml.empty() ? relative(robot_xml_path) : "robot.xml") << "\"/>\n";
@@ -440,6 +465,7 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
     if (out.terrain_xml.find("<freejoint") != std::string::npos) {
       out.robot_xml = robotWithKeyframeFor(robot_xml_path, *compileText(out.terrain_xml, "generated terrain"));
     }
+    addPayload(robot_xml_path, payload, out.robot_xml);
     main << "  <include file=\"" << (out.robot_xml.empty() ? relative(robot_xml_path) : "robot.xml") << "\"/>\n";
     main << "  <include file=\"terrain.xml\"/>\n";  // written next to the main file
   }
@@ -448,14 +474,14 @@ ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir
   return out;
 }
 
-SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir) {
+SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir, const Payload& payload) {
   const fs::path robot = fs::absolute(fs::path(repo_dir) / "models/anymal_c/anymal_c.xml").lexically_normal();
   if (!fs::exists(robot)) {
     throw ConfigError(robot.string() + ": robot model not found (expected models/anymal_c/anymal_c.xml below "
                       "the repository root '" + repo_dir + "')");
   }
   TempDir tmp;
-  const ComposedScene composed = composeScene(scene, repo_dir, robot.string(), tmp.path().string());
+  const ComposedScene composed = composeScene(scene, repo_dir, robot.string(), tmp.path().string(), payload);
   if (!composed.terrain_xml.empty()) writeFile(tmp.path() / "terrain.xml", composed.terrain_xml);
   if (!composed.robot_xml.empty()) writeFile(tmp.path() / "robot.xml", composed.robot_xml);
   const fs::path main_file = tmp.path() / "scene.xml";

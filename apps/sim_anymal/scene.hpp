@@ -129,6 +129,14 @@ std::string describeScene(const SceneConfig& scene);
 /// \throws ConfigError as generateTerrainXml, or if the file cannot be written (the message names it).
 void writeTerrainFile(const SceneConfig& scene, const std::string& path);
 
+/// A payload rigidly fixed to the base (issue #15's fault: 10 kg off-centre): a body without joints, with
+/// the inertia of a uniform 0.2 m cube of `mass_kg` at `p_B` (base frame) and no geom (it neither collides
+/// nor shows in the depth camera). mass_kg = 0: none.
+struct Payload {
+  double mass_kg = 0.0;
+  Eigen::Vector3d p_B = Eigen::Vector3d::Zero();
+};
+
 /// Composes the scene's MJCF texts for a main file that will be written into the directory `main_dir`
 /// (generated terrain goes next to it as `terrain.xml`). `robot_xml_path`: absolute path of anymal_c.xml.
 /// For kind kMjcf,
@@ -137,12 +145,13 @@ void writeTerrainFile(const SceneConfig& scene, const std::string& path);
 /// \throws ConfigError if the user file is missing, fails to compile on its own (MuJoCo's message is
 ///   quoted), or sets `<compiler angle="degree">` (the robot needs radians).
 ComposedScene composeScene(const SceneConfig& scene, const std::string& repo_dir,
-                           const std::string& robot_xml_path, const std::string& main_dir);
+                           const std::string& robot_xml_path, const std::string& main_dir,
+                           const Payload& payload = {});
 
 /// Composes and compiles the scene: robot models/anymal_c/anymal_c.xml below `repo_dir`.
 /// \throws ConfigError as composeScene, or if MuJoCo fails to compile the composed scene (message quoted);
 ///   ModelError from SceneIndex::build.
-SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir);
+SimScene loadScene(const SceneConfig& scene, const std::string& repo_dir, const Payload& payload = {});
 
 /// Sets qpos to the start pose (terrain free bodies stay at their qpos0): robot free joint at (p_WB, yaw about z, level), joints at the standing keyframe;
 /// zeroes qvel, act, ctrl and xfrc_applied and runs mj_forward. `d` belongs to `m`.

@@ -44,6 +44,20 @@ SimCore::SimCore(SimScene scene, const StartPose& start, const SimCoreConfig& co
                         std::to_string(p.duration_s));
     }
   }
+  if (config_.command_latency_ticks < 0 || config_.command_latency_ticks > SimCoreConfig::kMaxCommandLatency) {
+    throw ConfigError("sim: command_latency_ticks: expected 0.." + std::to_string(SimCoreConfig::kMaxCommandLatency) +
+                      ", got " + std::to_string(config_.command_latency_ticks));
+  }
+  if (!(config_.actuator_time_constant_s >= 0.0) || !(config_.friction >= 0.0) ||
+      !(config_.no_load_speed_radps > config_.corner_speed_radps && config_.corner_speed_radps > 0.0)) {
+    throw ConfigError("sim: actuator model: expected time constant >= 0, friction >= 0 and 0 < corner speed < "
+                      "no-load speed, got " + std::to_string(config_.actuator_time_constant_s) + " s, " +
+                      std::to_string(config_.friction) + ", " + std::to_string(config_.corner_speed_radps) + " / " +
+                      std::to_string(config_.no_load_speed_radps) + " rad/s");
+  }
+  if (config_.friction > 0.0) {
+    for (int g = 0; g < scene_.model->ngeom; ++g) scene_.model->geom_friction[3 * g] = config_.friction;
+  }
   substeps_ = static_cast<int>(n);
   scene_.model->opt.timestep = period_s_ / substeps_;
   d_.reset(mj_makeData(scene_.model.get()));
@@ -56,22 +70,22 @@ void SimCore::setCommand(const perceptive_lcm::joint_command_t& command, double 
   has_command_ = true;
 }
 
-void SimCore::applyActuatorLaw(DriveMode mode) {
+void SimCore::applyActuatorLaw(DriveMode mode, const perceptive_lcm::joint_command_t& command) {
   const mjModel& m = *scene_.model;
   mjData& d = *d_;
   const SceneIndex& ix = scene_.index;
   const double limit = config_.torque_limit_Nm;
+  const double lag = config_.actuator_time_constant_s > 0.0 ? 1.0 - std::exp(-m.opt.timestep / config_.actuator_time_constant_s) : 1.0;
   for (int j = 0; j < kJoints; ++j) {
     const double q = d.qpos[ix.joint_qpos[j]];
     const double qd = d.qvel[ix.joint_dof[j]];
     double tau = 0.0;
     switch (mode) {
       case DriveMode::kCommandTorque:
-        tau = command_.tau_ff[j] + command_.kp[j] * (command_.q_des[j] - q) +
-              command_.kd[j] * (command_.qd_des[j] - qd);
+        tau = command.tau_ff[j] + command.kp[j] * (command.q_des[j] - q) + command.kd[j] * (command.qd_des[j] - qd);
         break;
       case DriveMode::kCommandDamping:
-        tau = -command_.kd[j] * qd;
+        tau = -command.kd[j] * qd;
         break;
       case DriveMode::kWatchdogDamping:
       case DriveMode::kNoCommandDamping:
@@ -80,20 +94,39 @@ void SimCore::applyActuatorLaw(DriveMode mode) {
     }
     // A non-finite command (never expected) must not poison the physics: treat as zero torque.
     if (!std::isfinite(tau)) tau = 0.0;
-    d.ctrl[ix.actuator[j]] = std::clamp(tau, -limit, limit);
+    tau = std::clamp(tau, -limit, limit);
+    // The drive's torque follows the demand with a first-order lag, then the torque–speed line caps it.
+    tau_applied_[static_cast<std::size_t>(j)] += lag * (tau - tau_applied_[static_cast<std::size_t>(j)]);
+    tau = tau_applied_[static_cast<std::size_t>(j)];
+    if (config_.torque_speed_limit && tau * qd > 0.0 && std::abs(qd) > config_.corner_speed_radps) {
+      const double available = limit * std::max(0.0, (config_.no_load_speed_radps - std::abs(qd)) /
+                                                         (config_.no_load_speed_radps - config_.corner_speed_radps));
+      tau = std::clamp(tau, -available, available);
+    }
+    d.ctrl[ix.actuator[j]] = tau;
   }
   (void)m;
 }
 
 void SimCore::step(double now_s) {
+  // Command latency: the command in effect is the latest one as of command_latency_ticks steps ago.
+  const std::size_t ring = history_.size();
+  Delayed& now_slot = history_[static_cast<std::size_t>(tick_) % ring];
+  now_slot.has = has_command_;
+  now_slot.command = command_;
+  now_slot.receive_s = command_receive_s_;
+  const std::int64_t from = tick_ - config_.command_latency_ticks;
+  static const Delayed kNone{};
+  const Delayed& used = from >= 0 ? history_[static_cast<std::size_t>(from) % ring] : kNone;
+  const perceptive_lcm::joint_command_t& command = used.command;
   DriveMode mode = DriveMode::kNoCommandDamping;
-  if (has_command_) {
+  if (used.has) {
     const bool fresh = !config_.watchdog_enabled ||
-                       (now_s - command_receive_s_ <= config_.watchdog_timeout_s &&
-                        tick_ - command_.state_seq <= config_.watchdog_max_state_age);
+                       (now_s - used.receive_s <= config_.watchdog_timeout_s + period_s_ * static_cast<double>(config_.command_latency_ticks) &&
+                        tick_ - command.state_seq <= config_.watchdog_max_state_age + config_.command_latency_ticks);
     if (fresh) {
-      mode = command_.mode == perceptive_lcm::joint_command_t::MODE_TORQUE ? DriveMode::kCommandTorque
-                                                                           : DriveMode::kCommandDamping;
+      mode = command.mode == perceptive_lcm::joint_command_t::MODE_TORQUE ? DriveMode::kCommandTorque
+                                                                          : DriveMode::kCommandDamping;
     } else {
       mode = DriveMode::kWatchdogDamping;
     }
@@ -114,7 +147,7 @@ void SimCore::step(double now_s) {
     f_base[0] = f_W.x();
     f_base[1] = f_W.y();
     f_base[2] = f_W.z();
-    applyActuatorLaw(mode);
+    applyActuatorLaw(mode, command);
     mj_step(&m, &d);
   }
   ++tick_;

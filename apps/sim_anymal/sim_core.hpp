@@ -51,6 +51,20 @@ struct SimCoreConfig {
   std::int64_t watchdog_max_state_age = 20;  ///< maximum tick − state_seq of a usable command
   double kd_damp = 5.0;              ///< watchdog damping gain [N·m·s/rad]
   double torque_limit_Nm = 80.0;     ///< actuator clamp [N·m] (the MJCF's ctrlrange as well)
+  // ---- A more honest robot (issue #15); each part off at 0 / false ----
+  /// Torque–speed limit of the drives: motoring (τ·q̇ > 0) beyond `corner_speed_radps` the available
+  /// torque falls linearly from torque_limit_Nm to 0 at `no_load_speed_radps` (a DC drive's line; the
+  /// 7.5 rad/s of ../shared/anymal_c_parameters.md is the corner). Braking keeps the full torque.
+  bool torque_speed_limit = false;
+  double corner_speed_radps = 7.5;
+  double no_load_speed_radps = 12.0;
+  /// First-order lag of the produced torque behind the commanded one [s] (0: none). 2.5 ms ≈ 64 Hz.
+  double actuator_time_constant_s = 0.0;
+  /// Commands take effect this many control periods after the state they answer [ticks], 0..kMaxLatency.
+  std::int64_t command_latency_ticks = 0;
+  static constexpr std::int64_t kMaxCommandLatency = 8;
+  /// Sliding friction of every geom (terrain and feet) [-], so every contact has it; 0: the scene's own.
+  double friction = 0.0;
 };
 
 /// How the joints were driven during the last step().
@@ -122,7 +136,7 @@ class SimCore {
   const SimCoreConfig& config() const { return config_; }
 
  private:
-  void applyActuatorLaw(DriveMode mode);
+  void applyActuatorLaw(DriveMode mode, const perceptive_lcm::joint_command_t& command);
 
   SimScene scene_;
   SimCoreConfig config_;
@@ -133,6 +147,14 @@ class SimCore {
   bool has_command_ = false;
   perceptive_lcm::joint_command_t command_{};
   double command_receive_s_ = 0.0;
+  // Command latency: the latest command at the start of each of the last kMaxCommandLatency + 1 steps.
+  struct Delayed {
+    bool has = false;
+    perceptive_lcm::joint_command_t command{};
+    double receive_s = 0.0;
+  };
+  std::array<Delayed, SimCoreConfig::kMaxCommandLatency + 1> history_{};
+  std::array<double, 12> tau_applied_{};  // actuator lag state [N·m]
   bool was_command_fed_ = false;
   int watchdog_trips_ = 0;
   DriveMode last_mode_ = DriveMode::kNoCommandDamping;

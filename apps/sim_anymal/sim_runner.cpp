@@ -25,6 +25,16 @@
 
 namespace perceptive::sim {
 
+bool cloudDropped(std::uint64_t seed, std::int64_t index, double probability) {
+  if (!(probability > 0.0)) return false;
+  // splitmix64 of (seed, index): a uniform number in [0, 1) per capture.
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(index) + 0x632BE59BD9B4E019ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return static_cast<double>(z >> 11) * 0x1.0p-53 < probability;
+}
+
 namespace {
 
 namespace ch = perceptive::lcm_channels;
@@ -325,11 +335,16 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
         }
       } else {
         camera->capture(core.data(), frame);
-        toPointCloudMsg(frame, state_msg.utime, core.config().drift_z_mps * core.time(), cloud_msg);
-        lcm.publish(ch::POINT_CLOUD, &cloud_msg);
         ++summary.camera_frames;
-        ++summary.clouds_published;
-        if (map_sync) {
+        const bool dropped = cloudDropped(config.camera.seed, next_capture - 1, config.cloud_drop_probability);
+        if (dropped) {
+          ++summary.clouds_dropped;  // not published, and so not waited for
+        } else {
+          toPointCloudMsg(frame, state_msg.utime, core.config().drift_z_mps * core.time(), cloud_msg);
+          lcm.publish(ch::POINT_CLOUD, &cloud_msg);
+          ++summary.clouds_published;
+        }
+        if (map_sync && !dropped) {
           pending_cloud_utime = cloud_msg.utime;
           pending_release_s = core.time() + config.map_latency_s;
         }
@@ -444,6 +459,7 @@ app::Json summaryJson(const RunSummary& s) {
   j["mujoco_warnings"] = s.mujoco_warnings;
   j["mujoco_warning_text"] = s.mujoco_warning_text;
   j["clouds_published"] = s.clouds_published;
+  j["clouds_dropped"] = s.clouds_dropped;
   if (s.lockstep) {
     j["realtime_diagnostics"] = nullptr;
   } else {

@@ -53,7 +53,15 @@ struct RunConfig {
   bool map_sync = false;            ///< lockstep + camera: wait for each cloud's map (file comment)
   double map_latency_s = 0.03;      ///< simulated mapping latency [s], in [0, camera period)
   double map_timeout_s = 30.0;      ///< wall-clock wait for one map [s], > 0
+  /// Fault injection (issue #15; lockstep only, the real-time camera worker publishes every cloud): each
+  /// captured cloud is not published with this probability, in
+  /// [0, 1], decided by a hash of (camera seed, capture index): the same clouds drop for a seed. A dropped
+  /// cloud is not waited for (map sync).
+  double cloud_drop_probability = 0.0;
 };
+
+/// Whether capture `index` of a run with camera seed `seed` is dropped (RunConfig::cloud_drop_probability).
+bool cloudDropped(std::uint64_t seed, std::int64_t index, double probability);
 
 /// What the run did (written as JSON by summaryJson).
 ///
@@ -85,6 +93,7 @@ struct RunSummary {
   /// requested, and a frame requested but not yet started when the run ends is dropped, so
   /// camera_frames − 1 <= clouds_published <= camera_frames).
   int clouds_published = 0;
+  int clouds_dropped = 0;  ///< fault injection: captured, not published (RunConfig::cloud_drop_probability)
   int maps_received = 0;            ///< ELEVATION_MAP messages received (any mode)
   int maps_synced = 0;              ///< map_sync: maps waited for and received in time
   int maps_missed = 0;              ///< map_sync: maps that did not arrive within map_timeout_s

@@ -97,6 +97,7 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   l.settle_duration_s = loco.number("settle_duration_s", ValueRange::nonNegative());
   l.plan_every_n_ticks = loco.integer("plan_every_n_ticks", ValueRange::atLeast(1));
   l.max_plan_age_s = loco.number("max_plan_age_s", ValueRange::positive());
+  l.max_map_age_s = loco.number("max_map_age_s", ValueRange::nonNegative());
   l.max_plan_deviation_m = loco.number("max_plan_deviation_m", ValueRange::positive());
   l.plan_merge_s = loco.number("plan_merge_s", ValueRange::positive());
   l.max_linear_acceleration_mps2 = loco.number("max_linear_acceleration_mps2", ValueRange::positive());

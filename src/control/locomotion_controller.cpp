@@ -32,6 +32,9 @@ void validateParams(const LocomotionControllerParams& p) {
   }
   if (p.plan_every_n_ticks < 1) throwParam("plan_every_n_ticks", "an integer >= 1", p.plan_every_n_ticks);
   positive("max_plan_age_s", p.max_plan_age_s);
+  if (!(std::isfinite(p.max_map_age_s) && p.max_map_age_s >= 0.0)) {
+    throwParam("max_map_age_s", "a finite number >= 0", p.max_map_age_s);
+  }
   positive("max_plan_deviation_m", p.max_plan_deviation_m);
   positive("plan_merge_s", p.plan_merge_s);
   positive("max_linear_acceleration_mps2", p.max_linear_acceleration_mps2);
@@ -407,6 +410,15 @@ ControlStatus LocomotionController::update(const RobotState& state, const Operat
   // The terrain snapshot of this tick (the seam of map/terrain_source.hpp), taken once per tick so that
   // every stage sees the same map even while the app publishes a new one.
   terrain_ = terrain_source_ != nullptr ? terrain_source_->acquire() : nullptr;
+  // A map older than max_map_age_s (the mapper stopped, or its clouds stopped) is not used: this tick runs
+  // blind (issue #15). A source without stamps (NaN) is never stale.
+  if (terrain_ != nullptr && params_.max_map_age_s > 0.0) {
+    const double age = t - terrain_source_->acquiredStampS();
+    if (age > params_.max_map_age_s) {
+      terrain_ = nullptr;
+      ++counters_.map_stale_ticks;
+    }
+  }
 
   if (phase_ == Phase::kStandUp) {
     if (t - t_reset_ < params_.stand_up_duration_s) {

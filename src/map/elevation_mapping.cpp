@@ -88,7 +88,9 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
   }
 
   // 2.-3. Points into the per-cell scan.
-  if (!in.p_WS.allFinite() || !in.q_WS.coeffs().allFinite() || (in.points_S == nullptr && in.num_points > 0)) {
+  const double q_norm = in.q_WS.coeffs().norm();  // NaN if any coefficient is (the comparisons then fail)
+  const bool pose_ok = in.p_WS.allFinite() && in.p_WS.norm() <= kMaxSensorDistance_m && q_norm >= 0.5 && q_norm <= 2.0;
+  if (!pose_ok || (in.points_S == nullptr && in.num_points > 0)) {
     st.rejected_invalid = in.num_points;
     return st;
   }

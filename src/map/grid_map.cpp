@@ -138,7 +138,7 @@ Eigen::Vector3d GridMap::normal(const Eigen::Vector2d& p_xy) const {
   if (!index(p_xy, i) || !std::isfinite(elevationAt(i))) return Eigen::Vector3d::Constant(std::nan(""));
   if (normal_[0] >= 0 && normal_[1] >= 0 && normal_[2] >= 0) {
     const Eigen::Vector3d n(at(normal_[0], i), at(normal_[1], i), at(normal_[2], i));
-    if (n.allFinite() && n.norm() > 0.5) return n.normalized();
+    if (n.allFinite() && n.norm() > 0.5 && n.z() > 0.0) return n.normalized();  // an upward normal only
   }
   // Central differences of the elevation (one-sided at the border or next to unknown cells).
   const auto slope = [&](int dx, int dy) {

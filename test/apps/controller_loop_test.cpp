@@ -41,6 +41,7 @@ using perceptive::app::ControlTick;
 using perceptive::app::Json;
 using perceptive::app::LatencyHistogram;
 using perceptive::app::LoopStats;
+using perceptive::app::TickFault;
 using perceptive::app::TimeMode;
 namespace msgs = perceptive_lcm;
 
@@ -282,6 +283,90 @@ TEST(ControlTickTest, NonFiniteStateIsAnsweredWithDamping) {
   }
   EXPECT_EQ(stats.statusCount(ControlStatus::kInvalidState), 1u);
   EXPECT_EQ(stats.statusCount(ControlStatus::kOk), 1u);
+}
+
+// Issue #15, stale state and bad output. A repeated state (same seq: no fresh state arrived in real time)
+// re-sends the last command unchanged for hold_ticks ticks without running the controller, then damps
+// until a fresh state arrives; a command with NaN/Inf is never sent (damping instead). Each fault is
+// counted, its first tick kept, and reported once (takeUnreportedFaults); none of this allocates.
+class NanController final : public perceptive::Controller {
+ public:
+  int updates = 0;
+  bool poison = false;
+  void reset(const perceptive::RobotState&) noexcept override {}
+  ControlStatus update(const perceptive::RobotState&, const perceptive::OperatorCommand&, JointCommand& out) noexcept override {
+    ++updates;
+    out.mode = JointCommand::Mode::kTorque;
+    out.q_des.setConstant(0.1 * updates);
+    out.qd_des.setZero();
+    out.tau_ff.setConstant(1.0);
+    out.kp.setConstant(40.0);
+    out.kd.setConstant(2.0);
+    if (poison) out.tau_ff(7) = std::numeric_limits<double>::quiet_NaN();
+    return ControlStatus::kOk;
+  }
+};
+
+TEST(ControlTickTest, RepeatedStateHoldsThenDampsAndNonFiniteCommandsAreNeverSent) {
+  NanController controller;
+  LoopStats stats(TimeMode::kRealtime);
+  ControlTick tick(controller, stats);
+  tick.setStalePolicy({3, 7.0});
+  CollectSink sink;
+  std::size_t allocations = 0;
+  {
+    perceptive::test::AllocationCounter counter;
+    tick.run(fakeState(5, 0.0), sink);
+    EXPECT_EQ(controller.updates, 1);
+    const msgs::joint_command_t first = sink.last;
+    EXPECT_EQ(first.mode, msgs::joint_command_t::MODE_TORQUE);
+    // Three repeats: the same command (seq and all), the controller not run.
+    for (int k = 0; k < 3; ++k) {
+      tick.run(fakeState(5, 0.0), sink);
+      EXPECT_EQ(controller.updates, 1);
+      EXPECT_EQ(sink.last.mode, first.mode);
+      EXPECT_EQ(sink.last.state_seq, 5);
+      EXPECT_EQ(sink.last.q_des[0], first.q_des[0]);
+      EXPECT_EQ(sink.last.kp[3], 40.0);
+    }
+    EXPECT_EQ(stats.faultCount(TickFault::kStaleStateDamped), 0u);
+    // The fourth and later: damping.
+    for (int k = 0; k < 5; ++k) {
+      tick.run(fakeState(5, 0.0), sink);
+      EXPECT_EQ(sink.last.mode, msgs::joint_command_t::MODE_DAMPING);
+      for (int j = 0; j < 12; ++j) {
+        EXPECT_EQ(sink.last.kd[j], 7.0);
+        EXPECT_EQ(sink.last.kp[j], 0.0);
+        EXPECT_EQ(sink.last.tau_ff[j], 0.0);
+      }
+    }
+    EXPECT_EQ(stats.faultCount(TickFault::kStaleStateDamped), 5u);
+    EXPECT_EQ(stats.faultFirstTick(TickFault::kStaleStateDamped), 5u);  // ticks 1 (fresh) + 3 held, then 5
+    EXPECT_EQ(stats.staleStateTicks(), 8u);
+    // A fresh state: the controller runs again.
+    tick.run(fakeState(6, 0.0025), sink);
+    EXPECT_EQ(controller.updates, 2);
+    EXPECT_EQ(sink.last.mode, msgs::joint_command_t::MODE_TORQUE);
+    // A non-finite command: damping sent, counted.
+    controller.poison = true;
+    tick.run(fakeState(7, 0.005), sink);
+    tick.run(fakeState(8, 0.0075), sink);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(sink.last.mode, msgs::joint_command_t::MODE_DAMPING);
+  for (int j = 0; j < 12; ++j) EXPECT_TRUE(std::isfinite(sink.last.tau_ff[j]) && std::isfinite(sink.last.q_des[j]));
+  EXPECT_EQ(stats.faultCount(TickFault::kNonFiniteCommand), 2u);
+  EXPECT_EQ(stats.faultFirstTick(TickFault::kNonFiniteCommand), 11u);
+  // Reported once each: both bits the first time, nothing the second.
+  const std::uint32_t bits = stats.takeUnreportedFaults();
+  EXPECT_EQ(bits, (1u << static_cast<unsigned>(TickFault::kStaleStateDamped)) |
+                      (1u << static_cast<unsigned>(TickFault::kNonFiniteCommand)));
+  EXPECT_EQ(stats.takeUnreportedFaults(), 0u);
+  const auto j = stats.toJson();
+  EXPECT_EQ(j.at("faults").at("nonfinite_command").at("count").get<int>(), 2);
+  EXPECT_EQ(j.at("faults").at("stale_state_damped").at("first_tick").get<int>(), 5);
+  EXPECT_TRUE(j.at("faults").at("invalid_state").at("first_tick").is_null());
 }
 
 TEST(ControlTickTest, TickDoesNotAllocateAfterWarmUp) {

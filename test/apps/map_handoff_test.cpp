@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -118,7 +119,15 @@ TEST(MapConversion, RoundTripThroughTheMessageKeepsEveryCellAtItsPosition) {
   for (int ix = 0; ix < src.sizeX(); ++ix)
     for (int iy = 0; iy < src.sizeY(); ++iy) {
       const GridIndex i{ix, iy};
-      for (int l = 0; l < 6; ++l) src.at(l, i) = static_cast<float>(100 * l + 10 * ix + iy);
+      // Distinct per cell and layer, and valid (messageToGridMap repairs invalid cells, issue #15).
+      const float v = static_cast<float>(10 * ix + iy);
+      src.at(0, i) = v;                    // elevation [m]
+      src.at(1, i) = 1e-4f * (1.0f + v);   // variance > 0
+      src.at(2, i) = 0.01f * v;            // score in [0, 1]
+      const float a = 0.001f * v, b = -0.0005f * v;
+      src.at(3, i) = a;                    // an upward unit normal
+      src.at(4, i) = b;
+      src.at(5, i) = std::sqrt(1.0f - a * a - b * b);
     }
   src.at(e, GridIndex{0, 5}) = std::numeric_limits<float>::quiet_NaN();
   perceptive::app::MapMessageSource s{e, e, 1, 2, 3, 4, 5, 0.01f};
@@ -154,6 +163,74 @@ TEST(MapConversion, RoundTripThroughTheMessageKeepsEveryCellAtItsPosition) {
   off = m;
   off.resolution_m = 0.04;
   EXPECT_EQ(perceptive::app::messageToGridMap(off, layers, dst), MapFit::kWrongResolution);
+}
+
+// Issue #15, bad input: cells from the wire are not trusted (the fuzzer found a downward normal reaching
+// the terrain queries). A non-finite or absurd height or a bad variance makes the cell unknown; a bad
+// score becomes 1 or is clamped; a bad normal is dropped and the map takes it from its heights. Each such
+// cell is counted once; good cells are written as sent. An all-NaN map is handed over and nothing on it is
+// valid (the controller then falls back to its blind footholds).
+TEST(MapHandoff, CorruptCellsAreMadeUnknownOrRepairedAndCounted) {
+  const GridConfig grid = smallGrid();
+  msgs::elevation_map_t m = makeMessage(grid, 7000, 0.0, 0.0);
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  const auto cell = [&](int row, int col) { return static_cast<std::size_t>(row * m.cols + col); };
+  m.elevation[cell(0, 0)] = inf;            // unknown
+  m.elevation[cell(0, 1)] = 1e30f;          // unknown
+  m.variance[cell(0, 2)] = nan;             // unknown
+  m.variance[cell(0, 3)] = -1e-4f;          // unknown
+  m.score[cell(1, 0)] = nan;                // score 1
+  m.score[cell(1, 1)] = 7.0f;               // score 1
+  m.score[cell(1, 2)] = -2.0f;              // score 0
+  m.normal_z[cell(2, 0)] = -0.99373f;       // downward: dropped
+  m.normal_x[cell(2, 1)] = m.normal_y[cell(2, 1)] = m.normal_z[cell(2, 1)] = 0.0f;  // zero: dropped
+  m.normal_x[cell(2, 2)] = inf;             // dropped
+  const std::vector<std::uint8_t> wire = encode(m);
+  MapHandoff handoff(grid);
+  ASSERT_TRUE(handoff.receive(wire.data(), wire.size()));
+  ASSERT_TRUE(handoff.handOver());
+  EXPECT_EQ(handoff.counters().cells_sanitized, 10u);
+  const auto* map = static_cast<const GridMap*>(handoff.acquire());
+  ASSERT_NE(map, nullptr);
+  perceptive::app::MessageMapLayers layers;
+  ASSERT_TRUE(layers.resolve(*map));
+  const auto at = [&](int layer, int row, int col) { return map->at(layer, GridIndex{row, col}); };
+  for (int col = 0; col < 4; ++col) {
+    for (int l = 0; l < 6; ++l) EXPECT_TRUE(std::isnan(at(l, 0, col))) << "cell 0," << col << " layer " << l;
+  }
+  EXPECT_EQ(at(layers.score, 1, 0), 1.0f);
+  EXPECT_EQ(at(layers.score, 1, 1), 1.0f);
+  EXPECT_EQ(at(layers.score, 1, 2), 0.0f);
+  for (int col = 0; col < 3; ++col) {
+    EXPECT_TRUE(std::isnan(at(layers.normal_z, 2, col)));
+    EXPECT_TRUE(std::isfinite(at(layers.elevation, 2, col)));
+    const Eigen::Vector2d p = map->position(GridIndex{2, col});
+    const Eigen::Vector3d n = map->normal(p);  // from the heights: elevation = 0.1 x - 0.05 y + 0.2
+    EXPECT_NEAR(n.x(), -0.1 / std::sqrt(1.0125), 1e-5);
+    EXPECT_NEAR(n.z(), 1.0 / std::sqrt(1.0125), 1e-5);
+  }
+  // A good cell as sent.
+  EXPECT_EQ(at(layers.elevation, 5, 5), m.elevation[cell(5, 5)]);
+  EXPECT_EQ(at(layers.normal_z, 5, 5), m.normal_z[cell(5, 5)]);
+
+  // All NaN: handed over, nothing valid, nothing counted as corrupt (unknown is not corrupt).
+  msgs::elevation_map_t blank = makeMessage(grid, 8000, 0.0, 0.0);
+  for (std::vector<float>* l : {&blank.elevation, &blank.variance, &blank.score, &blank.normal_x, &blank.normal_y, &blank.normal_z}) {
+    std::fill(l->begin(), l->end(), nan);
+  }
+  const std::vector<std::uint8_t> blank_wire = encode(blank);
+  ASSERT_TRUE(handoff.receive(blank_wire.data(), blank_wire.size()));
+  ASSERT_TRUE(handoff.handOver());
+  EXPECT_EQ(handoff.counters().cells_sanitized, 10u);
+  const perceptive::Terrain* t = handoff.acquire();
+  ASSERT_NE(t, nullptr);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector2d p(-0.17 + 0.007 * k, 0.13 - 0.005 * k);
+    EXPECT_FALSE(t->isValid(p));
+    EXPECT_TRUE(std::isnan(t->height(p)));
+  }
+  EXPECT_EQ(t->maxHeightAlongSegment(Eigen::Vector2d(-0.2, 0.0), Eigen::Vector2d(0.2, 0.0)),
+            -std::numeric_limits<double>::infinity());
 }
 
 // The controller's hand-off: receive (size check, decode into the staging message), hand over (convert

@@ -569,6 +569,74 @@ TEST(LocomotionControllerTest, PerceptiveTickWithGridMapHandOffAndFootholdSearch
   EXPECT_GT(n.displaced_touchdowns, 0u);  // the score ridges move footholds off the nominal
 }
 
+// Issue #15, stale and bad maps. A map older than max_map_age_s (tick time − its stamp) is not used: the
+// ticks run blind, counted in map_stale_ticks, and the foothold provider gets no terrain (kNoTerrain: the
+// nominal footholds); a fresh map is used again at once. A map without any valid cell (all NaN) is used, the search falls back to the nominal
+// footholds, and the commands stay finite.
+TEST(LocomotionControllerTest, StaleMapRunsBlindAndAllNanMapFallsBackToNominal) {
+  LocomotionControllerParams p = harnessParams();
+  ASSERT_EQ(p.max_map_age_s, 0.5);  // config/controller.yaml
+  auto c = makeController(p);
+  LockstepPlanner planner(*c, 2);
+  const GridMap prototype(1.6, 1.6, 0.035, {"elevation", "score", "normal_x", "normal_y", "normal_z"});
+  LatestTerrain<GridMap> terrain(prototype);
+  FootholdSearchProvider provider(makeFootholdOptimizerParams(fixture().foothold, fixture().config.torso), 0.035,
+                                  c->params().foot_point_height_m);
+  c->setTerrainSource(&terrain);
+  c->setFootholdProvider(&provider);
+  const auto publish = [&terrain](float height, double stamp_s) {
+    GridMap& m = terrain.writeSlot();
+    const int e = m.layerIndex("elevation"), sc = m.layerIndex("score"), nz = m.layerIndex("normal_z");
+    m.fill(e, height);
+    m.fill(sc, std::isnan(height) ? height : 0.0f);
+    m.fill(nz, std::isnan(height) ? height : 1.0f);
+    terrain.publish(stamp_s);
+  };
+  JointCommand cmd;
+  OperatorCommand walk;
+  walk.vx_mps = 0.3;
+  c->reset(standingState(0.0));
+  publish(0.0f, 0.0);
+  // 0 .. 1.5 s: the map of t = 0 is fresh until 0.5 s, then stale.
+  int k = 1;
+  for (; k <= 600; ++k) ASSERT_EQ(lockstepTick(*c, planner, standingState(k * kDt), walk, cmd), ControlStatus::kOk);
+  const auto status = [](const LocomotionCounters& n, FootholdStatus s) {
+    return n.foothold_status_counts[static_cast<std::size_t>(s)];
+  };
+  LocomotionCounters n = c->counters();
+  EXPECT_EQ(n.map_stale_ticks, 400u);  // t in (0.5, 1.5]
+  EXPECT_EQ(n.terrain_ticks, 0u);      // balance starts at 1.0 s (stand-up): only stale ticks since
+  // The provider is asked without a terrain: every requested leg gets kNoTerrain (the nominal foothold).
+  EXPECT_EQ(status(n, FootholdStatus::kOk), 0u);
+  EXPECT_GT(status(n, FootholdStatus::kNoTerrain), 400u);
+  // A fresh map: used from the next tick on.
+  publish(0.0f, k * kDt);
+  const auto no_terrain = status(n, FootholdStatus::kNoTerrain);
+  for (const int end = k + 200; k < end; ++k) ASSERT_EQ(lockstepTick(*c, planner, standingState(k * kDt), walk, cmd), ControlStatus::kOk);
+  n = c->counters();
+  EXPECT_EQ(n.map_stale_ticks, 400u);
+  EXPECT_EQ(n.terrain_ticks, 200u);
+  EXPECT_EQ(status(n, FootholdStatus::kNoTerrain), no_terrain);
+  EXPECT_GT(status(n, FootholdStatus::kOk), 400u);
+  // All NaN, fresh: used, nothing on it is feasible, the footholds are the nominal ones and finite.
+  const auto ok_before = status(n, FootholdStatus::kOk);
+  EXPECT_GT(ok_before, 0u);
+  publish(std::numeric_limits<float>::quiet_NaN(), k * kDt);
+  for (const int end = k + 400; k < end; ++k) {
+    if ((end - k) % 66 == 0) publish(std::numeric_limits<float>::quiet_NaN(), k * kDt);
+    ASSERT_EQ(lockstepTick(*c, planner, standingState(k * kDt), walk, cmd), ControlStatus::kOk);
+    ASSERT_TRUE(cmd.tau_ff.allFinite() && cmd.q_des.allFinite() && cmd.qd_des.allFinite()) << "tick " << k;
+    for (const auto& f : c->footholds()) ASSERT_TRUE(f.allFinite()) << "tick " << k;
+  }
+  n = c->counters();
+  EXPECT_EQ(n.map_stale_ticks, 400u);
+  EXPECT_GT(n.touchdowns, 4u);
+  EXPECT_EQ(status(n, FootholdStatus::kOk), ok_before);
+  EXPECT_GT(status(n, FootholdStatus::kNoTerrain) + status(n, FootholdStatus::kNoFeasibleCell) - no_terrain, 400u);
+  EXPECT_EQ(n.invalid_states, 0u);
+  EXPECT_EQ(n.wbc_failures, 0u);
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Lockstep planning: the modelled latency and determinism
 

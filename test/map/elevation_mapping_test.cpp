@@ -172,6 +172,62 @@ TEST(ElevationMappingTest, InvalidOutOfRangeAndFootPointsAreRejected) {
   EXPECT_EQ(m.update(bad).rejected_invalid, 10u);
 }
 
+// Issue #15, bad input: an empty cloud, an all-NaN cloud, absurd points (1e30) and corrupt sensor poses
+// (the fuzzer's pose at 1e300 m wrote an infinite height; a zero or 1e30 quaternion) change nothing and are
+// counted; a good cloud after them is mapped as usual.
+TEST(ElevationMappingTest, EmptyAllNanAbsurdCloudsAndCorruptPosesLeaveTheMapUnchanged) {
+  ElevationMapping m(config());
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const auto known = [&] {
+    int n = 0;
+    const GridMap& g = m.map();
+    const int h = g.layerIndex(ElevationMapping::kElevation);
+    for (int ix = 0; ix < g.sizeX(); ++ix) {
+      for (int iy = 0; iy < g.sizeY(); ++iy) n += std::isfinite(g.at(h, {ix, iy})) ? 1 : 0;
+    }
+    return n;
+  };
+  // Empty: no points at all (and a null pointer with it).
+  PointCloudInput empty;
+  empty.p_WS = s.p_WS;
+  empty.q_WS = s.q_WS;
+  ElevationUpdateStats st = m.update(empty);
+  EXPECT_EQ(st.points, 0u);
+  EXPECT_EQ(st.used, 0u);
+  EXPECT_EQ(known(), 0);
+  // All NaN, and absurd but finite points (beyond max_range_m).
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> all_nan(3 * 500, nan);
+  st = integrate(m, s, all_nan, 0.1);
+  EXPECT_EQ(st.rejected_invalid, 500u);
+  EXPECT_EQ(known(), 0);
+  std::vector<float> absurd;
+  for (int k = 0; k < 100; ++k) absurd.insert(absurd.end(), {1e30f, -1e30f, 1e30f});
+  st = integrate(m, s, absurd, 0.2);
+  EXPECT_EQ(st.rejected_range, 100u);
+  EXPECT_EQ(known(), 0);
+  // Corrupt poses: the whole cloud is rejected, even though its points are good.
+  std::mt19937 rng(3);
+  const std::vector<float> good = cloud(s, [](double, double) { return 0.1; }, {-0.5, -0.5}, {0.5, 0.5}, 2000, m, rng);
+  const double huge = 1e300;
+  for (const Sensor& bad : {Sensor{Eigen::Vector3d(0.0, 0.0, huge), s.q_WS},
+                            Sensor{Eigen::Vector3d(2e4, 0.0, 1.0), s.q_WS},
+                            Sensor{s.p_WS, Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0)},
+                            Sensor{s.p_WS, Eigen::Quaterniond(1e30, 0.0, 0.0, 0.0)},
+                            Sensor{s.p_WS, Eigen::Quaterniond(huge, huge, huge, huge)}}) {
+    st = integrate(m, bad, good, 0.3);
+    EXPECT_EQ(st.rejected_invalid, 2000u) << bad.p_WS.transpose() << " / " << bad.q_WS.coeffs().transpose();
+    EXPECT_EQ(known(), 0);
+  }
+  // A slightly non-unit quaternion (norm 1.5) is a rotation as before: the cloud is used.
+  Sensor scaled = s;
+  scaled.q_WS.coeffs() *= 1.5;
+  st = integrate(m, scaled, good, 0.4);
+  EXPECT_EQ(st.rejected_invalid, 0u);
+  EXPECT_GT(known(), 500);
+  EXPECT_NEAR(m.map().height(Eigen::Vector2d(0.1, 0.1)), 0.1, 0.02);
+}
+
 TEST(ElevationMappingTest, PointsOnABodyCapsuleAreRejectedTheGroundBelowItIsKept) {
   // A leg link 0.3-0.6 m above the ground in view (a vertical capsule of radius 4 cm at (0.2, 0)): its
   // surface points are rejected (within radius + body_margin_m); the ground below it is mapped.

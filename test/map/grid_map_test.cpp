@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <utility>
@@ -204,6 +205,59 @@ TEST(GridMapTest, LineVisitsEveryCellTheSegmentCrossesAndNoOther) {
       ASSERT_LT(segmentSquareDistance(a, b, c0, r), 1e-4 * r) << "visited cell " << ix << "," << iy << " off the segment";
     }
   }
+}
+
+// Issue #15 (found by fuzz_map_handoff): far finite positions (1e60 m, +-1.7e308 m) once overflowed the
+// int cell of the line walk (undefined behaviour) and would have walked ~1e61 cells. The line is now
+// clipped to the map first, the circle's and submap's cells clamped: a far end point gives the cells of
+// the same segment ending just beyond the map, a region far away visits nothing, one that covers the
+// map visits every cell once.
+TEST(GridMapTest, FarQueriesAreClippedToTheMapAndVisitTheSameCells) {
+  GridMap m(1.05, 1.05, 0.035, {"elevation"});
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> u(-0.5, 0.5), ang(-M_PI, M_PI);
+  const auto cells = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    std::set<std::pair<int, int>> got;
+    int visits = 0;
+    m.forEachOnLine(a, b, [&](const GridIndex& i) {
+      ++visits;
+      got.insert({i.ix, i.iy});
+    });
+    EXPECT_EQ(static_cast<std::size_t>(visits), got.size());
+    return got;
+  };
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d a(u(rng), u(rng));
+    const double t = ang(rng);
+    const Eigen::Vector2d dir(std::cos(t), std::sin(t));
+    // The far end 1e60 m away along dir, the near one 3 m away (beyond the 1.05 m map): same cells.
+    const Eigen::Vector2d far = a + 1e60 * dir, near = a + 3.0 * dir;
+    EXPECT_EQ(cells(a, far), cells(a, near)) << "k = " << k;
+    EXPECT_EQ(cells(far, a), cells(near, a)) << "k = " << k;
+  }
+  // Through the map from one end of the doubles to the other (the difference overflows a double).
+  const double big = std::numeric_limits<double>::max();
+  const auto through = cells(Eigen::Vector2d(-big, 0.01), Eigen::Vector2d(big, 0.01));
+  EXPECT_EQ(static_cast<int>(through.size()), m.sizeX());  // one row of cells (0.01 lost in -big + 0.01: y = 0)
+  EXPECT_TRUE(cells(Eigen::Vector2d(1e60, 1e60), Eigen::Vector2d(2e60, 1e60)).empty());
+  EXPECT_TRUE(cells(Eigen::Vector2d(1e60, -big), Eigen::Vector2d(1e60, big)).empty());
+
+  int n = 0;
+  m.forEachInCircle(Eigen::Vector2d(1e60, 0.0), 0.2, [&](const GridIndex&) { ++n; });
+  EXPECT_EQ(n, 0);
+  m.forEachInCircle(Eigen::Vector2d(0.0, 0.0), 1e60, [&](const GridIndex&) { ++n; });
+  EXPECT_EQ(n, m.sizeX() * m.sizeY());
+  n = 0;
+  m.forEachInSubmap(Eigen::Vector2d(-big, -big), Eigen::Vector2d(big, big), [&](const GridIndex&) { ++n; });
+  EXPECT_EQ(n, m.sizeX() * m.sizeY());
+  n = 0;
+  m.forEachInSubmap(Eigen::Vector2d(1e60, 1e60), Eigen::Vector2d(2e60, 2e60), [&](const GridIndex&) { ++n; });
+  EXPECT_EQ(n, 0);
+  // The Terrain query on the line: -inf (nothing valid on a far segment), finite through the map.
+  m.fill(m.layerIndex("elevation"), 0.25f);
+  EXPECT_EQ(m.maxHeightAlongSegment(Eigen::Vector2d(1e60, 1e60), Eigen::Vector2d(2e60, 1e60)),
+            -std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(m.maxHeightAlongSegment(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1e300, 1e300)), 0.25);
 }
 
 TEST(GridMapTest, TerrainQueriesMatchAnalyticTerrainsSampledIntoTheGrid) {

@@ -2,7 +2,8 @@
 // malloc directly, not operator new).
 //  * Plain builds: the executable defines the malloc family, forwarding to glibc's __libc_* entry
 //    points; symbol interposition routes libstdc++'s operator new and every shared library's malloc here.
-//  * AddressSanitizer builds: ASan owns malloc, so we count through its documented allocation hook.
+//  * AddressSanitizer and ThreadSanitizer builds: the sanitizer owns malloc (our definitions would bypass
+//    it: the TSan test executables crashed at start), so we count through its documented allocation hook.
 #include "alloc_counter.hpp"
 
 #include <atomic>
@@ -17,7 +18,7 @@ inline void noteAllocation() {
 }
 }  // namespace
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
                                                          void (*free_hook)(const volatile void*));
 namespace {

@@ -133,6 +133,7 @@ struct LocomotionCounters {
   std::array<std::uint64_t, kLatencyBins> plan_latency_ticks_histogram{};
   std::uint64_t plan_latency_ticks_max = 0;
   std::uint64_t terrain_ticks = 0;  ///< balance ticks that had a terrain from the TerrainSource
+  std::uint64_t map_stale_ticks = 0;  ///< ticks whose terrain was older than max_map_age_s (run blind)
   /// Foothold provider: per status, the leg-ticks it returned that status for (index: FootholdStatus).
   std::array<std::uint64_t, kNumFootholdStatus> foothold_status_counts{};
   std::uint64_t foothold_provider_calls = 0;  ///< ticks the provider was called

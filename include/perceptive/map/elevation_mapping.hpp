@@ -8,7 +8,7 @@
 /// One update, for a cloud of points p_S in the sensor frame S with the sensor pose (p_WS, R_WS):
 ///  1. Process noise: every known cell's variance grows by process_noise · Δt; a cell whose variance
 ///     exceeds variance.max_m2 becomes unknown (NaN).
-///  2. Point rejection: non-finite points; points whose distance from the sensor is outside
+///  2. Point rejection: the whole cloud if its sensor pose is corrupt (kMaxSensorDistance_m); non-finite points; points whose distance from the sensor is outside
 ///     [min_range_m, max_range_m]; points within foot_rejection_radius_m of a given robot body point
 ///     (feet and knees: the paper's spikes when walking down); points within body_margin_m of a given
 ///     body capsule (the legs' links: a front thigh in view when the body pitches up a stair once put a
@@ -91,6 +91,11 @@ class ElevationMapping {
  public:
   /// Body capsules beyond this many are ignored (four legs, up to eight thigh and eight shank shapes each).
   static constexpr std::size_t kMaxBodyCapsules = 64;
+  /// A sensor pose is corrupt, and its whole cloud rejected (rejected_invalid), if its position is
+  /// non-finite or farther than this from the origin of W, or its quaternion is non-finite or its norm lies
+  /// outside [0.5, 2] (the controller's state check). Beyond 10 km the float layers could not hold a height
+  /// to a millimetre; the fuzzer found a pose at 1e300 m that wrote an infinite height (issue #15).
+  static constexpr double kMaxSensorDistance_m = 1e4;
   /// Layer names of the map.
   static constexpr const char* kElevation = "elevation";
   static constexpr const char* kVariance = "variance";

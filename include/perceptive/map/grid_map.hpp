@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -143,7 +144,9 @@ class GridMap final : public Terrain {
 
  private:
   // Global lattice cell of a coordinate (floor(x / r)); callers check finiteness.
-  int cellOf(double x) const noexcept { return static_cast<int>(std::floor(x / res_)); }
+  // Global cell of coordinate x, clamped to +-1.1e9 cells (the map's corner stays within +-1e9, moveTo), so
+  // that a far finite query (1e60 m: the fuzzer's) neither overflows the int nor the index differences.
+  int cellOf(double x) const noexcept { return static_cast<int>(std::clamp(std::floor(x / res_), -1.1e9, 1.1e9)); }
   void clearColumns(int gx_begin, int gx_end) noexcept;  // global x cells [begin, end), all y
   void clearRows(int gy_begin, int gy_end) noexcept;     // global y cells [begin, end), all x
   float elevationAt(const GridIndex& i) const noexcept {
@@ -194,9 +197,78 @@ void GridMap::forEachInSubmap(const Eigen::Vector2d& min_W, const Eigen::Vector2
 template <typename F>
 void GridMap::forEachOnLine(const Eigen::Vector2d& a_W, const Eigen::Vector2d& b_W, F&& f) const {
   if (!a_W.allFinite() || !b_W.allFinite()) return;
-  // Cell traversal of Amanatides & Woo in global lattice coordinates, visiting both neighbours when the
-  // segment crosses a lattice corner exactly (supercover). Coordinates are in cells.
-  const double ax = a_W.x() / res_, ay = a_W.y() / res_, bx = b_W.x() / res_, by = b_W.y() / res_;
+  // Coordinates in cells. The segment is first clipped (Liang & Barsky) to the map grown by two cells: no
+  // cell outside the map is visited anyway, and a far end point (the fuzzer's 1e60 m) neither overflows the
+  // int cells nor walks billions of cells. Inside the map the clipped segment crosses the same cells.
+  // The clip runs in long double (x86-64: 64-bit mantissa, 15-bit exponent), in which neither the division
+  // by the resolution nor the difference of two finite doubles overflows. A clipped end point lies exactly
+  // on the box side that clipped it; its other coordinate is taken from the nearer end of the segment
+  // (Liang & Barsky run from both ends), so that a far end point (1e60) does not cancel the near one away.
+  double ax, ay, bx, by;
+  {
+    using LD = long double;
+    const LD r = res_;
+    const LD p0[2] = {a_W.x() / r, a_W.y() / r}, p1[2] = {b_W.x() / r, b_W.y() / r};
+    const LD d[2] = {p1[0] - p0[0], p1[1] - p0[1]};
+    const LD lo[2] = {ox_ - 2.0L, oy_ - 2.0L}, hi[2] = {static_cast<LD>(ox_) + nx_ + 2.0L, static_cast<LD>(oy_) + ny_ + 2.0L};
+    struct Clip {
+      LD t0 = 0.0L, t1 = 1.0L;    // parameters of the part inside the box
+      int k0 = -1, k1 = -1;       // the coordinate whose side set t0 / t1 (-1: the segment's own end)
+      LD side0 = 0.0L, side1 = 0.0L;
+    };
+    // Along o + t (sign d).
+    const auto clip = [&](const LD* o, LD sign, Clip& c) {
+      for (int k = 0; k < 2; ++k) {
+        const LD e = sign * d[k];
+        if (e == 0.0L) {
+          if (o[k] < lo[k] || o[k] > hi[k]) return false;
+          continue;
+        }
+        const LD t_lo = (lo[k] - o[k]) / e, t_hi = (hi[k] - o[k]) / e;
+        const bool lo_first = e > 0.0L;  // not t_lo < t_hi: far away both round to the same parameter
+        const LD ta = lo_first ? t_lo : t_hi, tb = lo_first ? t_hi : t_lo;
+        if (ta > c.t0) {
+          c.t0 = ta;
+          c.k0 = k;
+          c.side0 = lo_first ? lo[k] : hi[k];
+        }
+        if (tb < c.t1) {
+          c.t1 = tb;
+          c.k1 = k;
+          c.side1 = lo_first ? hi[k] : lo[k];
+        }
+        if (c.t0 > c.t1) return false;
+      }
+      return true;
+    };
+    Clip f, g;  // from a forward, from b backward (g's parameters u = 1 - t)
+    if (!clip(p0, 1.0L, f) || !clip(p1, -1.0L, g)) return;
+    // Unclipped end points keep exactly the double quotient of the unclipped traversal. A clipped one is
+    // computed from the clip run from its nearer end (which also decides the side it lies on).
+    double out[2][2] = {{a_W.x() / res_, a_W.y() / res_}, {b_W.x() / res_, b_W.y() / res_}};
+    const auto inside = [&](const LD* p) { return p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1]; };
+    const auto place = [&](double* q, LD t, int k_side, LD side, const LD* o, LD sign) {
+      for (int k = 0; k < 2; ++k) q[k] = static_cast<double>(k == k_side ? side : o[k] + sign * t * d[k]);
+    };
+    if (!inside(p0)) {  // the entry point
+      if (f.t0 <= 0.5L) {
+        place(out[0], f.t0, f.k0, f.side0, p0, 1.0L);
+      } else {
+        place(out[0], g.t1, g.k1, g.side1, p1, -1.0L);
+      }
+    }
+    if (!inside(p1)) {  // the exit point
+      if (g.t0 <= 0.5L) {
+        place(out[1], g.t0, g.k0, g.side0, p1, -1.0L);
+      } else {
+        place(out[1], f.t1, f.k1, f.side1, p0, 1.0L);
+      }
+    }
+    ax = out[0][0];
+    ay = out[0][1];
+    bx = out[1][0];
+    by = out[1][1];
+  }
   int gx = static_cast<int>(std::floor(ax)), gy = static_cast<int>(std::floor(ay));
   const int gx_end = static_cast<int>(std::floor(bx)), gy_end = static_cast<int>(std::floor(by));
   const double dx = bx - ax, dy = by - ay;
