@@ -85,7 +85,9 @@ locomotion:
   settle_duration_s: 0.5         # WBC standing before the gait may start
   plan_every_n_ticks: 8          # ZMP plan request period (8 ticks at 400 Hz = 50 Hz)
   max_plan_age_s: 0.3            # older plans are stale (fallback COM reference)
-  max_map_age_s: 0.5             # an older map is not used: blind footholds and swings (0: never stale)
+  max_map_age_s: 2.0             # an older map is not used: blind footholds and swings (0: never stale).
+                                 # 2 s = 12 camera periods: the mapper is gone, not a few clouds late or
+                                 # lost (0.5 s turned half-dropped clouds into blind steps on the stairs)
   max_plan_deviation_m: 0.15     # plans this far from the measured COM are rejected
   plan_merge_s: 0.005            # support-phase boundaries closer than this merge
   max_linear_acceleration_mps2: 1.0   # command smoothing

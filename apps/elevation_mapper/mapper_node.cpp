@@ -168,7 +168,7 @@ void MapperNode::receiveCloud(const void* data, std::size_t size) noexcept {
 bool MapperNode::mapLatest() noexcept {
   if (!clouds_.fetch()) return false;
   const CloudSlot& slot = clouds_.read();
-  if (slot.seq > mapped_seq_ + 1) clouds_superseded_ += slot.seq - mapped_seq_ - 1;
+  if (slot.seq > mapped_seq_ + 1) clouds_superseded_.fetch_add(slot.seq - mapped_seq_ - 1, std::memory_order_relaxed);
   mapped_seq_ = slot.seq;
   const perceptive_lcm::point_cloud_t& c = slot.cloud;
 
@@ -199,25 +199,27 @@ bool MapperNode::mapLatest() noexcept {
   layers_.compute(mapping_.map());  // in-painting, normals, slope, eq. (5) score
   const std::int64_t t1 = monotonicNs();
   update_us_.add(1e-3 * static_cast<double>(t1 - t0));
-  ++map_updates_;
-  points_received_ += st.points;
-  points_used_ += st.used;
-  points_body_ += st.rejected_body;
-  points_range_ += st.rejected_range;
-  points_invalid_ += st.rejected_invalid;
-  points_off_map_ += st.off_map;
-  drift_offset_abs_max_m_ = std::max(drift_offset_abs_max_m_, std::abs(st.drift_offset_m));
-  drift_offset_sum_m_ += st.drift_offset_m;
-  drift_correction_sum_m_ += st.drift_correction_m;
-  if (st.drift_rejected) ++drift_rejected_;
+  constexpr auto kRelaxed = std::memory_order_relaxed;
+  points_received_.fetch_add(st.points, kRelaxed);
+  points_used_.fetch_add(st.used, kRelaxed);
+  points_body_.fetch_add(st.rejected_body, kRelaxed);
+  points_range_.fetch_add(st.rejected_range, kRelaxed);
+  points_invalid_.fetch_add(st.rejected_invalid, kRelaxed);
+  points_off_map_.fetch_add(st.off_map, kRelaxed);
+  // One writer (this thread): load + store is exact.
+  drift_offset_abs_max_m_.store(std::max(drift_offset_abs_max_m_.load(kRelaxed), std::abs(st.drift_offset_m)), kRelaxed);
+  drift_offset_sum_m_.store(drift_offset_sum_m_.load(kRelaxed) + st.drift_offset_m, kRelaxed);
+  drift_correction_sum_m_.store(drift_correction_sum_m_.load(kRelaxed) + st.drift_correction_m, kRelaxed);
+  if (st.drift_rejected) drift_rejected_.fetch_add(1, kRelaxed);
+  map_updates_.fetch_add(1, kRelaxed);
 
   gridMapToMessage(mapping_.map(), source_, c.utime, out_);  // same size every time: no allocation
   const int size = out_.encode(out_buffer_.data(), 0, static_cast<int>(out_buffer_.size()));
   if (size < 0 || lcm_publish(lcm_.getUnderlyingLCM(), lcm_channels::ELEVATION_MAP, out_buffer_.data(),
                               static_cast<unsigned int>(size)) != 0) {
-    ++publish_errors_;
+    publish_errors_.fetch_add(1, std::memory_order_relaxed);
   } else {
-    ++maps_published_;
+    maps_published_.fetch_add(1, std::memory_order_relaxed);
   }
   cycle_us_.add(1e-3 * static_cast<double>(monotonicNs() - t0));
   return true;
@@ -243,18 +245,18 @@ MapperCounters MapperNode::counters() const {
   c.clouds_received = clouds_received_.load();
   c.clouds_over_bound = clouds_over_bound_.load();
   c.clouds_decode_errors = clouds_decode_errors_.load();
-  c.clouds_superseded = clouds_superseded_;
-  c.map_updates = map_updates_;
-  c.maps_published = maps_published_;
-  c.publish_errors = publish_errors_;
+  c.clouds_superseded = clouds_superseded_.load();
+  c.map_updates = map_updates_.load();
+  c.maps_published = maps_published_.load();
+  c.publish_errors = publish_errors_.load();
   c.states_received = states_received_.load();
   c.state_exact = state_exact_.load();
   c.state_older = state_older_.load();
   c.state_none = state_none_.load();
-  c.drift_offset_abs_max_m = drift_offset_abs_max_m_;
-  c.drift_offset_sum_m = drift_offset_sum_m_;
-  c.drift_correction_sum_m = drift_correction_sum_m_;
-  c.drift_rejected = drift_rejected_;
+  c.drift_offset_abs_max_m = drift_offset_abs_max_m_.load();
+  c.drift_offset_sum_m = drift_offset_sum_m_.load();
+  c.drift_correction_sum_m = drift_correction_sum_m_.load();
+  c.drift_rejected = drift_rejected_.load();
   return c;
 }
 
@@ -273,8 +275,9 @@ Json MapperNode::summaryJson() const {
   j["max_point_cloud_points"] = max_points_;
   j["map_update_ms"] = percentiles(update_us_);
   j["map_cycle_ms"] = percentiles(cycle_us_);
-  j["points"] = {{"received", points_received_}, {"used", points_used_},       {"rejected_body", points_body_},
-                 {"rejected_range", points_range_}, {"rejected_invalid", points_invalid_}, {"off_map", points_off_map_}};
+  j["points"] = {{"received", points_received_.load()},       {"used", points_used_.load()},
+                 {"rejected_body", points_body_.load()},       {"rejected_range", points_range_.load()},
+                 {"rejected_invalid", points_invalid_.load()}, {"off_map", points_off_map_.load()}};
   j["drift"] = {{"offset_abs_max_m", c.drift_offset_abs_max_m},
                 {"offset_mean_m", c.map_updates > 0 ? Json(c.drift_offset_sum_m / static_cast<double>(c.map_updates))
                                                     : Json(nullptr)},

@@ -115,6 +115,7 @@ class MapperNode {
   /// thread calls it). Returns whether it mapped a cloud.
   bool mapLatest() noexcept;
 
+  /// The counters so far; any thread, also while the mapping thread runs (each field is atomic on its own).
   MapperCounters counters() const;
   /// Update times (ElevationMapping::update + TerrainLayers::compute) and whole cycles (+ conversion and
   /// publish) [µs].
@@ -125,6 +126,7 @@ class MapperNode {
   /// The summary JSON: counters, map_update_ms / map_cycle_ms {p50, max} (null before any update),
   /// points {received, used, rejected_body, rejected_range, rejected_invalid, off_map} summed over updates,
   /// drift {offset_abs_max_m, offset_mean_m, correction_sum_m, rejected} (Sec. III drift compensation).
+  /// After stop() (the histograms are the mapping thread's).
   Json summaryJson() const;
 
  private:
@@ -150,17 +152,19 @@ class MapperNode {
   perceptive_lcm::robot_state_t state_scratch_{};
   std::uint64_t cloud_seq_ = 0;
   std::uint64_t mapped_seq_ = 0;
-  double drift_offset_abs_max_m_ = 0.0, drift_offset_sum_m_ = 0.0, drift_correction_sum_m_ = 0.0;
-  std::uint64_t drift_rejected_ = 0;
+  // Written by the mapping thread only, read by counters() from any thread (atomics, relaxed: ThreadSanitizer
+  // found the plain counters read while the thread wrote them, issue #15).
+  std::atomic<double> drift_offset_abs_max_m_{0.0}, drift_offset_sum_m_{0.0}, drift_correction_sum_m_{0.0};
+  std::atomic<std::uint64_t> drift_rejected_{0};
   perceptive_lcm::elevation_map_t out_{};
   std::vector<std::uint8_t> out_buffer_;
   LatencyHistogram update_us_{50.0, 3.0e7};  // 50 µs bins up to 30 s (a Debug + ASan build takes ~4 s)
   LatencyHistogram cycle_us_{50.0, 3.0e7};
   std::atomic<std::uint64_t> clouds_received_{0}, clouds_over_bound_{0}, clouds_decode_errors_{0};
   std::atomic<std::uint64_t> states_received_{0}, state_exact_{0}, state_older_{0}, state_none_{0};
-  std::uint64_t clouds_superseded_ = 0, map_updates_ = 0, maps_published_ = 0, publish_errors_ = 0;
-  std::uint64_t points_received_ = 0, points_used_ = 0, points_body_ = 0, points_range_ = 0, points_invalid_ = 0,
-                points_off_map_ = 0;
+  std::atomic<std::uint64_t> clouds_superseded_{0}, map_updates_{0}, maps_published_{0}, publish_errors_{0};
+  std::atomic<std::uint64_t> points_received_{0}, points_used_{0}, points_body_{0}, points_range_{0},
+      points_invalid_{0}, points_off_map_{0};
   lcm::Subscription* cloud_sub_ = nullptr;
   lcm::Subscription* state_sub_ = nullptr;
   sem_t wake_{};

@@ -11,6 +11,8 @@
 # stand and turning-in-place trials make no progress toward a goal by design, so they run with the
 # simulator's stuck detection off (--stuck-window 0) and must end by time; real time: no overruns (the
 # controller thread pinned to CPU 1; lockstep has no deadline, so its reports carry no overruns).
+# EXTRA_ARGS (environment): run_trial arguments added to every trial, e.g. the simulator's more honest
+# robot of issue #15: EXTRA_ARGS="--sim-arg --actuator-model --sim-arg on --sim-arg --command-latency --sim-arg 1".
 # Names: --controller perceptive|blind is the pipeline, --controller-kind trot|stand the controller. The camera is off: the blind trot does not use it.
 set -u
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -61,7 +63,7 @@ n_all=0
 for t in "${TRIALS[@]}"; do
   IFS='|' read -r name expect args <<< "$t"
   # shellcheck disable=SC2086
-  "$RUN" --controller-kind trot --sim-arg --camera --sim-arg off $args --report "$OUT/$name.json" \
+  "$RUN" --controller-kind trot --sim-arg --camera --sim-arg off $args ${EXTRA_ARGS:-} --report "$OUT/$name.json" \
     > /dev/null 2> "$OUT/$name.log"
   n_all=$((n_all + 1))
   if python3 - "$OUT/$name.json" "$name" "$expect" <<'PY'; then n_ok=$((n_ok + 1)); else all_ok=1; fi

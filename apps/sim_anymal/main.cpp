@@ -310,6 +310,22 @@ int main(int argc, char** argv) {
         app::Json json = summaryJson(summary);
         json["scene"] = describeScene(scene);  // the drawn terrain of a random family, for the report
         json["video"] = video_recorder ? videoJson(video, video_recorder->stats()) : app::Json(nullptr);
+        // What was injected (issue #15), so that a report says which robot and faults it measured.
+        const SimCoreConfig& cc = core_config;
+        json["robot_model"] = {
+            {"actuator_model", actuator},
+            {"torque_speed_limit", cc.torque_speed_limit},
+            {"no_load_speed_radps", cc.torque_speed_limit ? app::Json(cc.no_load_speed_radps) : app::Json(nullptr)},
+            {"actuator_time_constant_s", cc.actuator_time_constant_s},
+            {"command_latency_ticks", cc.command_latency_ticks}};
+        json["faults"] = {
+            {"drift_z_mps", cc.drift_z_mps},
+            {"pushes", static_cast<int>(cc.pushes.size())},
+            {"friction", cc.friction > 0.0 ? app::Json(cc.friction) : app::Json(nullptr)},
+            {"payload_kg", payload.mass_kg},
+            {"payload_p_B", app::Json::array({payload.p_B.x(), payload.p_B.y(), payload.p_B.z()})},
+            {"depth_noise_scale", depth_noise_scale},
+            {"cloud_drop_probability", run.cloud_drop_probability}};
         app::writeJsonFile(summary_file, json);
       } catch (const std::exception& e) {
         throw ConfigError(std::string("--summary: ") + e.what());

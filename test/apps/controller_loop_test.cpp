@@ -22,12 +22,14 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "app_config.hpp"
 #include "channels.hpp"
 #include "control_tick.hpp"
 #include "controller_node.hpp"
 #include "json_file.hpp"
 #include "latency_stats.hpp"
 #include "lcm_convert.hpp"
+#include "perceptive/common/errors.hpp"
 #include "perceptive/config/robot_config.hpp"
 #include "perceptive/control/stand_controller.hpp"
 #include "perceptive/model/robot_model.hpp"
@@ -227,6 +229,35 @@ msgs::robot_state_t fakeState(std::int64_t seq, double t) {
   }
   s.contact[0] = s.contact[3] = 1;
   return s;
+}
+
+// config/apps.yaml (apps/common/app_config.hpp): the shipped values, and errors that name file and key.
+TEST(AppConfigTest, ShippedValuesAndErrorsNameFileAndKey) {
+  const perceptive::app::AppConfig c = perceptive::app::loadAppConfig(kRoot + "/config/apps.yaml");
+  EXPECT_EQ(c.max_point_cloud_points, 407040);
+  EXPECT_EQ(c.lockstep_map_latency_s, 0.03);
+  EXPECT_EQ(c.lockstep_controller_map_timeout_s, 2.0);
+  EXPECT_EQ(c.realtime_stale_state_hold_ticks, 20);
+  std::ifstream in(kRoot + "/config/apps.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string path = "/tmp/perceptive_app_config_test_" + std::to_string(::getpid()) + ".yaml";
+  const auto expectError = [&](const std::string& body, const std::string& what) {
+    std::ofstream(path) << body;
+    try {
+      (void)perceptive::app::loadAppConfig(path);
+      ADD_FAILURE() << "no error for " << what;
+    } catch (const perceptive::ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  const std::size_t at = text.find("stale_state_hold_ticks: 20");
+  ASSERT_NE(at, std::string::npos);
+  std::string negative = text;
+  negative.replace(at, std::string("stale_state_hold_ticks: 20").size(), "stale_state_hold_ticks: -1");
+  expectError(negative, "realtime.stale_state_hold_ticks");
+  expectError(text.substr(0, text.find("realtime:")), "realtime");
+  std::remove(path.c_str());
 }
 
 TEST(ControlTickTest, DecodeEncodeRoundTripTheProtocolFields) {

@@ -11,6 +11,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -236,6 +237,49 @@ TEST(MapHandoff, CorruptCellsAreMadeUnknownOrRepairedAndCounted) {
 // The controller's hand-off: receive (size check, decode into the staging message), hand over (convert
 // into the triple buffer's write slot, publish) and the tick's acquire allocate nothing, from the first
 // map on; the acquired terrain holds the message's heights and its utime.
+// Issue #15 (ThreadSanitizer, ./run.sh tsan): the real-time hand-off. The LCM thread receives and hands
+// over maps (every cell of map k holds k) while the tick's thread acquires and reads whole maps: a map the
+// tick holds is never written (all its cells hold one k, the one of its utime), and k never goes back.
+TEST(MapHandoff, TickThreadNeverSeesAMapBeingWritten) {
+  const GridConfig grid = smallGrid();
+  MapHandoff handoff(grid);
+  constexpr int kMaps = 400;
+  std::vector<std::vector<std::uint8_t>> wire;
+  for (int k = 1; k <= kMaps; ++k) {
+    msgs::elevation_map_t m = makeMessage(grid, 1000 * k, 0.0, 0.0);
+    std::fill(m.elevation.begin(), m.elevation.end(), static_cast<float>(k));
+    std::fill(m.variance.begin(), m.variance.end(), 1e-4f);  // also in makeMessage's unknown cell
+    wire.push_back(encode(m));
+  }
+  std::atomic<bool> done{false};
+  std::thread producer([&] {
+    for (const auto& b : wire) {
+      handoff.receive(b.data(), b.size());
+      handoff.handOver();
+    }
+    done.store(true);
+  });
+  int last = 0, reads = 0, torn = 0;
+  while (!done.load() || reads < 10) {
+    const auto* map = static_cast<const GridMap*>(handoff.acquire());
+    if (map == nullptr) continue;
+    ++reads;
+    const int e = map->layerIndex("elevation");
+    const float k = map->at(e, GridIndex{0, 0});
+    for (int ix = 0; ix < map->sizeX(); ++ix)
+      for (int iy = 0; iy < map->sizeY(); ++iy) torn += map->at(e, GridIndex{ix, iy}) != k ? 1 : 0;
+    EXPECT_EQ(handoff.acquiredUtime(), 1000 * static_cast<std::int64_t>(k));
+    EXPECT_GE(static_cast<int>(k), last);
+    last = static_cast<int>(k);
+  }
+  producer.join();
+  EXPECT_EQ(torn, 0);
+  EXPECT_EQ(handoff.counters().handed_over, static_cast<std::uint64_t>(kMaps));
+  const auto* final_map = static_cast<const GridMap*>(handoff.acquire());
+  ASSERT_NE(final_map, nullptr);
+  EXPECT_EQ(final_map->at(final_map->layerIndex("elevation"), GridIndex{4, 4}), static_cast<float>(kMaps));
+}
+
 TEST(MapHandoff, ReceiveHandOverAndAcquireDoNotAllocate) {
   const GridConfig grid = smallGrid();
   MapHandoff handoff(grid);

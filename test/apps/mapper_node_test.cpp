@@ -4,6 +4,7 @@
 // decoded into a reused slot without allocating; latest cloud wins (superseded clouds counted); the feet
 // and knees computed from a robot state with the library's kinematics agree with MuJoCo's foot geoms and
 // points on the feet are not mapped; the published message carries the cloud's capture time.
+#include <perceptive_lcm/elevation_map_t.hpp>
 #include <perceptive_lcm/point_cloud_t.hpp>
 #include <perceptive_lcm/robot_state_t.hpp>
 
@@ -11,13 +12,16 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "channels.hpp"
 #include "lcm_bounds.hpp"
 #include "mapper_node.hpp"
 #include "perceptive/config/foothold_config.hpp"
@@ -235,6 +239,54 @@ TEST(MapperNode, FeetFromTheStateAgreeWithMujocoAndFootPointsAreNotMapped) {
       EXPECT_NEAR(h, 0.0f, 1e-4f) << leg;
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Issue #15 (ThreadSanitizer, ./run.sh tsan): the node's own mapping thread. Clouds go over memq:// and are
+// dispatched by lcm.handle() on this thread (the node's LCM thread in the app); the mapping thread takes
+// them from the lock-free slot, maps and publishes. Every cloud is mapped or counted as superseded, and the
+// maps published carry the clouds' capture times.
+TEST(MapperNode, MappingThreadMapsTheCloudsOfTheLcmThread) {
+  Fixture f;
+  MapperNode node(f.lcm, f.mapping, f.foothold, f.model, 4000);
+  std::vector<std::int64_t> map_utimes;
+  struct Sink {
+    std::vector<std::int64_t>* utimes;
+    void onMap(const lcm::ReceiveBuffer*, const std::string&, const perceptive_lcm::elevation_map_t* m) {
+      utimes->push_back(m->utime);
+    }
+  } sink{&map_utimes};
+  lcm::Subscription* sub = f.lcm.subscribe(perceptive::lcm_channels::ELEVATION_MAP, &Sink::onMap, &sink);
+  node.start();
+  constexpr int kClouds = 30;
+  for (int k = 0; k < kClouds; ++k) {
+    const msgs::point_cloud_t c = groundCloud(100000 * (k + 1), 2000);
+    f.lcm.publish(perceptive::lcm_channels::POINT_CLOUD, &c);
+    while (f.lcm.handleTimeout(0) > 0) {
+    }
+    if (k % 3 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  // Wait (bounded) for the mapping thread to drain the last slot, then collect its maps.
+  for (int i = 0; i < 400; ++i) {
+    const perceptive::app::MapperCounters c = node.counters();
+    if (c.map_updates + c.clouds_superseded >= static_cast<std::uint64_t>(kClouds)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  node.stop();
+  while (f.lcm.handleTimeout(0) > 0) {
+  }
+  f.lcm.unsubscribe(sub);
+  const perceptive::app::MapperCounters c = node.counters();
+  EXPECT_EQ(c.clouds_received, static_cast<std::uint64_t>(kClouds));
+  EXPECT_EQ(c.map_updates + c.clouds_superseded, static_cast<std::uint64_t>(kClouds));
+  EXPECT_GT(c.map_updates, 0u);
+  EXPECT_EQ(c.maps_published, c.map_updates);
+  ASSERT_EQ(map_utimes.size(), c.maps_published);
+  EXPECT_TRUE(std::is_sorted(map_utimes.begin(), map_utimes.end()));
+  EXPECT_EQ(map_utimes.back(), 100000 * kClouds);  // the last cloud is never superseded
 }
 
 }  // namespace

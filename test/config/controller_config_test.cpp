@@ -50,6 +50,7 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_EQ(l.settle_duration_s, 0.5);
   EXPECT_EQ(l.plan_every_n_ticks, 8);
   EXPECT_EQ(l.max_plan_age_s, 0.3);
+  EXPECT_EQ(l.max_map_age_s, 2.0);
   EXPECT_EQ(l.max_plan_deviation_m, 0.15);
   EXPECT_EQ(l.plan_merge_s, 0.005);
   EXPECT_EQ(l.max_linear_acceleration_mps2, 1.0);

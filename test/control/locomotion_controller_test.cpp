@@ -575,7 +575,8 @@ TEST(LocomotionControllerTest, PerceptiveTickWithGridMapHandOffAndFootholdSearch
 // footholds, and the commands stay finite.
 TEST(LocomotionControllerTest, StaleMapRunsBlindAndAllNanMapFallsBackToNominal) {
   LocomotionControllerParams p = harnessParams();
-  ASSERT_EQ(p.max_map_age_s, 0.5);  // config/controller.yaml
+  EXPECT_EQ(p.max_map_age_s, 2.0);  // config/controller.yaml
+  p.max_map_age_s = 0.5;            // a shorter threshold keeps the test short
   auto c = makeController(p);
   LockstepPlanner planner(*c, 2);
   const GridMap prototype(1.6, 1.6, 0.035, {"elevation", "score", "normal_x", "normal_y", "normal_z"});

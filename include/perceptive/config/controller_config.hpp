@@ -127,7 +127,7 @@ struct LocomotionConfig {
   /// A terrain (map) older than this is not used [s], >= 0, 0 = never: tick time − the terrain's capture
   /// time (TerrainSource::acquiredStampS). The tick then runs blind: nominal footholds on the stance feet's
   /// plane, the blind swing height, world-z friction cones; counted in map_stale_ticks (issue #15).
-  double max_map_age_s = 0.5;
+  double max_map_age_s = 2.0;
   double max_plan_deviation_m = 0.15;  ///< plan COM farther than this from the measured COM is rejected [m], > 0
   double plan_merge_s = 0.005;         ///< support-phase boundaries closer than this are merged [s], > 0
   double max_linear_acceleration_mps2 = 1.0;  ///< command smoothing [m/s²], > 0
