@@ -139,6 +139,7 @@ Json ControllerNode::mapJson() const {
   j["decode_errors"] = c.decode_errors;
   j["rejected_geometry"] = c.rejected_geometry;
   j["handed_over"] = c.handed_over;
+  j["cells_sanitized"] = c.cells_sanitized;  // issue #15: corrupt cells made unknown or repaired
   j["missing"] = maps_missing_;
   j["ticks_with_map"] = ticks_with_map_;
   const bool any = staleness_.count() > 0;

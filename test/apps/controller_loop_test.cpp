@@ -29,8 +29,15 @@
 #include "json_file.hpp"
 #include "latency_stats.hpp"
 #include "lcm_convert.hpp"
+#include "map_handoff.hpp"
 #include "perceptive/common/errors.hpp"
+#include "perceptive/config/controller_config.hpp"
+#include "perceptive/config/foothold_config.hpp"
+#include "perceptive/config/gait_config.hpp"
+#include "perceptive/config/mapping_config.hpp"
 #include "perceptive/config/robot_config.hpp"
+#include "perceptive/control/locomotion_controller.hpp"
+#include "perceptive/foothold/foothold_optimizer.hpp"
 #include "perceptive/control/stand_controller.hpp"
 #include "perceptive/model/robot_model.hpp"
 
@@ -566,6 +573,119 @@ TEST(JsonFileTest, ErrorsNameTheFile) {
   EXPECT_EQ(e.rfind(path + ": ", 0), 0u) << e;
   EXPECT_NE(e.find("parse error"), std::string::npos) << e;
   EXPECT_THROW(perceptive::app::writeJsonFile("/nonexistent/dir/x.json", Json::object()), std::runtime_error);
+}
+
+}  // namespace
+
+// --- The whole perceptive 400 Hz path (issue #15) ------------------------------------------------------
+
+namespace {
+
+// The app's perceptive pipeline as perceptive_controller builds it from config/: LocomotionController
+// with the MapHandoff as its terrain and the batch foothold search as its provider, driven by ControlTick
+// (decode → update → encode → sink). Over 10 000 counted ticks (25 s of trot) the LCM side receives and
+// hands over a fresh elevation_map_t every 66 ticks (the mapper's 6 Hz) and the tick runs the schedule, the
+// footholds on the live map, the plan hand-off, the WBC with terrain normals and the impedance: not one
+// heap allocation. The plans themselves are solved between ticks (LockstepPlanner; the real-time planner
+// thread's Ipopt is not on the 400 Hz path).
+TEST(ControlTickTest, WholePerceptivePipelineDoesNotAllocateOver10000Ticks) {
+  const perceptive::RobotConfig robot = perceptive::loadRobotConfig(kRoot + "/config/robot.yaml");
+  const perceptive::ControllerConfig ccfg = perceptive::loadControllerConfig(kRoot + "/config/controller.yaml");
+  const auto gaits = perceptive::loadGaits(kRoot + "/config/gaits.yaml");
+  const perceptive::FootholdConfig fcfg = perceptive::loadFootholdConfig(kRoot + "/config/foothold.yaml");
+  const perceptive::MappingConfig mapping = perceptive::loadMappingConfig(kRoot + "/config/mapping.yaml");
+  perceptive::RobotModelOptions mopt;
+  mopt.armature = perceptive::JointArmature::fromPerType(robot.armature_kgm2);
+  const perceptive::RobotModel model = perceptive::RobotModel::fromUrdfFile(kRoot + "/" + robot.urdf, mopt);
+  perceptive::LocomotionControllerParams lp = ccfg.locomotion;
+  lp.reach_limit_m = 0.0;  // the state below stands still while the gait runs (see locomotion_controller_test)
+  perceptive::LocomotionController loco(model, robot, ccfg, gaits, fcfg, lp);
+  perceptive::app::MapHandoff handoff(mapping.grid);
+  loco.setTerrainSource(&handoff);
+  perceptive::FootholdOptimizerParams fp = perceptive::makeFootholdOptimizerParams(fcfg, ccfg.torso);
+  for (std::size_t i = 0; i < perceptive::kNumLegs; ++i) fp.legs[i] = model.legGeometry(static_cast<perceptive::Leg>(i));
+  perceptive::FootholdSearchProvider provider(fp, mapping.grid.resolution_m, lp.foot_point_height_m);
+  loco.setFootholdProvider(&provider);
+  perceptive::LockstepPlanner planner(loco, ccfg.zmp.lockstep_latency_ticks);
+  LoopStats stats(TimeMode::kLockstep);
+  ControlTick tick(loco, stats);
+  perceptive::OperatorCommand walk;
+  walk.vx_mps = 0.3;
+  tick.setOperatorCommand(walk);
+  CollectSink sink;
+
+  // Maps of the shipped grid around the robot: flat ground with 2 cm waves, a band of bad cells.
+  std::vector<std::vector<std::uint8_t>> maps;
+  for (int m = 0; m < 3; ++m) {
+    perceptive::GridMap g(mapping.grid, perceptive::app::messageMapLayers(), Eigen::Vector2d(0.0, 0.0));
+    perceptive::app::MapMessageSource src;
+    src.elevation = src.measured = g.layerIndex("elevation");
+    src.variance = g.layerIndex("variance");
+    src.score = g.layerIndex("score");
+    src.normal_x = g.layerIndex("normal_x");
+    src.normal_y = g.layerIndex("normal_y");
+    src.normal_z = g.layerIndex("normal_z");
+    for (int ix = 0; ix < g.sizeX(); ++ix)
+      for (int iy = 0; iy < g.sizeY(); ++iy) {
+        const perceptive::GridIndex i{ix, iy};
+        const Eigen::Vector2d p = g.position(i);
+        g.at(src.elevation, i) = static_cast<float>(0.01 * std::sin(20.0 * p.x() + m));
+        g.at(src.variance, i) = 1e-4f;
+        g.at(src.score, i) = std::abs(p.x()) > 0.30 && std::abs(p.x()) < 0.40 ? 0.8f : 0.0f;
+        g.at(src.normal_x, i) = g.at(src.normal_y, i) = 0.0f;
+        g.at(src.normal_z, i) = 1.0f;
+      }
+    msgs::elevation_map_t msg{};
+    perceptive::app::gridMapToMessage(g, src, 0, msg);
+    std::vector<std::uint8_t> b(static_cast<std::size_t>(msg.getEncodedSize()));
+    ASSERT_EQ(msg.encode(b.data(), 0, static_cast<int>(b.size())), static_cast<int>(b.size()));
+    maps.push_back(std::move(b));
+  }
+  // The state message of a robot standing on the nominal pose (seq = tick, utime = tick period).
+  msgs::robot_state_t state{};
+  state.p_WB[2] = robot.nominal_base_height_m;
+  state.quat_WB[0] = 1.0;
+  for (int j = 0; j < 12; ++j) state.q[j] = robot.q_j_stand(j);
+  for (int l = 0; l < 4; ++l) state.contact[l] = true;
+  const auto stamp = [](std::vector<std::uint8_t>& b, std::int64_t utime) {
+    for (int k = 0; k < 8; ++k) b[8 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(utime >> (56 - 8 * k));
+  };
+  const auto runTick = [&](int k) {
+    if (k % 66 == 0) {
+      std::vector<std::uint8_t>& b = maps[static_cast<std::size_t>(k / 66) % maps.size()];
+      stamp(b, 2500LL * k);  // the map's capture time: fresh (max_map_age_s)
+      handoff.receive(b.data(), b.size());
+      handoff.handOver();
+    }
+    state.seq = k;
+    state.utime = 2500LL * k;
+    tick.run(state, sink);
+  };
+  int k = 0;
+  for (; k < 600; ++k) {  // stand-up, settle, first steps and plans
+    planner.beforeTick();
+    runTick(k);
+    planner.afterTick();
+  }
+  std::size_t allocations = 0;
+  for (const int end = k + 10000; k < end; ++k) {
+    planner.beforeTick();  // Ipopt (allocates): between ticks, as LockstepPlanner does in the app
+    {
+      perceptive::test::AllocationCounter counter;
+      runTick(k);
+      allocations += counter.count();
+    }
+    planner.afterTick();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(stats.statusCount(ControlStatus::kOk), static_cast<std::uint64_t>(k));
+  const perceptive::LocomotionCounters& n = loco.counters();
+  EXPECT_GT(n.terrain_ticks, 10000u);  // every counted tick had the map
+  EXPECT_EQ(n.map_stale_ticks, 0u);
+  EXPECT_GT(n.touchdowns, 80u);
+  EXPECT_GT(n.foothold_status_counts[static_cast<std::size_t>(perceptive::FootholdStatus::kOk)], 10000u);
+  EXPECT_GT(handoff.counters().handed_over, 150u);
+  EXPECT_EQ(stats.faultCount(perceptive::app::TickFault::kNonFiniteCommand), 0u);
 }
 
 }  // namespace
