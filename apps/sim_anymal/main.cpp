@@ -111,7 +111,11 @@ int main(int argc, char** argv) {
                  "stuck = < 0.1 m progress toward the goal in this many seconds; 0 = off")
       ->check(cli::atLeast(0.0));
   // Fault injection and the more honest robot (issue #15).
-  std::string payload_arg, actuator = "off";
+  // The more honest robot is on by default (measured: docs/results.md, issue #15): the drives' torque-speed
+  // line and lag, and one control period of command latency in lockstep (where the answer would otherwise
+  // act at once; in real time the transport's own latency is there).
+  std::string payload_arg, actuator = "on";
+  std::int64_t command_latency = -1;
   double depth_noise_scale = 1.0;
   app.add_option("--friction", core_config.friction, "sliding friction of every contact (terrain and feet); 0: the scene's")
       ->check(CLI::Range(0.0, 10.0));
@@ -128,8 +132,9 @@ int main(int argc, char** argv) {
   app.add_option("--actuator-time-constant", actuator_tc, "with --actuator-model on: torque lag [s]")->check(CLI::Range(0.0, 1.0));
   app.add_option("--no-load-speed", core_config.no_load_speed_radps, "with --actuator-model on: speed of zero torque [rad/s]")
       ->check(CLI::Range(7.6, 1000.0));
-  app.add_option("--command-latency", core_config.command_latency_ticks, "commands take effect this many control periods late")
-      ->check(CLI::Range(0, 8));
+  app.add_option("--command-latency", command_latency, "commands take effect this many control periods late "
+                 "(default: 1 in lockstep, 0 in real time)")
+      ->check(CLI::Range(-1, 8));
   app.add_option("--push", pushes, "force on the base: start [s], duration [s], force [N] (repeatable)")
       ->type_name("T0,DUR,FX,FY,FZ")
       ->check(cli::numberList(5, 5, "T0,DUR,FX,FY,FZ"))
@@ -184,6 +189,7 @@ int main(int argc, char** argv) {
   const bool have_start = start_opt->count() > 0, have_goal = goal_opt->count() > 0;
   const bool have_duration = duration_opt->count() > 0;
   run.lockstep = realtime_flag->count() == 0;
+  core_config.command_latency_ticks = command_latency >= 0 ? command_latency : (run.lockstep ? 1 : 0);
   run.camera_enabled = camera == "on";
   core_config.watchdog_timeout_s = 1e-3 * watchdog_ms;
   run.camera.noise_a_m *= depth_noise_scale;
