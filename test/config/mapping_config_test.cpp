@@ -30,7 +30,7 @@ TEST(MappingConfig, ShippedFileLoads) {
   EXPECT_EQ(c.variance.process_noise_m2_per_s, 1e-4);
   EXPECT_EQ(c.variance.mahalanobis_threshold, 2.5);
   EXPECT_TRUE(c.drift_compensation.enabled);
-  EXPECT_EQ(c.drift_compensation.gain, 0.2);
+  EXPECT_EQ(c.drift_compensation.gain, 1.0);
   EXPECT_TRUE(c.visibility_cleanup.enabled);
   EXPECT_EQ(c.visibility_cleanup.clearance_m, 0.03);
   EXPECT_EQ(c.visibility_cleanup.ray_stride, 8);

@@ -304,6 +304,45 @@ TEST(ElevationMappingTest, ConstantZDriftOfTheSensorPoseIsRemovedWithinAFewScans
   }
 }
 
+// Issue #15: a slow drift of the pose estimate (0.005 m/s, 0.83 mm per scan at 6 Hz) while the sensor sees
+// only half of the map. The cells out of view (where the hind feet step, seen seconds earlier) must follow
+// the drifted frame too: the paper's filter makes the map "consistent with the latest sensor scan", i.e.
+// the whole map shifts by the full offset each scan. With a gain of 0.2 they lagged by 80 % of the drift
+// since they were last seen: 1.3 cm after 3 s, the footholds' heights of the drift trials.
+TEST(ElevationMappingTest, SlowDriftKeepsTheCellsOutOfViewAlignedWithTheLatestScan) {
+  std::mt19937 rng(6);
+  const auto flat = [](double, double) { return 0.0; };
+  const Sensor s = downward(Eigen::Vector2d::Zero());
+  const MappingConfig c = config();
+  ASSERT_EQ(c.drift_compensation.gain, 1.0);  // config/mapping.yaml
+  ElevationMapping m(c);
+  const Eigen::Vector2d lo = m.map().corner(), hi = lo + Eigen::Vector2d(m.map().lengthX(), m.map().lengthY());
+  for (int k = 0; k < 3; ++k) integrate(m, s, cloud(s, flat, lo, hi, 20000, m, rng), k / 6.0);
+  const double drift_per_scan = 0.005 / 6.0;
+  const Eigen::Vector2d half_lo(0.05, lo.y());  // the sensor sees x > 0.05 only from now on
+  double drift = 0.0;
+  for (int k = 0; k < 18; ++k) {  // 3 s
+    drift += drift_per_scan;
+    integrate(m, s, cloud(s, flat, half_lo, hi, 10000, m, rng, drift), (3 + k) / 6.0);
+  }
+  // The cells of x < -0.05, last seen 3 s (15 mm of drift) ago, against the drifted frame.
+  const GridMap& g = m.map();
+  const int e = g.layerIndex(ElevationMapping::kElevation);
+  std::vector<double> err;
+  for (int ix = 0; ix < g.sizeX(); ++ix)
+    for (int iy = 0; iy < g.sizeY(); ++iy) {
+      const Eigen::Vector2d p = g.position({ix, iy});
+      const float h = g.at(e, {ix, iy});
+      if (p.x() < -0.05 && std::isfinite(h)) err.push_back(std::abs(h - drift));
+    }
+  ASSERT_GT(err.size(), 200u);
+  std::sort(err.begin(), err.end());
+  const double p95 = err[static_cast<std::size_t>(0.95 * (err.size() - 1))];
+  EXPECT_LT(p95, 0.003) << "out-of-view cells lag the drift of " << drift << " m";
+  std::printf("slow drift %.1f mm over 3 s: out-of-view cells p95 %.2f mm from the latest scan's frame\n",
+              1e3 * drift, 1e3 * p95);
+}
+
 TEST(ElevationMappingTest, DriftEstimatesFromFewCellsOrBeyondTheOutlierBoundAreNotApplied) {
   // Seen in a steep-stairs trial: at the top, the pitched-up camera had 1 of 32 571 points on the map, its
   // one cell 0.41 m above the map; the median of that one difference shifted the whole map up 8 cm.

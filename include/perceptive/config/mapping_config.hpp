@@ -47,7 +47,7 @@ struct HeightVarianceConfig {
 /// Height drift compensation (paper Sec. III): shift the map height to agree with the latest scan.
 struct DriftCompensationConfig {
   bool enabled = true;  ///< on/off. Optional key, default true.
-  double gain = 0.2;    ///< fraction of the median scan/map height offset corrected per scan [-], in [0, 1]
+  double gain = 1.0;    ///< fraction of the median scan/map height offset corrected per scan [-], in [0, 1]
   /// An estimate from fewer cells known in both scan and map is not applied (a scan that sees almost
   /// nothing of the map: e.g. the body pitched up at the top of a stair, one cell in common) [-], >= 1.
   /// Optional key, default 50.
