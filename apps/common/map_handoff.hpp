@@ -43,6 +43,19 @@ struct MapMessageSource {
   int score = -1, normal_x = -1, normal_y = -1, normal_z = -1;
   /// Variance sent for in-painted cells (never measured) [m²]: mapping.yaml variance.max_m2.
   float inpainted_variance_m2 = 0.01f;
+
+  /// The layers of a map that has messageMapLayers() (a map built to be sent as it is: its elevation is
+  /// also its measured height).
+  static MapMessageSource ofMessageLayers(const GridMap& map) {
+    MapMessageSource s;
+    s.elevation = s.measured = map.layerIndex("elevation");
+    s.variance = map.layerIndex("variance");
+    s.score = map.layerIndex("score");
+    s.normal_x = map.layerIndex("normal_x");
+    s.normal_y = map.layerIndex("normal_y");
+    s.normal_z = map.layerIndex("normal_z");
+    return s;
+  }
 };
 
 /// Writes `map` into `msg` (utime, centre, resolution, rows = sizeX, cols = sizeY, six layers). A cell

@@ -618,13 +618,7 @@ TEST(ControlTickTest, WholePerceptivePipelineDoesNotAllocateOver10000Ticks) {
   std::vector<std::vector<std::uint8_t>> maps;
   for (int m = 0; m < 3; ++m) {
     perceptive::GridMap g(mapping.grid, perceptive::app::messageMapLayers(), Eigen::Vector2d(0.0, 0.0));
-    perceptive::app::MapMessageSource src;
-    src.elevation = src.measured = g.layerIndex("elevation");
-    src.variance = g.layerIndex("variance");
-    src.score = g.layerIndex("score");
-    src.normal_x = g.layerIndex("normal_x");
-    src.normal_y = g.layerIndex("normal_y");
-    src.normal_z = g.layerIndex("normal_z");
+    const auto src = perceptive::app::MapMessageSource::ofMessageLayers(g);
     for (int ix = 0; ix < g.sizeX(); ++ix)
       for (int iy = 0; iy < g.sizeY(); ++iy) {
         const perceptive::GridIndex i{ix, iy};

@@ -55,13 +55,7 @@ GridConfig smallGrid() {
 msgs::elevation_map_t makeMessage(const GridConfig& grid, std::int64_t utime, double cx, double cy) {
   GridMap geometry(grid, perceptive::app::messageMapLayers(), Eigen::Vector2d(cx, cy));
   msgs::elevation_map_t m{};
-  perceptive::app::MapMessageSource src;
-  src.elevation = src.measured = geometry.layerIndex("elevation");
-  src.variance = geometry.layerIndex("variance");
-  src.score = geometry.layerIndex("score");
-  src.normal_x = geometry.layerIndex("normal_x");
-  src.normal_y = geometry.layerIndex("normal_y");
-  src.normal_z = geometry.layerIndex("normal_z");
+  const auto src = perceptive::app::MapMessageSource::ofMessageLayers(geometry);
   for (int ix = 0; ix < geometry.sizeX(); ++ix) {
     for (int iy = 0; iy < geometry.sizeY(); ++iy) {
       const GridIndex i{ix, iy};

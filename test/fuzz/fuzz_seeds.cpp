@@ -94,13 +94,7 @@ msgs::elevation_map_t smallMap() {
   g.length_y_m = 0.28;
   g.resolution_m = 0.035;
   perceptive::GridMap map(g, perceptive::app::messageMapLayers(), Eigen::Vector2d(0.0, 0.0));
-  perceptive::app::MapMessageSource src;
-  src.elevation = src.measured = map.layerIndex("elevation");
-  src.variance = map.layerIndex("variance");
-  src.score = map.layerIndex("score");
-  src.normal_x = map.layerIndex("normal_x");
-  src.normal_y = map.layerIndex("normal_y");
-  src.normal_z = map.layerIndex("normal_z");
+  const auto src = perceptive::app::MapMessageSource::ofMessageLayers(map);
   for (int ix = 0; ix < map.sizeX(); ++ix) {
     for (int iy = 0; iy < map.sizeY(); ++iy) {
       const perceptive::GridIndex i{ix, iy};
