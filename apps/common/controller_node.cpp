@@ -118,6 +118,16 @@ void ControllerNode::reportFaults() {
     std::fprintf(stderr, "controller: %s at tick %llu (handled safely; further ones are only counted)\n",
                  tickFaultName(kind), static_cast<unsigned long long>(stats_.faultFirstTick(kind)));
   }
+  if (map_ == nullptr) return;
+  const MapHandoffCounters& c = map_->counters();
+  const auto once = [](bool& done, std::uint64_t count, const char* what) {
+    if (done || count == 0) return;
+    done = true;
+    std::fprintf(stderr, "controller: ELEVATION_MAP: %s (handled safely; further ones are only counted)\n", what);
+  };
+  once(reported_cells_, c.cells_sanitized, "corrupt cells made unknown or repaired (map.cells_sanitized)");
+  once(reported_size_, c.rejected_size, "a map not of the configured grid, dropped before decoding (map.rejected_size)");
+  once(reported_decode_, c.decode_errors, "a truncated or foreign message, dropped (map.decode_errors)");
 }
 
 void ControllerNode::poll() {

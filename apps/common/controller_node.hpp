@@ -86,8 +86,9 @@ class ControllerNode {
   /// Lockstep: call after every lcm.handle*(); runs a held tick once its map is map_timeout_s overdue.
   /// Both modes: prints the first fault of each kind the tick handled (reportFaults).
   void poll();
-  /// Prints (stderr, one line each) the faults of the tick seen for the first time since the last call.
-  /// Never call it from the tick's thread in real time.
+  /// Prints (stderr, one line each) the faults of the tick seen for the first time since the last call,
+  /// and the first bad map of each kind (corrupt cells repaired, wrong size, undecodable; the map's LCM
+  /// handler runs on the caller's thread). Never call it from the tick's thread in real time.
   void reportFaults();
   /// The tick's policy on repeated states (before start*).
   void setStalePolicy(const ControlTick::StalePolicy& policy) { tick_.setStalePolicy(policy); }
@@ -137,6 +138,8 @@ class ControllerNode {
   std::int64_t held_since_ns_ = 0;
   std::int64_t given_up_utime_ = -1;               // a map_utime whose map was declared missing
   std::uint64_t maps_missing_ = 0;
+  // reportFaults: bad maps already reported (once each: corrupt cells, wrong size, undecodable).
+  bool reported_cells_ = false, reported_size_ = false, reported_decode_ = false;
   std::uint64_t map_waits_ = 0;
   double map_wait_max_ms_ = 0.0;
   std::uint64_t ticks_with_map_ = 0;

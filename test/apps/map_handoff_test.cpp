@@ -476,3 +476,45 @@ TEST(ControllerNodeMapSync, LockstepMapThatNeverComesIsCountedAndTheTickRunsWith
 }
 
 }  // namespace
+
+namespace {
+
+// Issue #15: bad maps reaching the controller node are handled (repaired, dropped) and each kind is
+// reported once, from poll() on the node's own thread, never from the tick.
+TEST(ControllerNodeMapSync, BadMapsAreReportedOncePerKind) {
+  lcm::LCM lcm("memq://");
+  ASSERT_TRUE(lcm.good());
+  MapHandoff handoff(smallGrid());
+  TerrainProbe probe(handoff);
+  perceptive::app::ControllerNode node(lcm, probe, perceptive::OperatorCommand{}, 0.0025,
+                                      perceptive::app::TimeMode::kLockstep);
+  node.setMapHandoff(&handoff, 0.02);
+  node.startLockstep();
+  namespace ch = perceptive::lcm_channels;
+  msgs::elevation_map_t bad = makeMessage(smallGrid(), 0, 0.0, 0.0);
+  bad.normal_z[0] = -1.0f;  // a downward normal: repaired
+  msgs::elevation_map_t other = makeMessage(GridConfig{0.7, 0.7, 0.035, 0.0}, 0, 0.0, 0.0);  // another grid
+  testing::internal::CaptureStderr();
+  for (int k = 0; k < 3; ++k) {
+    lcm.publish(ch::ELEVATION_MAP, &bad);
+    lcm.publish(ch::ELEVATION_MAP, &other);
+    const msgs::robot_state_t s = stateAt(k, 0);
+    lcm.publish(ch::ROBOT_STATE, &s);
+    drain(lcm);
+    node.poll();
+  }
+  const std::string out = testing::internal::GetCapturedStderr();
+  node.stop();
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = out.find(what); at != std::string::npos; at = out.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("corrupt cells"), 1u) << out;
+  EXPECT_EQ(count("not of the configured grid"), 1u) << out;
+  EXPECT_EQ(count("truncated or foreign"), 0u) << out;
+  EXPECT_GE(handoff.counters().cells_sanitized, 1u);
+  EXPECT_EQ(handoff.counters().rejected_size, 3u);
+}
+
+}  // namespace
