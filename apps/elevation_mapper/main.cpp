@@ -160,11 +160,22 @@ int main(int argc, char** argv) {
     if (write(ready_fd, &byte, 1) != 1) std::cerr << "elevation_mapper: --ready-fd: " << std::strerror(errno) << "\n";
     close(ready_fd);
   }
+  bool reported_over_bound = false, reported_decode = false;  // bad clouds: logged once each (issue #15)
   while (!g_stop.load()) {
     if (lcm.handleTimeout(50) < 0) {
       if (g_stop.load() || errno == EINTR) continue;
       std::cerr << "elevation_mapper: LCM handle failed, stopping\n";
       break;
+    }
+    const MapperCounters seen = node.counters();  // atomics: safe beside the mapping thread
+    if (!reported_over_bound && seen.clouds_over_bound > 0) {
+      reported_over_bound = true;
+      std::cerr << "elevation_mapper: POINT_CLOUD over the bound of " << max_points
+                << " points, dropped before decoding (further ones are only counted)\n";
+    }
+    if (!reported_decode && seen.clouds_decode_errors > 0) {
+      reported_decode = true;
+      std::cerr << "elevation_mapper: a truncated or foreign POINT_CLOUD, dropped (further ones are only counted)\n";
     }
   }
   node.stop();
