@@ -8,7 +8,8 @@
 /// One update, for a cloud of points p_S in the sensor frame S with the sensor pose (p_WS, R_WS):
 ///  1. Process noise: every known cell's variance grows by process_noise · Δt; a cell whose variance
 ///     exceeds variance.max_m2 becomes unknown (NaN).
-///  2. Point rejection: the whole cloud if its sensor pose is corrupt (kMaxSensorDistance_m); non-finite points; points whose distance from the sensor is outside
+///  2. Point rejection: the whole cloud if its sensor pose is corrupt (kMaxSensorDistance_m); non-finite
+///     points; points whose distance from the sensor is outside
 ///     [min_range_m, max_range_m]; points within foot_rejection_radius_m of a given robot body point
 ///     (feet and knees: the paper's spikes when walking down); points within body_margin_m of a given
 ///     body capsule (the legs' links: a front thigh in view when the body pitches up a stair once put a
