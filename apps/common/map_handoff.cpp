@@ -59,6 +59,19 @@ bool MessageMapLayers::resolve(const GridMap& map) noexcept {
   return elevation >= 0 && variance >= 0 && score >= 0 && normal_x >= 0 && normal_y >= 0 && normal_z >= 0;
 }
 
+MapMessageSource MapMessageSource::ofMessageLayers(const GridMap& map) {
+  MessageMapLayers l;
+  l.resolve(map);
+  MapMessageSource s;
+  s.elevation = s.measured = l.elevation;
+  s.variance = l.variance;
+  s.score = l.score;
+  s.normal_x = l.normal_x;
+  s.normal_y = l.normal_y;
+  s.normal_z = l.normal_z;
+  return s;
+}
+
 MapFit messageToGridMap(const perceptive_lcm::elevation_map_t& msg, const MessageMapLayers& layers,
                         GridMap& map, std::uint64_t* sanitized_cells) noexcept {
   const int nx = map.sizeX(), ny = map.sizeY();
@@ -92,13 +105,11 @@ MapFit messageToGridMap(const perceptive_lcm::elevation_map_t& msg, const Messag
       const int k = map.storageIndex(GridIndex{ix, iy});
       const auto in = static_cast<std::size_t>(ix) * static_cast<std::size_t>(ny) + static_cast<std::size_t>(iy);
       const float h = msg.elevation[in], var = msg.variance[in];
-      if (std::isnan(h)) {  // unknown: every layer NaN (elevation_map_t.lcm)
+      // Unknown (NaN: every layer NaN, elevation_map_t.lcm), or corrupt: an unknown cell here.
+      const bool corrupt = !std::isnan(h) && (!(std::abs(h) <= kMaxAbsMapHeight_m) || !(std::isfinite(var) && var > 0.0f));
+      if (std::isnan(h) || corrupt) {
         elevation[k] = variance[k] = score[k] = n_x[k] = n_y[k] = n_z[k] = kNaN;
-        continue;
-      }
-      if (!(std::abs(h) <= kMaxAbsMapHeight_m) || !(std::isfinite(var) && var > 0.0f)) {
-        elevation[k] = variance[k] = score[k] = n_x[k] = n_y[k] = n_z[k] = kNaN;
-        ++sanitized;
+        if (corrupt) ++sanitized;
         continue;
       }
       bool changed = false;

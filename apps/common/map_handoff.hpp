@@ -45,17 +45,8 @@ struct MapMessageSource {
   float inpainted_variance_m2 = 0.01f;
 
   /// The layers of a map that has messageMapLayers() (a map built to be sent as it is: its elevation is
-  /// also its measured height).
-  static MapMessageSource ofMessageLayers(const GridMap& map) {
-    MapMessageSource s;
-    s.elevation = s.measured = map.layerIndex("elevation");
-    s.variance = map.layerIndex("variance");
-    s.score = map.layerIndex("score");
-    s.normal_x = map.layerIndex("normal_x");
-    s.normal_y = map.layerIndex("normal_y");
-    s.normal_z = map.layerIndex("normal_z");
-    return s;
-  }
+  /// also its measured height), resolved by name as MessageMapLayers::resolve does.
+  static MapMessageSource ofMessageLayers(const GridMap& map);
 };
 
 /// Writes `map` into `msg` (utime, centre, resolution, rows = sizeX, cols = sizeY, six layers). A cell
