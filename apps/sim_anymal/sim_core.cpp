@@ -70,6 +70,13 @@ void SimCore::setCommand(const perceptive_lcm::joint_command_t& command, double 
   has_command_ = true;
 }
 
+double speedLimitedTorque(double tau, double qd, const SimCoreConfig& config) {
+  if (!config.torque_speed_limit || !(tau * qd > 0.0) || std::abs(qd) <= config.corner_speed_radps) return tau;
+  const double available = config.torque_limit_Nm * std::max(0.0, (config.no_load_speed_radps - std::abs(qd)) /
+                                                                      (config.no_load_speed_radps - config.corner_speed_radps));
+  return std::clamp(tau, -available, available);
+}
+
 void SimCore::applyActuatorLaw(DriveMode mode, const perceptive_lcm::joint_command_t& command) {
   const mjModel& m = *scene_.model;
   mjData& d = *d_;
@@ -97,15 +104,8 @@ void SimCore::applyActuatorLaw(DriveMode mode, const perceptive_lcm::joint_comma
     tau = std::clamp(tau, -limit, limit);
     // The drive's torque follows the demand with a first-order lag, then the torque–speed line caps it.
     tau_applied_[static_cast<std::size_t>(j)] += lag * (tau - tau_applied_[static_cast<std::size_t>(j)]);
-    tau = tau_applied_[static_cast<std::size_t>(j)];
-    if (config_.torque_speed_limit && tau * qd > 0.0 && std::abs(qd) > config_.corner_speed_radps) {
-      const double available = limit * std::max(0.0, (config_.no_load_speed_radps - std::abs(qd)) /
-                                                         (config_.no_load_speed_radps - config_.corner_speed_radps));
-      tau = std::clamp(tau, -available, available);
-    }
-    d.ctrl[ix.actuator[j]] = tau;
+    d.ctrl[ix.actuator[j]] = speedLimitedTorque(tau_applied_[static_cast<std::size_t>(j)], qd, config_);
   }
-  (void)m;
 }
 
 void SimCore::step(double now_s) {

@@ -67,6 +67,11 @@ struct SimCoreConfig {
   double friction = 0.0;
 };
 
+/// The torque a drive produces for the demand `tau` [N·m] (already within ±torque_limit_Nm) at joint speed
+/// `qd` [rad/s]: with torque_speed_limit, motoring (τ·q̇ > 0) beyond corner_speed_radps it is capped on the
+/// line falling to 0 at no_load_speed_radps; braking and slower motion keep `tau`.
+double speedLimitedTorque(double tau, double qd, const SimCoreConfig& config);
+
 /// How the joints were driven during the last step().
 enum class DriveMode { kCommandTorque, kCommandDamping, kWatchdogDamping, kNoCommandDamping };
 

@@ -1,6 +1,8 @@
 // Tests of the simulation core of sim_anymal (apps/sim_anymal/sim_core.hpp), in process, without LCM:
 // the actuator law of joint_command_t, the command watchdog driven by a fake command source and a fake
-// wall clock, the torque clamp, published state (seq, utime, drift), IMU, pushes, and no allocation.
+// wall clock, the torque clamp, published state (seq, utime, drift), IMU, pushes, and no allocation; the
+// more honest robot and the fault options of issue #15 (command latency, torque lag, torque-speed line,
+// friction, payload, dropped clouds).
 //
 // The core runs with one physics substep per control period here, so the torque applied during a
 // step() is a function of the q, q̇ read just before it: the test computes the expected torques from
@@ -8,10 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "alloc_counter.hpp"
 #include "perceptive/common/errors.hpp"
 #include "sim_core.hpp"
+#include "sim_runner.hpp"
 
 namespace {
 
@@ -235,6 +239,113 @@ TEST(SimWatchdog, MujocoWarningsAreCountedAndNamed) {
   mju_user_warning = previous;
   EXPECT_EQ(core.warningCount(), 1);
   EXPECT_EQ(core.warningText(), "mjWARN_BADQVEL x1");
+}
+
+}  // namespace
+
+namespace {
+
+// --- The more honest robot and the fault options (issue #15) ------------------------------------------
+
+perceptive_lcm::joint_command_t feedForward(std::int64_t seq, double tau) {
+  perceptive_lcm::joint_command_t c{};
+  c.state_seq = seq;
+  c.mode = perceptive_lcm::joint_command_t::MODE_TORQUE;
+  for (int j = 0; j < 12; ++j) c.tau_ff[j] = tau;  // kp = kd = 0: the torque is the feed-forward
+  return c;
+}
+
+// One period of command latency: the torque of step k is the command that answered state k − 1.
+TEST(SimHonestRobot, CommandLatencyAppliesThePreviousPeriodsCommand) {
+  SimCoreConfig cfg = oneSubstep();
+  cfg.watchdog_enabled = false;
+  cfg.command_latency_ticks = 1;
+  SimCore core = makeCore(cfg);
+  core.setCommand(feedForward(0, 10.0), 0.0);
+  core.step(0.0);
+  EXPECT_EQ(core.lastDriveMode(), DriveMode::kNoCommandDamping);  // nothing one period old yet
+  core.setCommand(feedForward(1, -20.0), 0.0);
+  core.step(0.0);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(core.appliedTorque()[j], 10.0) << j;
+  core.setCommand(feedForward(2, 30.0), 0.0);
+  core.step(0.0);
+  for (int j = 0; j < 12; ++j) EXPECT_EQ(core.appliedTorque()[j], -20.0) << j;
+  cfg.command_latency_ticks = SimCoreConfig::kMaxCommandLatency + 1;
+  EXPECT_THROW(makeCore(cfg), ConfigError);
+}
+
+// The drive's torque follows the demand with a first-order lag: 1 − e^(−t/T) of a step after t.
+TEST(SimHonestRobot, TorqueLagIsFirstOrder) {
+  SimCoreConfig cfg = oneSubstep();
+  cfg.watchdog_enabled = false;
+  cfg.actuator_time_constant_s = kT;  // one period: 63.2 % after the first step
+  SimCore core = makeCore(cfg);
+  for (int k = 1; k <= 3; ++k) {
+    core.setCommand(feedForward(k, 50.0), 0.0);
+    core.step(0.0);
+    EXPECT_NEAR(core.appliedTorque()[4], 50.0 * (1.0 - std::exp(-k)), 1e-9) << "step " << k;
+  }
+}
+
+// The torque-speed line: full torque up to the corner speed, falling linearly to 0 at the no-load speed,
+// while motoring only; braking keeps the full torque; off: no limit.
+TEST(SimHonestRobot, TorqueSpeedLineCapsMotoringTorqueOnly) {
+  SimCoreConfig cfg;
+  cfg.torque_speed_limit = true;
+  ASSERT_EQ(cfg.corner_speed_radps, 7.5);
+  ASSERT_EQ(cfg.no_load_speed_radps, 12.0);
+  EXPECT_EQ(speedLimitedTorque(80.0, 5.0, cfg), 80.0);
+  EXPECT_EQ(speedLimitedTorque(80.0, 7.5, cfg), 80.0);
+  EXPECT_NEAR(speedLimitedTorque(80.0, 10.0, cfg), 80.0 * 2.0 / 4.5, 1e-12);
+  EXPECT_NEAR(speedLimitedTorque(-80.0, -10.0, cfg), -80.0 * 2.0 / 4.5, 1e-12);
+  EXPECT_EQ(speedLimitedTorque(20.0, 10.0, cfg), 20.0);   // below the line
+  EXPECT_EQ(speedLimitedTorque(-80.0, 10.0, cfg), -80.0); // braking
+  EXPECT_EQ(speedLimitedTorque(80.0, 13.0, cfg), 0.0);    // beyond the no-load speed
+  cfg.torque_speed_limit = false;
+  EXPECT_EQ(speedLimitedTorque(80.0, 13.0, cfg), 80.0);
+}
+
+// --friction sets every geom's sliding friction; --payload adds a body of that mass to the base.
+TEST(SimHonestRobot, FrictionOverrideAndPayload) {
+  SimCoreConfig cfg;
+  cfg.friction = 0.4;
+  const SimCore core = makeCore(cfg);
+  for (int g = 0; g < core.model().ngeom; ++g) EXPECT_EQ(core.model().geom_friction[3 * g], 0.4) << g;
+  const auto totalMass = [](const mjModel& m) {
+    double sum = 0.0;
+    for (int b = 0; b < m.nbody; ++b) sum += m.body_mass[b];
+    return sum;
+  };
+  SceneConfig flat;
+  const SimScene plain = loadScene(flat, kRepo);
+  Payload payload;
+  payload.mass_kg = 10.0;
+  payload.p_B = Eigen::Vector3d(0.15, 0.05, 0.10);
+  const SimScene loaded = loadScene(flat, kRepo, payload);
+  EXPECT_NEAR(totalMass(*loaded.model) - totalMass(*plain.model), 10.0, 1e-9);
+  const int id = mj_name2id(loaded.model.get(), mjOBJ_BODY, "payload");
+  ASSERT_GE(id, 0);
+  EXPECT_EQ(loaded.model->body_parentid[id], loaded.index.base_body);
+  EXPECT_NEAR(loaded.model->body_pos[3 * id], 0.15, 1e-12);
+  payload.mass_kg = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(loadScene(flat, kRepo, payload), ConfigError);
+}
+
+// Dropped clouds: the same captures drop for a seed, at the configured rate; 0 and 1 are exact.
+TEST(SimHonestRobot, CloudDropIsDeterministicPerSeedAtItsRate) {
+  int dropped = 0, same = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const bool d = cloudDropped(7, k, 0.3);
+    dropped += d ? 1 : 0;
+    same += d == cloudDropped(7, k, 0.3) ? 1 : 0;
+    EXPECT_FALSE(cloudDropped(7, k, 0.0));
+    EXPECT_TRUE(cloudDropped(7, k, 1.0));
+  }
+  EXPECT_EQ(same, 20000);
+  EXPECT_NEAR(dropped / 20000.0, 0.3, 0.015);
+  int differ = 0;
+  for (int k = 0; k < 1000; ++k) differ += cloudDropped(7, k, 0.5) != cloudDropped(8, k, 0.5) ? 1 : 0;
+  EXPECT_GT(differ, 400);  // another seed drops other clouds
 }
 
 }  // namespace
