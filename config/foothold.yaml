@@ -39,3 +39,5 @@ constraints:
   check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance
   pit_radius_m: 0.0        # pit check: no map cell within this radius higher than the candidate ... (0 = off)
   pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)
+  drop_radius_m: 0.0       # drop check: no map cell within this radius lower than the candidate ... (0 = off)
+  drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)

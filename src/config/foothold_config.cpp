@@ -53,6 +53,8 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
     o.check_liftoff = k.booleanOr("check_liftoff", o.check_liftoff);
     o.pit_radius_m = k.numberOr("pit_radius_m", o.pit_radius_m, ValueRange::closed(0.0, 0.5));
     o.pit_depth_m = k.numberOr("pit_depth_m", o.pit_depth_m, ValueRange::nonNegative());
+    o.drop_radius_m = k.numberOr("drop_radius_m", o.drop_radius_m, ValueRange::closed(0.0, 0.5));
+    o.drop_depth_m = k.numberOr("drop_depth_m", o.drop_depth_m, ValueRange::nonNegative());
   }
 
   file.checkNoUnknownKeys();

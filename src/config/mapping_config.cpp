@@ -43,6 +43,9 @@ MappingConfig loadMappingConfig(const std::string& path) {
   c.visibility_cleanup.clearance_m = vis.number("clearance_m", ValueRange::nonNegative());
   c.visibility_cleanup.ray_stride = vis.integer("ray_stride", ValueRange::atLeast(1));
   c.visibility_cleanup.skip_cells = vis.integer("skip_cells", ValueRange::atLeast(0));
+  c.visibility_cleanup.upper_bound = vis.booleanOr("upper_bound", c.visibility_cleanup.upper_bound);
+  c.visibility_cleanup.upper_bound_margin_m =
+      vis.numberOr("upper_bound_margin_m", c.visibility_cleanup.upper_bound_margin_m, ValueRange::nonNegative());
 
   if (root.has("edge_sharpening")) {
     const YamlSection es = root.section("edge_sharpening");

@@ -102,6 +102,10 @@ FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, doub
         f.constraints.pit_radius_m);
   check(nonNegative(f.constraints.pit_depth_m), "constraints.pit_depth_m", "a finite number >= 0 [m]",
         f.constraints.pit_depth_m);
+  check(nonNegative(f.constraints.drop_radius_m), "constraints.drop_radius_m", "a finite number >= 0 [m]",
+        f.constraints.drop_radius_m);
+  check(nonNegative(f.constraints.drop_depth_m), "constraints.drop_depth_m", "a finite number >= 0 [m]",
+        f.constraints.drop_depth_m);
   if (f.constraints.reachability || f.constraints.shank_clearance) {
     for (const LegGeometry& g : params_.legs) {
       check(g.p_HFE_KFE.norm() > 0.0 && g.p_KFE_FOOT.norm() > 0.0, "legs",
@@ -334,6 +338,15 @@ bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, cons
       in_pit = in_pit || (std::isfinite(h) && static_cast<double>(h) > top);
     });
     if (in_pit) return false;
+  }
+  if (k.drop_radius_m > 0.0) {  // the drop check: no known cell near p lower than p - drop_depth_m
+    const double bottom = p.z() - k.drop_depth_m;
+    bool at_drop = false;
+    map.forEachInCircle(p.head<2>(), k.drop_radius_m, [&](const GridIndex& idx) {
+      const float h = elev[map.storageIndex(idx)];
+      at_drop = at_drop || (std::isfinite(h) && static_cast<double>(h) < bottom);
+    });
+    if (at_drop) return false;
   }
   if (!k.reachability && !k.shank_clearance) return true;
   const LegGeometry& g = params_.legs[i];

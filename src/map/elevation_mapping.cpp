@@ -43,9 +43,10 @@ Gated gatedFuse(float& h, float& var, float z, float v, double gate) noexcept {
 }  // namespace
 
 ElevationMapping::ElevationMapping(const MappingConfig& config, const Eigen::Vector2d& center_W)
-    : config_(config), map_(config.grid, {kElevation, kVariance}, center_W) {
+    : config_(config), map_(config.grid, {kElevation, kVariance, kUpperBound}, center_W) {
   elevation_ = map_.layerIndex(kElevation);
   variance_ = map_.layerIndex(kVariance);
+  upper_bound_ = map_.layerIndex(kUpperBound);
   const std::size_t n = static_cast<std::size_t>(map_.sizeX()) * static_cast<std::size_t>(map_.sizeY());
   scan_h_.assign(n, kNaN);
   scan_var_.assign(n, kNaN);
@@ -66,6 +67,7 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
   st.points = in.num_points;
   float* h = map_.data(elevation_);
   float* var = map_.data(variance_);
+  float* ub = map_.data(upper_bound_);
   const std::size_t n_cells = scan_h_.size();
   const HeightVarianceConfig& vc = config_.variance;
   const auto vmin = static_cast<float>(vc.min_m2), vmax = static_cast<float>(vc.max_m2);
@@ -185,6 +187,7 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       const auto shift = static_cast<float>(st.drift_correction_m);
       for (std::size_t c = 0; c < n_cells; ++c) {
         if (!std::isnan(h[c])) h[c] += shift;
+        if (!std::isnan(ub[c])) ub[c] += shift;
       }
     }
   }
@@ -261,13 +264,24 @@ ElevationUpdateStats ElevationMapping::update(const PointCloudInput& in) noexcep
       const double t0 = s_z > z_check ? (s_z - z_check) / (s_z - p_W.z()) : 0.0;
       const double t1 = firstClearable(t0, dxy, L2, p_W.z());
       if (t1 > 1.0) continue;
+      GridIndex own{-1, -1};
+      if (vis.upper_bound && !map_.index(p_W.head<2>(), own)) own = GridIndex{-1, -1};
       map_.forEachOnLine(s_xy + t1 * dxy, p_W.head<2>(), [&](const GridIndex& i) {
         const Eigen::Vector2d c = map_.position(i);
-        if ((c - p_W.head<2>()).squaredNorm() <= skip2) return;  // the point's cell and its neighbours
         const int ci = map_.storageIndex(i);
-        if (std::isnan(h[ci])) return;
-        const double t = std::clamp((c - s_xy).dot(dxy) / L2, 0.0, 1.0);
-        const double z_ray = s_z + t * (p_W.z() - s_z);
+        const auto zRay = [&] {
+          const double t = std::clamp((c - s_xy).dot(dxy) / L2, 0.0, 1.0);
+          return s_z + t * (p_W.z() - s_z);
+        };
+        if (std::isnan(h[ci])) {  // unknown: the ray bounds it from above (not the point's own cell)
+          if (vis.upper_bound && i != own) {
+            const auto bound = static_cast<float>(zRay() + vis.upper_bound_margin_m);
+            if (!(ub[ci] <= bound)) ub[ci] = bound;  // NaN: the first bound
+          }
+          return;
+        }
+        if ((c - p_W.head<2>()).squaredNorm() <= skip2) return;  // the point's cell and its neighbours
+        const double z_ray = zRay();
         if (h[ci] > z_ray + vis.clearance_m) {
           h[ci] = var[ci] = kNaN;
           ++st.cells_cleared;

@@ -32,6 +32,7 @@ TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold, const
   nz_ = map.addLayer("normal_z");
   slope_ = map.addLayer("slope");
   score_layer_ = map.addLayer("score");
+  upper_bound_ = map.layerIndex("upper_bound");
   window_ = 2 * std::max(1, static_cast<int>(std::lround(score_.window_radius_m / map.resolution()))) + 1;
   // Images in map order: rows = y index, columns = x index.
   const int rows = map.sizeY(), cols = map.sizeX();
@@ -100,6 +101,17 @@ void TerrainLayers::compute(GridMap& map) noexcept {
       }
     } else {
       h_.copyTo(filled_);
+    }
+    // 1a. The free-space bound of unknown cells (rays passed above them at that height).
+    if (upper_bound_ >= 0 && known < rows * cols) {
+      for (int iy = 0; iy < rows; ++iy) {
+        float* fr = filled_.ptr<float>(iy);
+        const unsigned char* um = unknown_mask_.ptr<unsigned char>(iy);
+        for (int ix = 0; ix < cols; ++ix) {
+          const float b = map.at(upper_bound_, {ix, iy});
+          if (um[ix] != 0 && b < fr[ix]) fr[ix] = b;  // NaN: no bound
+        }
+      }
     }
     // 1b. Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| >
     //     threshold: an edge, not a plane or a slope), the in-painted cells within the window of such a

@@ -37,6 +37,8 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_FALSE(c.constraints.check_liftoff);
   EXPECT_EQ(c.constraints.pit_radius_m, 0.0);
   EXPECT_EQ(c.constraints.pit_depth_m, 0.03);
+  EXPECT_EQ(c.constraints.drop_radius_m, 0.0);
+  EXPECT_EQ(c.constraints.drop_depth_m, 0.03);
   EXPECT_EQ(c.dlc_vertical_scale, 0.0);
 }
 
@@ -51,7 +53,9 @@ TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
       "  collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius\n"
       "  check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance\n"
       "  pit_radius_m: 0.0        # pit check: no map cell within this radius higher than the candidate ... (0 = off)\n"
-      "  pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)",
+      "  pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)\n"
+      "  drop_radius_m: 0.0       # drop check: no map cell within this radius lower than the candidate ... (0 = off)\n"
+      "  drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)",
       "");
   const FootholdConfig c = loadFootholdConfig(without);
   EXPECT_FALSE(c.constraints.reachability);

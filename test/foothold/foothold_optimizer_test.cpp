@@ -241,6 +241,49 @@ TEST(FootholdOptimizer, PitCheckKeepsTheFootOutOfATrenchBetweenBeams) {
   EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
 }
 
+TEST(FootholdOptimizer, DropCheckKeepsTheFootOffACellStraddlingABeamsEdge) {
+  // 0.12 m beams 0.15 m high with 0.12 m trenches (the stair gap); a cell takes the highest point in its
+  // square, as the mapping does, so the cell straddling a beam's edge reads as beam top. The score is
+  // one value everywhere (eq. (5) cannot tell the cells of a 0.12 m beam apart: each is near an edge). The
+  // front legs' nominal lies 2 cm behind a beam's rear edge; the pit check keeps them out of the trench,
+  // so the optimum is the straddling cell, half over the trench; the drop check moves it onto the beam.
+  FootholdOptimizerParams p = defaultParams();
+  GridMap m = makeMap(0.035);
+  const FootholdQuery q = standingQuery(0.15);
+  FootholdSearchResult first;
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdOptimizer(p, 0.035).search(q, m, first);
+  const double x0 = first.legs[0].p_nom.x() + 0.02;  // a beam's rear edge
+  const auto beam = [x0](double x) { return std::fmod(x - x0 + 2.4, 0.24) < 0.12; };
+  fill(m, [&](const Vector2d& xy) {  // the highest point of the cell's square
+    const double r = 0.0175;
+    return beam(xy.x() - r) || beam(xy.x()) || beam(xy.x() + r - 1e-9) ? 0.15 : 0.0;
+  });
+  m.fill(m.layerIndex("score"), 0.4f);
+  const auto halfOverTheTrench = [&](const Vector3d& f) {  // the foot's cell square reaches past the edge
+    return f.z() > 0.1 && (!beam(f.x() - 0.0175) || !beam(f.x() + 0.0175 - 1e-9));
+  };
+  p.foothold.constraints.pit_radius_m = 0.04;
+  FootholdSearchResult plain, checked, brute;
+  FootholdOptimizer(p, 0.035).search(q, m, plain);
+  p.foothold.constraints.drop_radius_m = 0.04;
+  p.foothold.constraints.drop_depth_m = 0.03;
+  const FootholdOptimizer opt(p, 0.035);
+  opt.search(q, m, checked);
+  opt.bruteForce(q, m, brute);
+  for (std::size_t i : {0u, 1u}) {
+    ASSERT_EQ(plain.legs[i].status, FootholdStatus::kOk) << i;
+    EXPECT_TRUE(halfOverTheTrench(plain.legs[i].p)) << i << ": " << plain.legs[i].p.transpose();
+    ASSERT_EQ(checked.legs[i].status, FootholdStatus::kOk) << i;
+    EXPECT_FLOAT_EQ(checked.legs[i].p.z(), 0.15f) << i;
+    EXPECT_FALSE(halfOverTheTrench(checked.legs[i].p)) << i << ": " << checked.legs[i].p.transpose();
+    EXPECT_GT(checked.legs[i].cells_infeasible, plain.legs[i].cells_infeasible) << i;
+  }
+  for (std::size_t i = 0; i < kNumLegs; ++i) expectSameResult(checked.legs[i], brute.legs[i], "drop, leg " + std::to_string(i));
+  p.foothold.constraints.drop_depth_m = -0.01;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
+}
+
 TEST(FootholdOptimizer, StepEdgeUnderTheNominalMovesTheFootOntoFlatGround) {
   // The nominal of LF lies on the edge of a 0.17 m step; the score layer comes from TerrainLayers (eq. (5)).
   MappingConfig mc;
@@ -504,12 +547,13 @@ FootholdQuery robotQuery(double base_height, double vx = 0.0) {
 }
 
 TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
-  // Also with the lift-off pose checked and a scaled eq. (2) (the second optimizer, every other pair of
+  // Also with the lift-off pose checked, the pit and drop checks and a scaled eq. (2) (the second optimizer, every other pair of
   // trials).
   FootholdOptimizerParams p2 = constrainedParams(true, true);
   p2.foothold.constraints.check_liftoff = true;
   p2.foothold.dlc_vertical_scale = 0.3;
   p2.foothold.constraints.pit_radius_m = 0.07;
+  p2.foothold.constraints.drop_radius_m = 0.04;
   const FootholdOptimizer opt1(constrainedParams(true, true), 0.035), opt2(p2, 0.035);
   GridMap m = makeMap(0.035);
   std::mt19937 rng(4);

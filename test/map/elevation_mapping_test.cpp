@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "perceptive/config/foothold_config.hpp"
+#include "perceptive/map/terrain_layers.hpp"
 
 namespace {
 
@@ -435,8 +437,90 @@ TEST(ElevationMappingTest, AnObstacleRemovedFromTheSceneDisappearsFromTheMap) {
   }
 }
 
+// A depth camera's cloud, ray-cast: from s.p_WS along the optical axis ±half_angle in both image axes
+// (n × n rays), each marched in 2 mm steps until it falls below terrain(x, y) (occlusion included).
+std::vector<float> rayCastCloud(const Sensor& s, const std::function<double(double, double)>& terrain, int n,
+                                double half_angle) {
+  const Eigen::Matrix3d R_WS = s.q_WS.toRotationMatrix();
+  std::vector<float> pts;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      const double u = half_angle * (2.0 * a / (n - 1) - 1.0), v = half_angle * (2.0 * b / (n - 1) - 1.0);
+      const Eigen::Vector3d d_S = Eigen::Vector3d(std::tan(u), std::tan(v), 1.0).normalized();
+      const Eigen::Vector3d d_W = R_WS * d_S;
+      for (double r = 0.3; r < 3.0; r += 0.002) {
+        const Eigen::Vector3d p_W = s.p_WS + r * d_W;
+        if (p_W.z() <= terrain(p_W.x(), p_W.y())) {
+          const Eigen::Vector3d p_S = r * d_S;
+          pts.insert(pts.end(), {static_cast<float>(p_S.x()), static_cast<float>(p_S.y()), static_cast<float>(p_S.z())});
+          break;
+        }
+      }
+    }
+  }
+  return pts;
+}
+
+TEST(ElevationMappingTest, RaysOverAnOccludedGapBoundItsInPaintingFromAbove) {
+  // A platform (0.19 m) ends at x = 0; a 0.10 m gap 0.4 m deep; a beam (0.17 m) from x = 0.10. The camera,
+  // 0.6 m above the platform and 0.45 m before the gap, looks down at 50°: the platform's edge hides the
+  // gap's floor and the beam's face below ~0.07 m. Without the bound the gap is in-painted from the
+  // platform and the beam (a foothold there fell in: random_gaps); with it, the cells under the grazing
+  // rays read at most the rays' height + the margin.
+  const auto terrain = [](double x, double) { return x < 0.0 ? 0.19 : (x < 0.10 ? -0.21 : 0.17); };
+  Sensor cam;
+  cam.p_WS = Eigen::Vector3d(-0.45, 0.0, 0.79);
+  // Optical axis (S z) forward and 50° down; S x = -W y, S y = S z × S x.
+  const Eigen::Vector3d z_S(std::cos(50.0 * M_PI / 180.0), 0.0, -std::sin(50.0 * M_PI / 180.0));
+  const Eigen::Vector3d x_S(0.0, -1.0, 0.0);
+  Eigen::Matrix3d R_WS;
+  R_WS << x_S, z_S.cross(x_S), z_S;
+  cam.q_WS = Eigen::Quaterniond(R_WS);
+  const std::vector<float> pts = rayCastCloud(cam, terrain, 160, 0.5);
+  ASSERT_GT(pts.size(), 3u * 10000u);
+  const FootholdConfig fc = loadFootholdConfig(std::string(PERCEPTIVE_SOURCE_DIR) + "/config/foothold.yaml");
+  double inpainted_gap[2] = {0.0, 0.0};
+  for (const bool bound : {false, true}) {
+    MappingConfig c = config();
+    c.visibility_cleanup.upper_bound = bound;
+    c.visibility_cleanup.upper_bound_margin_m = 0.01;
+    ElevationMapping m(c);
+    TerrainLayers layers(m.map(), fc, c.edge_sharpening);
+    for (int k = 0; k < 3; ++k) integrate(m, cam, pts, k / 6.0);
+    layers.compute(m.map());
+    const GridMap& g = m.map();
+    const int e = g.layerIndex(ElevationMapping::kElevation), ub = g.layerIndex(ElevationMapping::kUpperBound);
+    const int f = g.layerIndex("elevation_inpainted");
+    ASSERT_GE(ub, 0);
+    // The cell 0.035–0.07 m into the gap (y = 0): never measured, in-painted.
+    GridIndex i;
+    ASSERT_TRUE(g.index(Eigen::Vector2d(0.0525, 0.0), i));
+    ASSERT_TRUE(std::isnan(g.at(e, i))) << g.at(e, i);
+    // The platform and the beam top are measured.
+    EXPECT_NEAR(g.height(Eigen::Vector2d(-0.1, 0.0)), 0.19, 0.01);
+    EXPECT_NEAR(g.height(Eigen::Vector2d(0.2, 0.0)), 0.17, 0.01);
+    inpainted_gap[bound] = g.at(f, i);
+    if (!bound) {
+      EXPECT_TRUE(std::isnan(g.at(ub, i)));  // the layer is there, but untouched
+      continue;
+    }
+    // The grazing ray over the edge (0, 0.19) falls (0.79 - 0.19) / 0.45 per metre: at the cell's centre
+    // it is 0.07 m below the edge; every ray into the gap is lower still (5 mm: the rays are sampled, every
+    // ray_stride-th of a 6 mrad grid, and evaluated at the cell centre's projection).
+    const double ray_over_edge = 0.19 - 0.0525 * (0.79 - 0.19) / 0.45;
+    EXPECT_LE(g.at(ub, i), ray_over_edge + 0.01 + 0.005);
+    EXPECT_LE(g.at(f, i), g.at(ub, i) + 1e-6);
+    // Measured cells are never capped.
+    EXPECT_NEAR(g.at(f, [&] { GridIndex j; g.index(Eigen::Vector2d(-0.1, 0.0), j); return j; }()), 0.19, 0.01);
+  }
+  EXPECT_GT(inpainted_gap[0], 0.165);                   // without: the gap reads as about the beam's top
+  EXPECT_LT(inpainted_gap[1], inpainted_gap[0] - 0.04);  // with: at least 4 cm lower, a hole
+}
+
 TEST(ElevationMappingTest, UpdateDoesNotAllocateAfterConstruction) {
-  ElevationMapping m(config());
+  MappingConfig c = config();
+  c.visibility_cleanup.upper_bound = true;  // every optional stage on
+  ElevationMapping m(c);
   std::mt19937 rng(8);
   const Sensor s = downward(Eigen::Vector2d::Zero());
   const Eigen::Vector2d lo = m.map().corner() - Eigen::Vector2d(0.3, 0.3),

@@ -54,6 +54,13 @@ struct FootholdOptionalConstraints {
   /// beam tops next to it in eq. (5): every cell there is near an edge). 0 = off [m], >= 0.
   double pit_radius_m = 0.0;
   double pit_depth_m = 0.03;  ///< [m], >= 0
+  /// Drop check, the pit check's mirror: the candidate is infeasible if a known cell whose centre lies
+  /// within drop_radius_m of it is lower than it by more than drop_depth_m. A cell keeps the highest point
+  /// that fell into it, so a cell straddling the top edge of a step, block or beam reads as the top: a
+  /// foot there stands half over the drop and slides off it (the stair gap's 0.12 m beams, where every
+  /// cell is near an edge and eq. (5) cannot tell the straddling cell from the middle). 0 = off [m], >= 0.
+  double drop_radius_m = 0.0;
+  double drop_depth_m = 0.03;  ///< [m], >= 0
 };
 
 struct FootholdConfig {

@@ -64,6 +64,13 @@ struct VisibilityCleanupConfig {
   double clearance_m = 0.03;  ///< the cell must stand this far above the ray [m], >= 0
   std::int64_t ray_stride = 8;  ///< every ray_stride-th point casts a ray [-], >= 1
   std::int64_t skip_cells = 2;  ///< cells next to the point's cell that are not checked [-], >= 0
+  /// Free-space upper bound: an unknown cell crossed by a ray cannot stand higher than the ray at the
+  /// cell's centre (+ upper_bound_margin_m); the layer "upper_bound" keeps the lowest such bound, and
+  /// TerrainLayers caps its in-painting with it. A narrow deep gap whose floor the camera never sees (the
+  /// platform edge hides it) then reads as a hole below the grazing rays, not as in-painted platform.
+  /// Keys optional.
+  bool upper_bound = false;
+  double upper_bound_margin_m = 0.01;  ///< [m], >= 0 (the points' noise; clearance_m is for known cells)
 };
 
 /// Edge sharpening (paper Sec. III) of the in-painted layer (TerrainLayers), on the cells that in-painting

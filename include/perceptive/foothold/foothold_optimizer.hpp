@@ -42,6 +42,8 @@
 /// segment and shank_clearance_m. With `check_liftoff` the clearance is checked
 /// a second time with the base at the predicted pose of the lift-off that ends the stance: translated by
 /// p̃_thigh,lo − p̃_thigh,td (the thigh's predicted motion over the stance, eq. (1)), same orientation.
+/// The pit and drop checks (`pit_radius_m`, `drop_radius_m` > 0) reject a candidate with a known cell within
+/// the radius higher (pit) or lower (drop) than it by more than pit_depth_m / drop_depth_m.
 /// Fallbacks (Sec. IV-F): nominal foothold off the map, no map, or no known cell in S_i → kNoTerrain, the
 /// nominal is the result; known cells but none feasible → kNoFeasibleCell, the nominal is the result.
 ///

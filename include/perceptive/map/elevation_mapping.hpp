@@ -26,7 +26,9 @@
 ///     walked over the map (supercover line); a known cell standing more than clearance_m above the ray
 ///     at that cell is cleared, except the skip_cells cells around the point's own (grazing rays). A ray
 ///     is walked only from the first map column (or row) whose highest known cell could stand above it;
-///     the cells cleared are those of the whole walk.
+///     the cells cleared are those of the whole walk. With upper_bound, the walk also lowers the layer
+///     "upper_bound" of every unknown cell it crosses (but the point's own) to the ray's height at the
+///     cell's centre + upper_bound_margin_m (the same walk; a ray skipped above is not walked).
 ///  5. Fusion of the scan into the map, per cell: an unknown cell takes the scan; otherwise with the
 ///     Mahalanobis distance m = (z_scan − h) / sqrt(σ²_map + σ²_scan): m > threshold, the scan is higher
 ///     (a new obstacle): it replaces the cell; m < −threshold, the scan is lower (the cell may hide an
@@ -100,6 +102,8 @@ class ElevationMapping {
   /// Layer names of the map.
   static constexpr const char* kElevation = "elevation";
   static constexpr const char* kVariance = "variance";
+  /// Free-space bound of unknown cells (VisibilityCleanupConfig::upper_bound) [m]; NaN: none.
+  static constexpr const char* kUpperBound = "upper_bound";
 
   /// A map of config.grid centred at center_W, all unknown. Parameters as loaded (and range-checked) by
   /// loadMappingConfig. \throws std::invalid_argument from GridMap on a bad grid.
@@ -119,7 +123,7 @@ class ElevationMapping {
  private:
   MappingConfig config_;
   GridMap map_;
-  int elevation_ = -1, variance_ = -1;
+  int elevation_ = -1, variance_ = -1, upper_bound_ = -1;
   std::vector<float> scan_h_, scan_var_;      // per storage cell, NaN: not in this scan
   std::vector<int> scan_cells_;               // storage indices touched by this scan
   std::vector<float> drift_diff_;             // scan − map over common cells (median)

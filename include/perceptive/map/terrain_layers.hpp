@@ -7,7 +7,9 @@
 ///     their known surroundings (cv::inpaint, Telea's method) into the layer "elevation_inpainted"; known
 ///     cells keep their height. Then edge sharpening (Sec. III; EdgeSharpeningConfig: cv::GaussianBlur,
 ///     cv::Laplacian, cv::dilate of the edge mask and cv::erode) turns the ramps that in-painting leaves
-///     across occluded step edges into steps at the edge of the measured upper level. The result feeds 2.–4. and is what the controller and the
+///     across occluded step edges into steps at the edge of the measured upper level. Where the map has a
+///     layer "upper_bound" (ElevationMapping's free-space bound), an in-painted cell is capped by it before
+///     the sharpening. The result feeds 2.–4. and is what the controller and the
 ///     foothold search read; "elevation" stays the measured map.
 ///  2. Normals "normal_x", "normal_y", "normal_z": n = (−∂h/∂x, −∂h/∂y, 1) / ‖·‖ from 3×3 Sobel gradients
 ///     (divided by 8 r; exact on planes).
@@ -50,6 +52,7 @@ class TerrainLayers {
   double max_step_m_;
   int window_ = 3;
   int elevation_, inpainted_, nx_, ny_, nz_, slope_, score_layer_;
+  int upper_bound_ = -1;  // "upper_bound" if the map has it (ElevationMapping), else -1
   struct Images;  // OpenCV images (private: OpenCV stays out of the public headers)
   std::unique_ptr<Images> im_;
 };
