@@ -9,7 +9,8 @@
 //     TerrainLayers::compute (in-painting, normals, slope, foothold score eq. (5)): one cloud to a map the
 //     foothold search can use. points = 0: the camera's own count (every kept pixel); 61624: the paper's
 //     count, every (n / 61624)-th point of the frame (maptool::subsamplePoints).
-//   BM_ElevationMapUpdateSimCameraMapOnly/…: the update alone; BM_ElevationMapUpdateSimCameraLayersOnly/
+//   BM_ElevationMapUpdateSimCameraMapOnly/…: the update alone (…NoUpperBound: with the free-space bound of
+//     unknown cells off); BM_ElevationMapUpdateSimCameraLayersOnly/
 //     <resolution mm>: TerrainLayers::compute alone on the resulting map (the split of the first).
 // Each iteration integrates the same cloud 1/6 s after the previous one (a standing robot's steady state:
 // the map is already known where the cloud falls).
@@ -111,6 +112,20 @@ void BM_ElevationMapUpdateSimCameraMapOnly(benchmark::State& state) {
   counters(state, c, m.map());
 }
 
+// The same as …MapOnly with the free-space upper bound of unknown cells off (its cost).
+void BM_ElevationMapUpdateSimCameraMapOnlyNoUpperBound(benchmark::State& state) {
+  Cloud c = cloud(state.range(0));
+  MappingConfig mc = mappingConfig(state.range(1));
+  mc.visibility_cleanup.upper_bound = false;
+  ElevationMapping m(mc, kCentre);
+  double t = 0.0;
+  for (auto _ : state) {
+    c.in.t_s = (t += 1.0 / 6.0);
+    benchmark::DoNotOptimize(m.update(c.in));
+  }
+  counters(state, c, m.map());
+}
+
 void BM_ElevationMapUpdateSimCameraLayersOnly(benchmark::State& state) {
   Cloud c = cloud(61624);
   ElevationMapping m(mappingConfig(state.range(0)), kCentre);
@@ -123,6 +138,7 @@ void BM_ElevationMapUpdateSimCameraLayersOnly(benchmark::State& state) {
 #define SIM_CAMERA_ARGS ->Args({61624, 35})->Args({0, 35})->Args({61624, 10})->Args({0, 10})
 BENCHMARK(BM_ElevationMapUpdateSimCamera) SIM_CAMERA_ARGS->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ElevationMapUpdateSimCameraMapOnly) SIM_CAMERA_ARGS->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ElevationMapUpdateSimCameraMapOnlyNoUpperBound)->Args({61624, 35})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ElevationMapUpdateSimCameraLayersOnly)->Arg(35)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -45,7 +45,7 @@ visibility_cleanup:
   clearance_m: 0.03
   ray_stride: 8
   skip_cells: 2
-  upper_bound: false  # unknown cells under a ray: in-painting capped at the ray's height + margin
+  upper_bound: true   # unknown cells under a ray: in-painting capped at the ray's height + margin
   upper_bound_margin_m: 0.01
 
 # Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| above the

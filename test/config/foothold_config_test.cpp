@@ -35,9 +35,9 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_EQ(c.constraints.shank_skip_m, 0.05);
   EXPECT_EQ(c.constraints.collision_margin_m, 0.01);
   EXPECT_FALSE(c.constraints.check_liftoff);
-  EXPECT_EQ(c.constraints.pit_radius_m, 0.0);
+  EXPECT_EQ(c.constraints.pit_radius_m, 0.07);  // the pit and drop checks are on in the shipped config
   EXPECT_EQ(c.constraints.pit_depth_m, 0.03);
-  EXPECT_EQ(c.constraints.drop_radius_m, 0.0);
+  EXPECT_EQ(c.constraints.drop_radius_m, 0.04);
   EXPECT_EQ(c.constraints.drop_depth_m, 0.03);
   EXPECT_EQ(c.dlc_vertical_scale, 0.0);
 }
@@ -52,9 +52,9 @@ TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
       "  shank_skip_m: 0.05       # the part next to the foot that is not checked\n"
       "  collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius\n"
       "  check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance\n"
-      "  pit_radius_m: 0.0        # pit check: no map cell within this radius higher than the candidate ... (0 = off)\n"
+      "  pit_radius_m: 0.07       # pit check: no map cell within this radius higher than the candidate ... (0 = off)\n"
       "  pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)\n"
-      "  drop_radius_m: 0.0       # drop check: no map cell within this radius lower than the candidate ... (0 = off)\n"
+      "  drop_radius_m: 0.04      # drop check: no map cell within this radius lower than the candidate ... (0 = off)\n"
       "  drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)",
       "");
   const FootholdConfig c = loadFootholdConfig(without);
@@ -64,7 +64,7 @@ TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
   const std::string unknown = mutatedConfig("foothold.yaml", "  reachability: false", "  reachable: false");
   EXPECT_NE(configError([&] { loadFootholdConfig(unknown); }).find("key 'constraints.reachable': unknown key"),
             std::string::npos);
-  const std::string pit = mutatedConfig("foothold.yaml", "  pit_radius_m: 0.0 ", "  pit_radius_m: 0.6 ");
+  const std::string pit = mutatedConfig("foothold.yaml", "  pit_radius_m: 0.07 ", "  pit_radius_m: 0.6 ");
   EXPECT_EQ(configError([&] { loadFootholdConfig(pit); }),
             pit + ": key 'constraints.pit_radius_m': expected a number in [0, 0.5], got 0.6");
   const std::string bad = mutatedConfig("foothold.yaml", "  shank_clearance_m: 0.03", "  shank_clearance_m: -0.01");

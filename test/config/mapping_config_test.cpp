@@ -35,6 +35,8 @@ TEST(MappingConfig, ShippedFileLoads) {
   EXPECT_EQ(c.visibility_cleanup.clearance_m, 0.03);
   EXPECT_EQ(c.visibility_cleanup.ray_stride, 8);
   EXPECT_EQ(c.visibility_cleanup.skip_cells, 2);
+  EXPECT_TRUE(c.visibility_cleanup.upper_bound);
+  EXPECT_EQ(c.visibility_cleanup.upper_bound_margin_m, 0.01);
   EXPECT_TRUE(c.edge_sharpening.enabled);
   EXPECT_EQ(c.edge_sharpening.laplacian_threshold_m, 0.005);
   EXPECT_EQ(c.edge_sharpening.blur_sigma_cells, 1.0);
@@ -93,6 +95,18 @@ TEST(MappingConfig, MissingNestedKey) {
   const std::string p = mutatedConfig("mapping.yaml", "  resolution_m: 0.035\n", "");
   EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
             p + ": key 'grid.resolution_m': missing (expected a number > 0)");
+}
+
+TEST(MappingConfig, UpperBoundKeysAreOptionalAndChecked) {
+  const std::string without = mutatedConfig("mapping.yaml", "  upper_bound_margin_m: 0.01\n", "");
+  const MappingConfig c = loadMappingConfig(without);
+  EXPECT_EQ(c.visibility_cleanup.upper_bound_margin_m, 0.01);  // the default
+  const std::string p = mutatedConfig("mapping.yaml", "  upper_bound_margin_m: 0.01\n", "  upper_bound_margin_m: -0.01\n");
+  EXPECT_EQ(configError([&] { loadMappingConfig(p); }),
+            p + ": key 'visibility_cleanup.upper_bound_margin_m': expected a number >= 0, got -0.01");
+  const std::string q = mutatedConfig("mapping.yaml", "  upper_bound: ", "  upper_bounds: ");
+  EXPECT_NE(configError([&] { loadMappingConfig(q); }).find("key 'visibility_cleanup.upper_bounds': unknown key"),
+            std::string::npos);
 }
 
 TEST(MappingConfig, VisibilityCleanupStrideMustBePositive) {
