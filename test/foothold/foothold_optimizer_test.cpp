@@ -209,6 +209,22 @@ TEST(FootholdOptimizer, TheNominalTakesKappaDownhillWhereThePlaneFallsAlongTheHe
   EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
 }
 
+/// The search without and with one more constraint (`enable` turns it on), and the brute force with it.
+struct SearchWithAndWithout {
+  FootholdSearchResult plain, checked, brute;
+};
+template <typename Enable>
+SearchWithAndWithout searchWithAndWithout(FootholdOptimizerParams p, const FootholdQuery& q, const GridMap& m,
+                                          Enable&& enable) {
+  SearchWithAndWithout r;
+  FootholdOptimizer(p, 0.035).search(q, m, r.plain);
+  enable(p.foothold.constraints);
+  const FootholdOptimizer opt(p, 0.035);
+  opt.search(q, m, r.checked);
+  opt.bruteForce(q, m, r.brute);
+  return r;
+}
+
 TEST(FootholdOptimizer, PitCheckKeepsTheFootOutOfATrenchBetweenBeams) {
   // A 0.12 m wide, 0.1 m deep trench across the front legs' nominal footholds (x = 0.35), as between
   // the beams of the stair gap. Eq. (2) without its vertical part (the shipped dlc_vertical_scale 0) and
@@ -219,13 +235,10 @@ TEST(FootholdOptimizer, PitCheckKeepsTheFootOutOfATrenchBetweenBeams) {
   GridMap m = makeMap(0.035);
   fill(m, [](const Vector2d& xy) { return std::abs(xy.x() - 0.35) < 0.06 ? 0.0 : 0.1; });
   const FootholdQuery q = standingQuery(0.1);
-  FootholdSearchResult plain, checked, brute;
-  FootholdOptimizer(p, 0.035).search(q, m, plain);
-  p.foothold.constraints.pit_radius_m = 0.07;
-  p.foothold.constraints.pit_depth_m = 0.03;
-  const FootholdOptimizer opt(p, 0.035);
-  opt.search(q, m, checked);
-  opt.bruteForce(q, m, brute);
+  const auto [plain, checked, brute] = searchWithAndWithout(p, q, m, [](FootholdOptionalConstraints& c) {
+    c.pit_radius_m = 0.07;
+    c.pit_depth_m = 0.03;
+  });
   for (std::size_t i : {0u, 1u}) {
     ASSERT_EQ(plain.legs[i].status, FootholdStatus::kOk) << i;
     EXPECT_EQ(plain.legs[i].p.z(), 0.0) << i;  // in the trench
@@ -264,13 +277,10 @@ TEST(FootholdOptimizer, DropCheckKeepsTheFootOffACellStraddlingABeamsEdge) {
     return f.z() > 0.1 && (!beam(f.x() - 0.0175) || !beam(f.x() + 0.0175 - 1e-9));
   };
   p.foothold.constraints.pit_radius_m = 0.04;
-  FootholdSearchResult plain, checked, brute;
-  FootholdOptimizer(p, 0.035).search(q, m, plain);
-  p.foothold.constraints.drop_radius_m = 0.04;
-  p.foothold.constraints.drop_depth_m = 0.03;
-  const FootholdOptimizer opt(p, 0.035);
-  opt.search(q, m, checked);
-  opt.bruteForce(q, m, brute);
+  const auto [plain, checked, brute] = searchWithAndWithout(p, q, m, [](FootholdOptionalConstraints& c) {
+    c.drop_radius_m = 0.04;
+    c.drop_depth_m = 0.03;
+  });
   for (std::size_t i : {0u, 1u}) {
     ASSERT_EQ(plain.legs[i].status, FootholdStatus::kOk) << i;
     EXPECT_TRUE(halfOverTheTrench(plain.legs[i].p)) << i << ": " << plain.legs[i].p.transpose();
