@@ -29,7 +29,9 @@ k_o: 0.5                   # obstacle gain, eq. (14) [s/m]
 dlc_vertical_scale: 0.0
 
 # Optional constraints of the search (beyond the paper; its stated failure causes, Sec. VI-E), from the
-# analytic leg IK at the predicted base pose of touch-down. Off by default.
+# analytic leg IK at the predicted base pose of touch-down, and two checks of the map around a candidate.
+# Off in the library's defaults (the paper); the pit and drop checks are on here (issue #13, 2026-12-24:
+# with mapping.yaml's upper_bound, stair gap down 0/6 -> 5/6 and random_gaps 3/8 -> 8/8; docs/results.md).
 constraints:
   reachability: false      # the candidate within the joint limits
   shank_clearance: false   # the knee-foot segment above the map ...
@@ -37,5 +39,7 @@ constraints:
   shank_skip_m: 0.05       # the part next to the foot that is not checked
   collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius
   check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance
-  pit_radius_m: 0.0        # pit check: no map cell within this radius higher than the candidate ... (0 = off)
+  pit_radius_m: 0.07       # pit check: no map cell within this radius higher than the candidate ... (0 = off)
   pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)
+  drop_radius_m: 0.04      # drop check: no map cell within this radius lower than the candidate ... (0 = off)
+  drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)

@@ -32,7 +32,8 @@ variance:
 # Sec. III: height drift compensation against the latest scan.
 drift_compensation:
   enabled: true
-  gain: 0.2
+  gain: 1.0          # the whole map takes the full median offset: consistent with the latest scan
+                     # (0.2 left cells out of view 80 % of the drift behind, issue #15)
   min_cells: 50       # fewer cells known in both scan and map: no estimate (a scan that sees little of the map)
   max_offset_m: 0.1   # a larger median offset is an outlier, not drift: not applied
 
@@ -44,6 +45,8 @@ visibility_cleanup:
   clearance_m: 0.03
   ray_stride: 8
   skip_cells: 2
+  upper_bound: true   # unknown cells under a ray: in-painting capped at the ray's height + margin
+  upper_bound_margin_m: 0.01
 
 # Edge sharpening (Sec. III) of the in-painted cells: where the smoothed layer bends (|Laplacian| above the
 # threshold: an edge, not a plane or a slope), in-painted cells near the bend take the min of their 7 x 7
