@@ -1,9 +1,10 @@
 // Closed loop on the paper's scenes (issue #13): the perceptive trot (mapper + foothold search + shaped
 // swings + leg reach, lockstep, three processes) climbs `stairs_steep_up` (15 of 18 start poses in
-// docs/results.md, fourth round) and walks down the 0.17 m `step_down` (5/5 sim seeds; `stair_gap_up`,
-// which the issue names for this test, is crossed on 1 of 12 campaign trials only); the blind trot
-// (footnote 4) fails on `stair_gap_up`. Label closed_loop: run by `./run.sh test` (Release),
-// not under the sanitizers (8-11 s simulated each; under ASan that would take most of the CI budget).
+// docs/results.md), walks down the 0.17 m `step_down` (5/5 sim seeds) and crosses `stair_gap_up` (since
+// the map's free-space bound and the pit and drop checks, fifth round: from the default start sim seeds
+// 0, 1, 3, 4 reach the goal and seed 2 falls; 4 of 6 campaign trials); the blind trot (footnote 4) fails
+// on `stair_gap_up`. Label closed_loop: run by `./run.sh test` (Release), not under the sanitizers
+// (8-11 s simulated each; under ASan that would take most of the CI budget).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,6 +42,13 @@ TEST(PaperScenesClosedLoop, PerceptiveTrotClimbsTheSteepStairs) {
   EXPECT_GT(rep.at("distance_m").get<double>(), 4.0);  // the 12 steps (3.48 m) and onto the top floor
   // The map was not shifted by a bad drift estimate (fourth round: 8 cm at the top before the gates).
   EXPECT_LT(std::abs(rep.at("mapper").at("drift").at("correction_sum_m").get<double>()), 0.01);
+}
+
+TEST(PaperScenesClosedLoop, PerceptiveTrotCrossesTheStairGap) {
+  const Json rep = trial("stair_gap_up", "perceptive");
+  ASSERT_TRUE(rep.is_object());
+  EXPECT_EQ(rep.at("outcome"), "goal") << rep.dump().substr(0, 2000);
+  EXPECT_GT(rep.at("distance_m").get<double>(), 2.5);  // the four beams (x 1.00-1.84) and onto the platform
 }
 
 TEST(PaperScenesClosedLoop, BlindTrotFailsOnTheStairGap) {
