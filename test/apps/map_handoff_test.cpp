@@ -388,59 +388,67 @@ void drain(lcm::LCM& lcm) {
   }
 }
 
+// A lockstep ControllerNode over memq:// with a MapHandoff, the TerrainProbe as its controller and the
+// commands it publishes logged; map_timeout_s as ControllerNode::setMapHandoff.
+struct LockstepNode {
+  explicit LockstepNode(double map_timeout_s)
+      : node(lcm, probe, perceptive::OperatorCommand{}, 0.0025, perceptive::app::TimeMode::kLockstep) {
+    node.setMapHandoff(&handoff, map_timeout_s);
+    node.startLockstep();
+    lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &CommandLog::on, &log);
+  }
+  lcm::LCM lcm{"memq://"};
+  MapHandoff handoff{smallGrid()};
+  TerrainProbe probe{handoff};
+  perceptive::app::ControllerNode node;
+  CommandLog log;
+};
+
 // A state naming a map the controller does not have yet is held (no command) until the map arrives;
 // then that very state's tick uses it. A map that arrives early is kept and used only from the state that
 // names it. Staleness is the tick time minus the map utime.
 TEST(ControllerNodeMapSync, LockstepStateWaitsForTheMapItNamesAndTheTickUsesIt) {
-  lcm::LCM lcm("memq://");
-  ASSERT_TRUE(lcm.good());
-  MapHandoff handoff(smallGrid());
-  TerrainProbe probe(handoff);
-  perceptive::app::ControllerNode node(lcm, probe, perceptive::OperatorCommand{}, 0.0025,
-                                      perceptive::app::TimeMode::kLockstep);
-  node.setMapHandoff(&handoff, 10.0);
-  node.startLockstep();
-  CommandLog log;
-  lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &CommandLog::on, &log);
+  LockstepNode f(10.0);
+  ASSERT_TRUE(f.lcm.good());
   namespace ch = perceptive::lcm_channels;
 
   for (std::int64_t k = 0; k < 3; ++k) {  // no map yet
     const msgs::robot_state_t s = stateAt(k, -1);
-    lcm.publish(ch::ROBOT_STATE, &s);
-    drain(lcm);
+    f.lcm.publish(ch::ROBOT_STATE, &s);
+    drain(f.lcm);
   }
   // The map of the cloud at t = 0 arrives early (tick 3): not used before the state that names it.
   const msgs::elevation_map_t map0 = makeMessage(smallGrid(), 0, 0.0, 0.0);
-  lcm.publish(ch::ELEVATION_MAP, &map0);
-  drain(lcm);
+  f.lcm.publish(ch::ELEVATION_MAP, &map0);
+  drain(f.lcm);
   const msgs::robot_state_t s3 = stateAt(3, -1);
-  lcm.publish(ch::ROBOT_STATE, &s3);
-  drain(lcm);
+  f.lcm.publish(ch::ROBOT_STATE, &s3);
+  drain(f.lcm);
   for (std::int64_t k = 4; k < 6; ++k) {  // tick 4 names the map of t = 0
     const msgs::robot_state_t s = stateAt(k, 0);
-    lcm.publish(ch::ROBOT_STATE, &s);
-    drain(lcm);
+    f.lcm.publish(ch::ROBOT_STATE, &s);
+    drain(f.lcm);
   }
   // Tick 6 names the map of t = 10 ms, which has not arrived: held, no command.
   const msgs::robot_state_t s6 = stateAt(6, 10000);
-  lcm.publish(ch::ROBOT_STATE, &s6);
-  drain(lcm);
-  node.poll();  // well within the 10 s timeout: still held
-  EXPECT_EQ(log.seqs.size(), 6u);
+  f.lcm.publish(ch::ROBOT_STATE, &s6);
+  drain(f.lcm);
+  f.node.poll();  // well within the 10 s timeout: still held
+  EXPECT_EQ(f.log.seqs.size(), 6u);
   const msgs::elevation_map_t map1 = makeMessage(smallGrid(), 10000, 0.035, 0.0);
-  lcm.publish(ch::ELEVATION_MAP, &map1);
-  drain(lcm);  // the map handler runs the held tick and publishes its command
-  node.stop();
+  f.lcm.publish(ch::ELEVATION_MAP, &map1);
+  drain(f.lcm);  // the map handler runs the held tick and publishes its command
+  f.node.stop();
 
-  ASSERT_EQ(log.seqs, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6}));
-  EXPECT_EQ(probe.seen, (std::vector<std::int64_t>{-1, -1, -1, -1, 0, 0, 10000}));
-  EXPECT_EQ(node.mapsMissing(), 0u);
-  EXPECT_EQ(node.mapWaits(), 1u);
+  ASSERT_EQ(f.log.seqs, (std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(f.probe.seen, (std::vector<std::int64_t>{-1, -1, -1, -1, 0, 0, 10000}));
+  EXPECT_EQ(f.node.mapsMissing(), 0u);
+  EXPECT_EQ(f.node.mapWaits(), 1u);
   // Staleness at ticks 4, 5, 6: 10 ms, 12.5 ms, 5 ms.
-  EXPECT_EQ(node.mapStaleness().count(), 3u);
-  EXPECT_DOUBLE_EQ(node.mapStaleness().max(), 12500.0);
-  EXPECT_DOUBLE_EQ(node.mapStaleness().percentile(50.0), 10000.0);
-  const perceptive::app::Json j = node.mapJson();
+  EXPECT_EQ(f.node.mapStaleness().count(), 3u);
+  EXPECT_DOUBLE_EQ(f.node.mapStaleness().max(), 12500.0);
+  EXPECT_DOUBLE_EQ(f.node.mapStaleness().percentile(50.0), 10000.0);
+  const perceptive::app::Json j = f.node.mapJson();
   EXPECT_EQ(j.at("handed_over").get<int>(), 2);
   EXPECT_DOUBLE_EQ(j.at("staleness_s").at("max").get<double>(), 0.0125);
 }
@@ -448,63 +456,45 @@ TEST(ControllerNodeMapSync, LockstepStateWaitsForTheMapItNamesAndTheTickUsesIt) 
 // A map that never comes: the held tick runs from poll() once map_timeout_s has passed, without that map
 // (counted), and later states naming the same map do not wait again.
 TEST(ControllerNodeMapSync, LockstepMapThatNeverComesIsCountedAndTheTickRunsWithoutIt) {
-  lcm::LCM lcm("memq://");
-  ASSERT_TRUE(lcm.good());
-  MapHandoff handoff(smallGrid());
-  TerrainProbe probe(handoff);
-  perceptive::app::ControllerNode node(lcm, probe, perceptive::OperatorCommand{}, 0.0025,
-                                      perceptive::app::TimeMode::kLockstep);
-  node.setMapHandoff(&handoff, 0.02);
-  node.startLockstep();
-  CommandLog log;
-  lcm.subscribe(perceptive::lcm_channels::JOINT_COMMAND, &CommandLog::on, &log);
+  LockstepNode f(0.02);
+  ASSERT_TRUE(f.lcm.good());
   const msgs::robot_state_t s0 = stateAt(0, 7000);
-  lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s0);
-  drain(lcm);
-  EXPECT_TRUE(log.seqs.empty());
+  f.lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s0);
+  drain(f.lcm);
+  EXPECT_TRUE(f.log.seqs.empty());
   std::this_thread::sleep_for(std::chrono::milliseconds(40));  // > the 20 ms timeout
-  node.poll();
-  drain(lcm);
+  f.node.poll();
+  drain(f.lcm);
   const msgs::robot_state_t s1 = stateAt(1, 7000);
-  lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s1);
-  drain(lcm);
-  node.stop();
-  EXPECT_EQ(log.seqs, (std::vector<std::int64_t>{0, 1}));
-  EXPECT_EQ(probe.seen, (std::vector<std::int64_t>{-1, -1}));
-  EXPECT_EQ(node.mapsMissing(), 1u);
-  EXPECT_EQ(node.mapStaleness().count(), 0u);
+  f.lcm.publish(perceptive::lcm_channels::ROBOT_STATE, &s1);
+  drain(f.lcm);
+  f.node.stop();
+  EXPECT_EQ(f.log.seqs, (std::vector<std::int64_t>{0, 1}));
+  EXPECT_EQ(f.probe.seen, (std::vector<std::int64_t>{-1, -1}));
+  EXPECT_EQ(f.node.mapsMissing(), 1u);
+  EXPECT_EQ(f.node.mapStaleness().count(), 0u);
 }
-
-}  // namespace
-
-namespace {
 
 // Issue #15: bad maps reaching the controller node are handled (repaired, dropped) and each kind is
 // reported once, from poll() on the node's own thread, never from the tick.
 TEST(ControllerNodeMapSync, BadMapsAreReportedOncePerKind) {
-  lcm::LCM lcm("memq://");
-  ASSERT_TRUE(lcm.good());
-  MapHandoff handoff(smallGrid());
-  TerrainProbe probe(handoff);
-  perceptive::app::ControllerNode node(lcm, probe, perceptive::OperatorCommand{}, 0.0025,
-                                      perceptive::app::TimeMode::kLockstep);
-  node.setMapHandoff(&handoff, 0.02);
-  node.startLockstep();
+  LockstepNode f(0.02);
+  ASSERT_TRUE(f.lcm.good());
   namespace ch = perceptive::lcm_channels;
   msgs::elevation_map_t bad = makeMessage(smallGrid(), 0, 0.0, 0.0);
   bad.normal_z[0] = -1.0f;  // a downward normal: repaired
   msgs::elevation_map_t other = makeMessage(GridConfig{0.7, 0.7, 0.035, 0.0}, 0, 0.0, 0.0);  // another grid
   testing::internal::CaptureStderr();
   for (int k = 0; k < 3; ++k) {
-    lcm.publish(ch::ELEVATION_MAP, &bad);
-    lcm.publish(ch::ELEVATION_MAP, &other);
+    f.lcm.publish(ch::ELEVATION_MAP, &bad);
+    f.lcm.publish(ch::ELEVATION_MAP, &other);
     const msgs::robot_state_t s = stateAt(k, 0);
-    lcm.publish(ch::ROBOT_STATE, &s);
-    drain(lcm);
-    node.poll();
+    f.lcm.publish(ch::ROBOT_STATE, &s);
+    drain(f.lcm);
+    f.node.poll();
   }
   const std::string out = testing::internal::GetCapturedStderr();
-  node.stop();
+  f.node.stop();
   const auto count = [&](const std::string& what) {
     std::size_t n = 0;
     for (std::size_t at = out.find(what); at != std::string::npos; at = out.find(what, at + 1)) ++n;
@@ -513,8 +503,8 @@ TEST(ControllerNodeMapSync, BadMapsAreReportedOncePerKind) {
   EXPECT_EQ(count("corrupt cells"), 1u) << out;
   EXPECT_EQ(count("not of the configured grid"), 1u) << out;
   EXPECT_EQ(count("truncated or foreign"), 0u) << out;
-  EXPECT_GE(handoff.counters().cells_sanitized, 1u);
-  EXPECT_EQ(handoff.counters().rejected_size, 3u);
+  EXPECT_GE(f.handoff.counters().cells_sanitized, 1u);
+  EXPECT_EQ(f.handoff.counters().rejected_size, 3u);
 }
 
 }  // namespace
