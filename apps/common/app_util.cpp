@@ -7,6 +7,7 @@
 #include <csignal>
 
 #include <climits>
+#include <cstdio>
 #include <cstdlib>
 
 namespace perceptive::app {
@@ -76,6 +77,12 @@ std::int64_t monotonicNs() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+void reportFirst(bool& reported, std::uint64_t count, const std::string& line) {
+  if (reported || count == 0) return;
+  reported = true;
+  std::fprintf(stderr, "%s\n", line.c_str());
 }
 
 }  // namespace perceptive::app

@@ -31,5 +31,8 @@ std::string repoPath(const std::string& repo, const std::string& path);
 void installStopHandler(void (*handler)(int));
 /// CLOCK_MONOTONIC in nanoseconds (the apps' wall-clock timing).
 std::int64_t monotonicNs() noexcept;
+/// The apps' "first bad input of a kind" report: prints `line` and a newline to stderr once, the first
+/// time `count` > 0 (`reported` remembers it); later ones are only counted.
+void reportFirst(bool& reported, std::uint64_t count, const std::string& line);
 
 }  // namespace perceptive::app

@@ -121,9 +121,8 @@ void ControllerNode::reportFaults() {
   if (map_ == nullptr) return;
   const MapHandoffCounters& c = map_->counters();
   const auto once = [](bool& done, std::uint64_t count, const char* what) {
-    if (done || count == 0) return;
-    done = true;
-    std::fprintf(stderr, "controller: ELEVATION_MAP: %s (handled safely; further ones are only counted)\n", what);
+    reportFirst(done, count,
+                std::string("controller: ELEVATION_MAP: ") + what + " (handled safely; further ones are only counted)");
   };
   once(reported_cells_, c.cells_sanitized, "corrupt cells made unknown or repaired (map.cells_sanitized)");
   once(reported_size_, c.rejected_size, "a map not of the configured grid, dropped before decoding (map.rejected_size)");

@@ -168,15 +168,11 @@ int main(int argc, char** argv) {
       break;
     }
     const MapperCounters seen = node.counters();  // atomics: safe beside the mapping thread
-    if (!reported_over_bound && seen.clouds_over_bound > 0) {
-      reported_over_bound = true;
-      std::cerr << "elevation_mapper: POINT_CLOUD over the bound of " << max_points
-                << " points, dropped before decoding (further ones are only counted)\n";
-    }
-    if (!reported_decode && seen.clouds_decode_errors > 0) {
-      reported_decode = true;
-      std::cerr << "elevation_mapper: a truncated or foreign POINT_CLOUD, dropped (further ones are only counted)\n";
-    }
+    reportFirst(reported_over_bound, seen.clouds_over_bound,
+                "elevation_mapper: POINT_CLOUD over the bound of " + std::to_string(max_points) +
+                    " points, dropped before decoding (further ones are only counted)");
+    reportFirst(reported_decode, seen.clouds_decode_errors,
+                "elevation_mapper: a truncated or foreign POINT_CLOUD, dropped (further ones are only counted)");
   }
   node.stop();
   Json j = node.summaryJson();

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "app_util.hpp"
 #include "channels.hpp"
 #include "controller_node.hpp"
 #include "lcm_bounds.hpp"
@@ -473,6 +474,19 @@ TEST(ControllerNodeMapSync, LockstepMapThatNeverComesIsCountedAndTheTickRunsWith
   EXPECT_EQ(f.probe.seen, (std::vector<std::int64_t>{-1, -1}));
   EXPECT_EQ(f.node.mapsMissing(), 1u);
   EXPECT_EQ(f.node.mapStaleness().count(), 0u);
+}
+
+// The apps' first-bad-input report (the controller's bad maps, the mapper's bad clouds): nothing while
+// the count is 0, the line once when it turns positive, nothing after.
+TEST(AppUtil, ReportFirstPrintsItsLineOnceWhenTheCountTurnsPositive) {
+  bool reported = false;
+  testing::internal::CaptureStderr();
+  perceptive::app::reportFirst(reported, 0, "bad thing");
+  EXPECT_FALSE(reported);
+  perceptive::app::reportFirst(reported, 1, "bad thing");
+  perceptive::app::reportFirst(reported, 5, "bad thing");
+  EXPECT_TRUE(reported);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "bad thing\n");
 }
 
 // Issue #15: bad maps reaching the controller node are handled (repaired, dropped) and each kind is
