@@ -330,23 +330,21 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
 bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev,
                                                 std::size_t i, const Eigen::Vector3d& p) const noexcept {
   const FootholdOptionalConstraints& k = params_.foothold.constraints;
-  if (k.pit_radius_m > 0.0) {  // the pit check: no known cell near p higher than p + pit_depth_m
-    const double top = p.z() + k.pit_depth_m;
-    bool in_pit = false;
-    map.forEachInCircle(p.head<2>(), k.pit_radius_m, [&](const GridIndex& idx) {
+  // A known cell whose centre lies within `radius` of p and whose height satisfies `beyond`.
+  const auto knownCellNear = [&](double radius, auto&& beyond) {
+    bool found = false;
+    map.forEachInCircle(p.head<2>(), radius, [&](const GridIndex& idx) {
       const float h = elev[map.storageIndex(idx)];
-      in_pit = in_pit || (std::isfinite(h) && static_cast<double>(h) > top);
+      found = found || (std::isfinite(h) && beyond(static_cast<double>(h)));
     });
-    if (in_pit) return false;
-  }
-  if (k.drop_radius_m > 0.0) {  // the drop check: no known cell near p lower than p - drop_depth_m
-    const double bottom = p.z() - k.drop_depth_m;
-    bool at_drop = false;
-    map.forEachInCircle(p.head<2>(), k.drop_radius_m, [&](const GridIndex& idx) {
-      const float h = elev[map.storageIndex(idx)];
-      at_drop = at_drop || (std::isfinite(h) && static_cast<double>(h) < bottom);
-    });
-    if (at_drop) return false;
+    return found;
+  };
+  const double top = p.z() + k.pit_depth_m, bottom = p.z() - k.drop_depth_m;
+  // The pit check: no known cell near p higher than p + pit_depth_m.
+  if (k.pit_radius_m > 0.0 && knownCellNear(k.pit_radius_m, [top](double h) { return h > top; })) return false;
+  // The drop check: no known cell near p lower than p - drop_depth_m.
+  if (k.drop_radius_m > 0.0 && knownCellNear(k.drop_radius_m, [bottom](double h) { return h < bottom; })) {
+    return false;
   }
   if (!k.reachability && !k.shank_clearance) return true;
   const LegGeometry& g = params_.legs[i];
