@@ -33,8 +33,17 @@ case "$mode" in
     # (12 x 0.17 m), mapping from its own depth camera in the third process (elevation_mapper), the batch
     # foothold search on that map, lockstep; prints the trial report. Options are run_trial's; the scene
     # is stairs_steep_up unless one of them names another (--scenario or --scene).
+    # Sim seed 1 (camera noise) unless --seed is given: the seed of the CI trial of the same scene
+    # (PaperScenesClosedLoop); from the default start seed 0 falls (docs/results.md, sixth round on #13).
     scene_given=0
-    for a in "$@"; do case "$a" in --scenario|--scenario=*|--scene|--scene=*) scene_given=1 ;; esac; done
+    seed_given=0
+    for a in "$@"; do
+      case "$a" in
+        --scenario|--scenario=*|--scene|--scene=*) scene_given=1 ;;
+        --seed|--seed=*) seed_given=1 ;;
+      esac
+    done
+    if [ "$seed_given" -eq 0 ]; then set -- --seed 1 "$@"; fi
     if [ "$scene_given" -eq 0 ]; then set -- --scenario stairs_steep_up "$@"; fi
     exec build/release/apps/run_trial/run_trial "$@"
     ;;

@@ -20,7 +20,8 @@ wbc:
     weight: 10.0
   force_regularization_weight: 1.0e-4
   min_normal_force_N: 5.0
-  joint_damping_feedforward: false   # tau_ff += robot.yaml joint damping x qd_des (off: inverse dynamics without it)
+  joint_damping_feedforward: true   # tau_ff += robot.yaml joint damping x qd_des (off: inverse dynamics without it) ...
+  joint_damping_feedforward_downhill_only: true  # ... faded by the downhill weight: only where the plane falls along the heading (everywhere it cost the steep stairs up, docs/results.md)
 
 # Joint impedance on top of the WBC torques, eq. (15); gains per joint type.
 impedance:
@@ -54,14 +55,16 @@ swing:
 torso:
   nominal_height_m: 0.52
   kappa: 0.3       # eq. (3), in [0, 1]; < 1 leans the robot back when climbing (paper Sec. VI-E: fewer knee collisions)
-  kappa_downhill: 0.3  # eq. (3) where the plane falls along the heading (0.5-0.8 tried on the steep stairs down: docs/results.md)
+  kappa_downhill: 1.0  # eq. (3) where the plane falls along the heading: feet under the hips (0.3 put the COM over the front feet on the steep stairs down: docs/results.md)
   l_nom_m: 0.52    # eq. (3), nominal leg extension
   k_v: 0.1         # eq. (4), velocity feedback gain [s]
   max_leg_extension_m: 0.55   # lower the torso so no stance foot (nor early swing's lift-off point) is farther than this from its hip (0 = off)
   height_rate_mps: 0.5        # ... at most this fast
-  downhill_height_gain_m: 0.0 # taller going down: + this x sin(downhill slope along the heading) (0: off, the paper)
-  torso_plane_swing_blend: false  # true: a swinging leg's torso-plane point slides from lift-off to its foothold with the swing phase (off: the paper, the foothold at once)
-  torso_plane_swing_blend_downhill_only: false  # with the blend: only as much as the plane falls along the heading
+  downhill_height_gain_m: 0.08 # taller going down: + this x sin(downhill slope along the heading) (0: off, the paper)
+  downhill_pitch_scale: 1.0   # torso pitch follows this fraction of the torso plane's downhill slope along the heading (1: the paper)
+  downhill_full_slope_deg: 15.0 # the downhill-only blend and damping feed-forward fade in with the slope, fully from this slope on (0: no fade)
+  torso_plane_swing_blend: true  # true: a swinging leg's torso-plane point slides from lift-off to its foothold with the swing phase (off: the paper, the foothold at once)
+  torso_plane_swing_blend_downhill_only: true  # with the blend: only as much as the plane falls along the heading
 
 # ZMP-constrained COM planner.
 zmp:
@@ -107,9 +110,10 @@ locomotion:
   reach_limit_min_speed_mps: 0.05
   early_touchdown: true          # a measured contact late in the swing ends it
   early_touchdown_min_phase: 0.6
-  late_touchdown: false          # keep swinging down when no contact at the scheduled touch-down
+  late_touchdown: true           # keep swinging down when no contact at the scheduled touch-down
   late_touchdown_max_s: 0.1
   late_touchdown_speed_mps: 0.2
+  late_touchdown_min_drop_m: 0.05 # ... only for a swing whose target is at least this far below its lift-off point (0: all)
   foot_point_height_m: 0.0075    # foot point above the surface in contact
   touchdown_penetration_m: 0.015 # the swing aims this far below the foothold
   blind_obstacle_height_m: 0.08  # no terrain: assumed obstacle above the higher swing end point

@@ -263,6 +263,11 @@ int main(int argc, char** argv) {
         ccfg.torso.kappa_downhill = ccfg.torso.kappa;
         ccfg.torso.torso_plane_swing_blend = false;
         ccfg.torso.downhill_height_gain_m = 0.0;
+        ccfg.torso.downhill_pitch_scale = 1.0;
+        if (ccfg.wbc.joint_damping_feedforward_downhill_only) {  // a downhill-only feed-forward is one of them
+          ccfg.wbc.joint_damping_feedforward = false;
+          ccfg.wbc.joint_damping_feedforward_downhill_only = false;
+        }
       }
       auto loco = std::make_unique<LocomotionController>(model, robot, ccfg, gaits, fcfg, lp);
       if (pipeline == "perceptive" && map_arg == "on") {

@@ -39,6 +39,8 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   c.wbc.force_regularization_weight = wbc.number("force_regularization_weight", ValueRange::nonNegative());
   c.wbc.min_normal_force_N = wbc.number("min_normal_force_N", ValueRange::nonNegative());
   c.wbc.joint_damping_feedforward = wbc.booleanOr("joint_damping_feedforward", c.wbc.joint_damping_feedforward);
+  c.wbc.joint_damping_feedforward_downhill_only =
+      wbc.booleanOr("joint_damping_feedforward_downhill_only", c.wbc.joint_damping_feedforward_downhill_only);
 
   // eq. (15)
   const YamlSection imp = root.section("impedance");
@@ -78,6 +80,10 @@ ControllerConfig loadControllerConfig(const std::string& path) {
       torso.booleanOr("torso_plane_swing_blend_downhill_only", c.torso.torso_plane_swing_blend_downhill_only);
   c.torso.downhill_height_gain_m =
       torso.numberOr("downhill_height_gain_m", c.torso.downhill_height_gain_m, ValueRange::nonNegative());
+  c.torso.downhill_pitch_scale =
+      torso.numberOr("downhill_pitch_scale", c.torso.downhill_pitch_scale, ValueRange::unitInterval());
+  c.torso.downhill_full_slope_deg = torso.numberOr("downhill_full_slope_deg", c.torso.downhill_full_slope_deg,
+                                                   ValueRange::halfOpen(0.0, 90.0));
 
   const YamlSection zmp = root.section("zmp");
   c.zmp.horizon_s = zmp.number("horizon_s", ValueRange::positive());
@@ -116,6 +122,8 @@ ControllerConfig loadControllerConfig(const std::string& path) {
   l.late_touchdown = loco.boolean("late_touchdown");
   l.late_touchdown_max_s = loco.number("late_touchdown_max_s", ValueRange::nonNegative());
   l.late_touchdown_speed_mps = loco.number("late_touchdown_speed_mps", ValueRange::nonNegative());
+  l.late_touchdown_min_drop_m =
+      loco.numberOr("late_touchdown_min_drop_m", l.late_touchdown_min_drop_m, ValueRange::nonNegative());
   l.foot_point_height_m = loco.number("foot_point_height_m", ValueRange::closed(-0.1, 0.1));
   l.touchdown_penetration_m = loco.number("touchdown_penetration_m", ValueRange::nonNegative());
   l.blind_obstacle_height_m = loco.number("blind_obstacle_height_m", ValueRange::nonNegative());

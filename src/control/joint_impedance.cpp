@@ -73,10 +73,12 @@ std::array<LegIkStatus, kNumLegs> JointImpedance::computeReferences(const JointI
 
 std::array<LegIkStatus, kNumLegs> JointImpedance::writeCommand(const JointImpedanceInput& in,
                                                               const JointVector& tau_wbc,
-                                                              JointCommand& out) const noexcept {
+                                                              JointCommand& out,
+                                                              double damping_ff_scale) const noexcept {
   const auto status = computeReferences(in, out.q_des, out.qd_des);
   out.mode = JointCommand::Mode::kTorque;
-  out.tau_ff = tau_wbc + params_.damping_ff.cwiseProduct(out.qd_des);
+  const double k = damping_ff_scale > 0.0 ? (damping_ff_scale < 1.0 ? damping_ff_scale : 1.0) : 0.0;  // NaN -> 0
+  out.tau_ff = tau_wbc + k * params_.damping_ff.cwiseProduct(out.qd_des);
   if (params_.enabled) {
     out.kp = params_.kp;
     out.kd = params_.kd;

@@ -63,6 +63,9 @@ void validateParams(const LocomotionControllerParams& p) {
   if (!(std::isfinite(p.late_touchdown_speed_mps) && p.late_touchdown_speed_mps >= 0.0)) {
     throwParam("late_touchdown_speed_mps", "a finite number >= 0", p.late_touchdown_speed_mps);
   }
+  if (!(std::isfinite(p.late_touchdown_min_drop_m) && p.late_touchdown_min_drop_m >= 0.0)) {
+    throwParam("late_touchdown_min_drop_m", "a finite number >= 0", p.late_touchdown_min_drop_m);
+  }
   if (!(std::isfinite(p.kd_damping) && p.kd_damping >= 0.0)) throwParam("kd_damping", "a finite number >= 0", p.kd_damping);
 }
 
@@ -534,7 +537,9 @@ void LocomotionController::stageSchedule(const RobotState& state, const Operator
       p_W_hold_[i] = data_.p_WF[i];
     }
     if (sched && schedule_.touchedDown(leg) && !early_[i]) {
-      if (params_.late_touchdown && !state.contact[i]) {
+      // (late_touchdown_min_drop_m: only a swing that steps down by at least that much.)
+      if (params_.late_touchdown && !state.contact[i] &&
+          planes_.stanceFoot(leg).z() - swing_[i].target().z() >= params_.late_touchdown_min_drop_m) {
         // Late: no contact at the scheduled touch-down; keep swinging downward (swing stage).
         late_[i] = true;
         t_late_[i] = schedule_.lastTouchdownTime(leg);
@@ -746,6 +751,9 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   const Eigen::Vector3d n_plane = plane.normal();
   const double w_downhill =
       downhillWeight(n_plane, Eigen::Vector3d(std::cos(yaw_meas_), std::sin(yaw_meas_), 0.0));
+  // The switching adaptations (the swing blend's downhill-only mode, the downhill-only damping feed-forward)
+  // fade in with the slope (torso.downhill_full_slope_deg): downhillSlopeWeight() from the weight above.
+  w_downhill_ = w_downhill * downhillSlopeFade(n_plane, config_.torso.downhill_full_slope_deg * (EIGEN_PI / 180.0));
   if (w_downhill > 0.0) {  // (a level or non-finite normal gives 0: nothing added)
     p_des.z() += config_.torso.downhill_height_gain_m * std::hypot(n_plane.x(), n_plane.y()) * w_downhill;
   }
@@ -792,7 +800,7 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   yaw_ref_ = yaw_meas_ + std::clamp(wrapAngle(yaw_ref_ - yaw_meas_), -params_.max_yaw_lead_rad,
                                     params_.max_yaw_lead_rad);
   if (config_.torso.torso_plane_swing_blend) {
-    const double w = config_.torso.torso_plane_swing_blend_downhill_only ? w_downhill : 1.0;
+    const double w = config_.torso.torso_plane_swing_blend_downhill_only ? w_downhill_ : 1.0;
     for (std::size_t i = 0; i < kNumLegs; ++i) {
       const Leg leg = static_cast<Leg>(i);
       // A leg the schedule has grounded but that has not touched down yet (late) counts as landed.
@@ -803,7 +811,13 @@ WbcStatus LocomotionController::stageWbc(const RobotState& state, double dt) noe
   } else {
     planes_.updateTorsoPlane(contact_, data_.p_WF, p_W_foothold_);  // Sec. V-C
   }
-  const Eigen::Matrix3d R_des = planes_.torsoOrientationTarget(yaw_ref_);
+  // Torso pitch going down (torso.downhill_pitch_scale, 1 = the paper's torso plane).
+  const Eigen::Matrix3d R_des =
+      config_.torso.downhill_pitch_scale < 1.0
+          ? controlFrameRotation(torsoPlaneWithDownhillScale(planes_.torsoPlane(), yaw_ref_,
+                                                             config_.torso.downhill_pitch_scale),
+                                 yaw_ref_)
+          : planes_.torsoOrientationTarget(yaw_ref_);
 
   wbc_in_.q = q_;
   wbc_in_.v = v_;
@@ -847,7 +861,9 @@ ControlStatus LocomotionController::stageImpedance(const RobotState& state, WbcS
   imp_in_.p_WF_des = wbc_in_.p_WF_des;
   imp_in_.v_WF_des = wbc_in_.v_WF_des;
   imp_in_.q_j = state.q_j;
-  const auto ik = impedance_.writeCommand(imp_in_, tau_hold_, out);
+  // wbc.joint_damping_feedforward_downhill_only: the damping feed-forward faded by the downhill weight.
+  const double ff_scale = config_.wbc.joint_damping_feedforward_downhill_only ? w_downhill_ : 1.0;
+  const auto ik = impedance_.writeCommand(imp_in_, tau_hold_, out, ff_scale);
   for (const LegIkStatus s : ik) {
     if (hasFlag(s, LegIkStatus::kUnreachable)) ++counters_.ik_unreachable;
   }

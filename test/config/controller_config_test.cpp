@@ -31,8 +31,14 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_EQ(c.swing.touchdown_velocity_mps, 0.05);
   EXPECT_EQ(c.torso.nominal_height_m, 0.52);
   EXPECT_EQ(c.torso.kappa, 0.3);
-  EXPECT_EQ(c.torso.kappa_downhill, 0.3);
-  EXPECT_FALSE(c.torso.torso_plane_swing_blend);
+  EXPECT_EQ(c.torso.kappa_downhill, 1.0);
+  EXPECT_TRUE(c.torso.torso_plane_swing_blend);
+  EXPECT_TRUE(c.torso.torso_plane_swing_blend_downhill_only);
+  EXPECT_EQ(c.torso.downhill_height_gain_m, 0.08);
+  EXPECT_EQ(c.torso.downhill_pitch_scale, 1.0);
+  EXPECT_EQ(c.torso.downhill_full_slope_deg, 15.0);
+  EXPECT_TRUE(c.wbc.joint_damping_feedforward);
+  EXPECT_TRUE(c.wbc.joint_damping_feedforward_downhill_only);
   EXPECT_EQ(c.torso.l_nom_m, 0.52);
   EXPECT_EQ(c.torso.k_v, 0.1);
   EXPECT_EQ(c.zmp.horizon_s, 0.8);
@@ -62,9 +68,10 @@ TEST(ControllerConfig, ShippedFileLoads) {
   EXPECT_TRUE(l.gait_adaptation);
   EXPECT_TRUE(l.early_touchdown);
   EXPECT_EQ(l.early_touchdown_min_phase, 0.6);
-  EXPECT_FALSE(l.late_touchdown);
+  EXPECT_TRUE(l.late_touchdown);
   EXPECT_EQ(l.late_touchdown_max_s, 0.1);
   EXPECT_EQ(l.late_touchdown_speed_mps, 0.2);
+  EXPECT_EQ(l.late_touchdown_min_drop_m, 0.05);
   EXPECT_EQ(l.foot_point_height_m, 0.0075);
   EXPECT_EQ(l.touchdown_penetration_m, 0.015);
   EXPECT_EQ(l.blind_obstacle_height_m, 0.08);
@@ -149,8 +156,8 @@ TEST(ControllerConfig, KappaOutsideUnitInterval) {
 
 TEST(ControllerConfig, KappaDownhillIsOptionalAndDefaultsToKappa) {
   // Without the key, kappa_downhill follows kappa (set to 0.45 here to tell the two apart).
-  const std::string absent = mutatedConfig("controller.yaml", "fewer knee collisions)\n  kappa_downhill: 0.3",
-                                           "fewer knee collisions)\n  #kappa_downhill: 0.3");
+  const std::string absent = mutatedConfig("controller.yaml", "fewer knee collisions)\n  kappa_downhill: 1.0",
+                                           "fewer knee collisions)\n  #kappa_downhill: 1.0");
   const std::string text = test::readText(absent);
   const std::string k = "  kappa: 0.3 ";
   ASSERT_NE(text.find(k), std::string::npos);
@@ -158,7 +165,7 @@ TEST(ControllerConfig, KappaDownhillIsOptionalAndDefaultsToKappa) {
   const ControllerConfig c = loadControllerConfig(other);
   EXPECT_EQ(c.torso.kappa, 0.45);
   EXPECT_EQ(c.torso.kappa_downhill, 0.45);
-  const std::string bad = mutatedConfig("controller.yaml", "  kappa_downhill: 0.3", "  kappa_downhill: -0.1");
+  const std::string bad = mutatedConfig("controller.yaml", "  kappa_downhill: 1.0", "  kappa_downhill: -0.1");
   EXPECT_EQ(configError([&] { loadControllerConfig(bad); }),
             bad + ": key 'torso.kappa_downhill': expected a number in [0, 1], got -0.1");
 }

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "alloc_counter.hpp"
@@ -186,6 +187,21 @@ TEST(JointImpedanceTest, DampingFeedForwardAddsDampingTimesTheReferenceVelocity)
     JointCommand cmd;
     JointImpedance(f.model, p).writeCommand(in, tau_wbc, cmd);
     ASSERT_GT(cmd.qd_des.cwiseAbs().maxCoeff(), 0.1);  // the sample motion moves the joints
+    EXPECT_LT((cmd.tau_ff - tau_wbc - p.damping_ff.cwiseProduct(cmd.qd_des)).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  // The caller's scale (wbc.joint_damping_feedforward_downhill_only): 0.5 halves it, 0 and NaN drop it, above 1
+  // it is clamped to 1.
+  {
+    p.enabled = true;
+    JointCommand cmd;
+    const JointImpedance imp(f.model, p);
+    imp.writeCommand(in, tau_wbc, cmd, 0.5);
+    EXPECT_LT((cmd.tau_ff - tau_wbc - 0.5 * p.damping_ff.cwiseProduct(cmd.qd_des)).cwiseAbs().maxCoeff(), 1e-12);
+    for (const double off : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN()}) {
+      imp.writeCommand(in, tau_wbc, cmd, off);
+      EXPECT_EQ(cmd.tau_ff, tau_wbc);
+    }
+    imp.writeCommand(in, tau_wbc, cmd, 3.0);
     EXPECT_LT((cmd.tau_ff - tau_wbc - p.damping_ff.cwiseProduct(cmd.qd_des)).cwiseAbs().maxCoeff(), 1e-12);
   }
   p.damping_ff(7) = -0.1;

@@ -356,6 +356,23 @@ TEST(LocomotionControllerTest, LegReachLowersTheTorsoTargetUntilAStretchedStance
               reach(stretched), z_off.z(), z_on.z(), hipFootAt(z_off), hipFootAt(z_on));
 }
 
+// The WBC input after 1 s of standing still with the base pitched by `pitch` (+: nose down), so that the feet
+// lie on a plane that falls (+) or rises (−) along the heading; lockstep planning.
+perceptive::WbcInput wbcInputStandingPitched(const ControllerConfig& cfg, double pitch) {
+  const Fixture& f = fixture();
+  LocomotionController c(f.model, f.robot, cfg, f.gaits, f.foothold, harnessParams());
+  LockstepPlanner planner(c, 2);
+  JointCommand cmd;
+  RobotState s = standingState(0.0);
+  s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));
+  c.reset(s);
+  for (int k = 1; k <= 400; ++k) {
+    s.t_s = k * kDt;
+    lockstepTick(c, planner, s, OperatorCommand{}, cmd);
+  }
+  return c.wbcInput();
+}
+
 // torso.downhill_height_gain_m: the robot standing pitched nose-down by 15° (its feet on a plane that falls
 // along the heading) gets a torso target higher by gain · sin 15° above the same plane; nose-up (uphill)
 // and with the gain 0 it is unchanged.
@@ -366,23 +383,33 @@ TEST(LocomotionControllerTest, DownhillHeightGainRaisesTheTorsoTargetOnlyWhereTh
     ControllerConfig cfg = f.config;
     cfg.torso.downhill_height_gain_m = gain;
     cfg.torso.max_leg_extension_m = 0.0;  // the reach rule would mix in
-    LocomotionController c(f.model, f.robot, cfg, f.gaits, f.foothold, harnessParams());
-    LockstepPlanner planner(c, 2);
-    JointCommand cmd;
-    RobotState s = standingState(0.0);
-    s.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()));  // + pitch: nose down
-    c.reset(s);
-    for (int k = 1; k <= 400; ++k) {
-      s.t_s = k * kDt;
-      lockstepTick(c, planner, s, OperatorCommand{}, cmd);
-    }
-    return c.wbcInput().p_WB_des.z();
+    return wbcInputStandingPitched(cfg, pitch).p_WB_des.z();
   };
   const double gain = 0.08;
   EXPECT_NEAR(target(gain, angle) - target(0.0, angle), gain * std::sin(angle), 1e-3);
   EXPECT_NEAR(target(gain, -angle), target(0.0, -angle), 1e-9);
   EXPECT_NEAR(target(gain, 0.0), target(0.0, 0.0), 1e-9);
-  EXPECT_EQ(f.config.torso.downhill_height_gain_m, 0.0);  // shipped: off
+  EXPECT_EQ(f.config.torso.downhill_height_gain_m, 0.08);  // shipped (config/controller.yaml)
+}
+
+// torso.downhill_pitch_scale: standing pitched nose-down by 15° (the feet on a plane falling along the
+// heading), the orientation target pitches by atan(s tan 15°) instead of 15°; nose-up (uphill) it follows the
+// plane fully.
+TEST(LocomotionControllerTest, DownhillPitchScaleFlattensTheTorsoTargetOnlyWhereThePlaneFallsAlongTheHeading) {
+  const Fixture& f = fixture();
+  const double angle = 15.0 * M_PI / 180.0;
+  auto pitch = [&](double scale, double body_pitch) {
+    ControllerConfig cfg = f.config;
+    cfg.torso.downhill_pitch_scale = scale;
+    const Eigen::Vector3d x_B = wbcInputStandingPitched(cfg, body_pitch).q_WB_des * Eigen::Vector3d::UnitX();
+    return std::atan2(-x_B.z(), std::hypot(x_B.x(), x_B.y()));  // nose-down pitch of the target
+  };
+  const double full = pitch(1.0, angle);
+  EXPECT_NEAR(full, angle, 0.01);  // the feet's plane
+  EXPECT_NEAR(pitch(0.5, angle), std::atan(0.5 * std::tan(full)), 1e-6);
+  EXPECT_NEAR(pitch(0.5, -angle), pitch(1.0, -angle), 1e-9);
+  EXPECT_NEAR(pitch(0.5, -angle), -angle, 0.01);
+  EXPECT_EQ(f.config.torso.downhill_pitch_scale, 1.0);  // shipped: off
 }
 
 // Stance-reach speed limit (locomotion.reach_limit_m): a stance foot already farther than the limit from its
@@ -456,15 +483,17 @@ TEST(LocomotionControllerTest, InvalidStateGivesDamping) {
 
 TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdownsAndReplans) {
   // 0: contact flags set (early touch-downs); 1: no flags (scheduled touch-downs); 2: no flags with the
-  // late touch-down rule (every touch-down searches downward and times out). Each variant runs in both
+  // late touch-down rule (every touch-down searches downward and times out); 3: the same with
+  // late_touchdown_min_drop_m 0.05 (on flat ground no swing steps down that far: no late touch-down). Each variant runs in both
   // time modes' planning paths: the planner thread's call every 8 ticks (real time), and LockstepPlanner
   // (lockstep). A terrain source with a terrain snapshot is attached, so the terrain paths run too.
-  for (int variant = 0; variant < 3; ++variant) {
+  for (int variant = 0; variant < 4; ++variant) {
     for (const bool lockstep : {false, true}) {
       SCOPED_TRACE(std::to_string(variant) + (lockstep ? " lockstep" : " realtime"));
       const bool measured_contact = variant == 0;
       LocomotionControllerParams p = fixture().config.locomotion;  // shipped: the reach limit runs too
-      p.late_touchdown = variant == 2;
+      p.late_touchdown = variant >= 2;
+      p.late_touchdown_min_drop_m = variant == 3 ? 0.05 : 0.0;
       auto c = makeController(p);
       LockstepPlanner planner(*c, 2);
       LatestTerrain<FlatTerrain> terrain(FlatTerrain(0.0));
@@ -505,6 +534,7 @@ TEST(LocomotionControllerTest, NoAllocationPerTickThroughGaitStartSwingsTouchdow
       EXPECT_EQ(n.terrain_ticks, 1602u);  // balance from t = 1.0 s (tick 400) to tick 2001
       EXPECT_GT(n.touchdowns, 8u);
       EXPECT_EQ(n.early_touchdowns > 0, measured_contact);
+      // (the swing aims touchdown_penetration_m = 0.015 m below the foothold: a drop of 0.015 m < 0.05 m)
       EXPECT_EQ(n.late_touchdowns, variant == 2 ? n.touchdowns : 0u);
       EXPECT_EQ(n.late_touchdown_timeouts, n.late_touchdowns);
     }

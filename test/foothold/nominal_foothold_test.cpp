@@ -115,6 +115,30 @@ TEST(NominalFootholdTest, DownhillWeightIsTheClampedCosineBetweenHeadingAndFallL
   EXPECT_DOUBLE_EQ(perceptive::downhillWeight(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()), 0.0);  // level
 }
 
+// downhillSlopeWeight(): downhillWeight() times min(1, sin(slope) / sin(full slope)) (torso.downhill_full_slope_deg:
+// the weight of the downhill-only swing blend and damping feed-forward); a full slope <= 0 is no fade.
+TEST(NominalFootholdTest, DownhillSlopeWeightFadesInWithTheSlope) {
+  const double full = 15.0 * M_PI / 180.0;
+  auto falling = [](double th) { return Eigen::Vector3d(std::sin(th), 0.0, std::cos(th)); };  // along +x
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(perceptive::downhillSlopeWeight(falling(0.01), x, full), std::sin(0.01) / std::sin(full), 1e-12);
+  EXPECT_DOUBLE_EQ(perceptive::downhillWeight(falling(0.01), x), 1.0);  // unfaded: any tilt counts fully
+  EXPECT_NEAR(perceptive::downhillSlopeWeight(falling(0.5 * full), x, full), std::sin(0.5 * full) / std::sin(full),
+              1e-12);
+  EXPECT_DOUBLE_EQ(perceptive::downhillSlopeWeight(falling(full), x, full), 1.0);
+  EXPECT_DOUBLE_EQ(perceptive::downhillSlopeWeight(falling(0.5), x, full), 1.0);  // steeper: full
+  EXPECT_DOUBLE_EQ(perceptive::downhillSlopeWeight(falling(0.5), -x, full), 0.0);  // uphill
+  EXPECT_DOUBLE_EQ(perceptive::downhillSlopeWeight(Eigen::Vector3d::UnitZ(), x, full), 0.0);  // level
+  // 60° off the fall line, 7.5°: the cosine 0.5 times the fade
+  const Eigen::Vector3d h(0.5, std::sqrt(3.0) / 2.0, 0.0);
+  EXPECT_NEAR(perceptive::downhillSlopeWeight(falling(0.5 * full), h, full),
+              0.5 * std::sin(0.5 * full) / std::sin(full), 1e-12);
+  // the normal's length does not matter; no fade for a full slope of 0
+  EXPECT_NEAR(perceptive::downhillSlopeWeight(3.0 * falling(0.5 * full), x, full),
+              std::sin(0.5 * full) / std::sin(full), 1e-12);
+  EXPECT_DOUBLE_EQ(perceptive::downhillSlopeWeight(falling(0.01), x, 0.0), 1.0);
+}
+
 TEST(NominalFootholdTest, APlaneFallingAlongTheHeadingTakesKappaDownhill) {
   // A plane falling along +x by 0.5 rad (the steep stairs, 0.17/0.29, fall by 0.53): n = (sin θ, 0, cos θ).
   NominalFootholdParams p = params();

@@ -119,6 +119,35 @@ TEST(TorsoPlane, SwingBlendPointSlidesFromLiftoffToTheFoothold) {
   }
 }
 
+// torsoPlaneWithDownhillScale() (torso.downhill_pitch_scale): the slope along the heading is scaled where the
+// plane falls along it and kept where it rises; the slope across the heading and c are kept.
+TEST(TorsoPlane, DownhillScaleScalesOnlyTheDownhillSlopeAlongTheHeading) {
+  perceptive::TerrainPlane p;
+  p.a = -0.5;  // falls along +x
+  p.b = 0.2;   // rises along +y
+  p.c = 1.0;
+  const perceptive::TerrainPlane s = perceptive::torsoPlaneWithDownhillScale(p, 0.0, 0.75);  // heading +x
+  EXPECT_DOUBLE_EQ(s.a, -0.375);
+  EXPECT_DOUBLE_EQ(s.b, 0.2);
+  EXPECT_DOUBLE_EQ(s.c, 1.0);
+  // heading -x: the plane rises along it, nothing changes; scale 1 changes nothing
+  const perceptive::TerrainPlane up = perceptive::torsoPlaneWithDownhillScale(p, M_PI, 0.75);
+  EXPECT_DOUBLE_EQ(up.a, p.a);
+  EXPECT_DOUBLE_EQ(up.b, p.b);
+  EXPECT_DOUBLE_EQ(perceptive::torsoPlaneWithDownhillScale(p, 0.0, 1.0).a, p.a);
+  // a heading 30° off +x: the slope along it becomes 0.25 of itself, the slope across it is unchanged
+  const double yaw = M_PI / 6.0;
+  const Vector3d h(std::cos(yaw), std::sin(yaw), 0.0), l(-std::sin(yaw), std::cos(yaw), 0.0);
+  const perceptive::TerrainPlane q = perceptive::torsoPlaneWithDownhillScale(p, yaw, 0.25);
+  const double along = p.a * h.x() + p.b * h.y(), across = p.a * l.x() + p.b * l.y();
+  ASSERT_LT(along, 0.0);
+  EXPECT_NEAR(q.a * h.x() + q.b * h.y(), 0.25 * along, 1e-15);
+  EXPECT_NEAR(q.a * l.x() + q.b * l.y(), across, 1e-15);
+  // scale 0: level along the heading
+  const perceptive::TerrainPlane z = perceptive::torsoPlaneWithDownhillScale(p, 0.0, 0.0);
+  EXPECT_DOUBLE_EQ(z.a, 0.0);
+}
+
 TEST(ControlFrame, FlatGroundIsPureYaw) {
   const TerrainPlane flat{0.0, 0.0, 0.2};
   for (const double yaw : {0.0, 0.7, -2.5, 3.1}) {

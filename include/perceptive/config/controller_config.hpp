@@ -33,6 +33,11 @@ struct WbcConfig {
   /// swing behind its reference (a step-down swing's foot 4-7 cm above it at 1-2 m/s). Optional key,
   /// default false.
   bool joint_damping_feedforward = false;
+  /// With the feed-forward on: scale it by the downhill weight of the control plane along the heading,
+  /// faded in with the plane's slope (downhillSlopeWeight() with TorsoConfig::downhill_full_slope_deg, the
+  /// weight of the downhill-only swing blend), so that it acts only where the plane falls along the heading.
+  /// Optional key, default false.
+  bool joint_damping_feedforward_downhill_only = false;
 };
 
 /// Joint impedance around the inverse-kinematics reference, eq. (15):
@@ -90,14 +95,25 @@ struct TorsoConfig {
   /// (swingTorsoPlanePoint()), so the torso tilts as the foot travels instead of at lift-off. Optional
   /// key, default false.
   bool torso_plane_swing_blend = false;
-  /// With the blend on: blend only as much as the control plane falls along the heading (downhillWeight()
-  /// of default_foot_vector.hpp: φ_eff = 1 − w (1 − φ)), so uphill and level the paper's torso plane is
-  /// kept. Optional key, default false.
+  /// With the blend on: blend only as much as the control plane falls along the heading (w =
+  /// downhillSlopeWeight() of default_foot_vector.hpp with downhill_full_slope_deg: φ_eff = 1 − w (1 − φ)), so
+  /// uphill and level the paper's torso plane is kept. Optional key, default false.
   bool torso_plane_swing_blend_downhill_only = false;
   /// The torso's target height above the control plane grows by this times the sine of the plane's slope
   /// where it falls along the heading (0 level or uphill): a taller stance going down keeps ANYmal C's
   /// backward front knees off the edge behind a front foot [m], >= 0. 0: off (the paper). Optional key.
   double downhill_height_gain_m = 0.0;
+  /// Torso pitch going down: the torso orientation target (Sec. V-C) follows this fraction of the torso
+  /// plane's slope along the heading where that plane falls along it (torsoPlaneWithDownhillScale()); level
+  /// or uphill, and across the heading, the plane is followed fully. < 1 keeps the front hips higher than
+  /// the plane, so ANYmal C's backward front knees stay higher above the edge behind a front foot [-], in
+  /// [0, 1]. 1: off (the paper). Optional key.
+  double downhill_pitch_scale = 1.0;
+  /// The downhill-only adaptations that switch rather than scale with the slope (the swing blend's
+  /// torso_plane_swing_blend_downhill_only, wbc.joint_damping_feedforward_downhill_only) are faded in with the
+  /// plane's slope, fully from this slope on (downhillSlopeWeight()) [deg], in [0, 90). 0: no fade (any
+  /// downhill tilt counts fully). Optional key.
+  double downhill_full_slope_deg = 0.0;
 };
 
 /// ZMP-constrained COM planner (paper Sec. II, after its refs. [8], [13]).
@@ -157,6 +173,9 @@ struct LocomotionConfig {
   bool late_touchdown = false;
   double late_touchdown_max_s = 0.1;
   double late_touchdown_speed_mps = 0.2;
+  /// ... only for a swing whose target lies at least this far below its lift-off point (a step down, where a
+  /// fast descent lags behind its reference); 0: every swing [m], >= 0. Optional key, default 0.
+  double late_touchdown_min_drop_m = 0.0;
   double foot_point_height_m = 0.0075;     ///< foot point above the terrain surface in contact [m]
   /// The swing aims this far below the foothold height [m], >= 0, so that the foot reaches the ground by
   /// the scheduled touch-down despite tracking lag (the early touch-down rule catches the contact).

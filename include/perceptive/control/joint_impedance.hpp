@@ -73,10 +73,11 @@ class JointImpedance {
   std::array<LegIkStatus, kNumLegs> computeReferences(const JointImpedanceInput& in, JointVector& q_des,
                                                       JointVector& qd_des) const noexcept;
 
-  /// Writes the torque-mode command: tau_ff = tau_wbc + damping_ff ⊙ qd_des (12) [N·m], q_des, qd_des from computeReferences,
-  /// kp, kd from the parameters (zero if disabled). Returns the per-leg IK statuses.
+  /// Writes the torque-mode command: tau_ff = tau_wbc + damping_ff_scale · damping_ff ⊙ qd_des (12) [N·m], q_des,
+  /// qd_des from computeReferences, kp, kd from the parameters (zero if disabled). Returns the per-leg IK
+  /// statuses. damping_ff_scale (clamped to [0, 1]) lets the caller fade the damping feed-forward.
   std::array<LegIkStatus, kNumLegs> writeCommand(const JointImpedanceInput& in, const JointVector& tau_wbc,
-                                                 JointCommand& out) const noexcept;
+                                                 JointCommand& out, double damping_ff_scale = 1.0) const noexcept;
 
   const JointImpedanceParams& params() const { return params_; }
 

@@ -327,6 +327,7 @@ class LocomotionController final : public Controller, public StageTimedControlle
   bool com_from_plan_ = false;
   Eigen::Vector2d p_fallback_ = Eigen::Vector2d::Zero();
   Eigen::Vector3d com_offset_ = Eigen::Vector3d::Zero();  // base - COM, world
+  double w_downhill_ = 0.0;     // downhill weight of the control plane along the heading (stageWbc), [0, 1]
   double torso_lowering_ = 0.0;  // leg-reach lowering of the torso target (rate limited), [m] >= 0
   WbcInput wbc_in_;
   WbcOutput wbc_out_;

@@ -35,6 +35,23 @@ inline double downhillWeight(const Eigen::Vector3d& n_plane_W, const Eigen::Vect
   return c > 0.0 ? (c < 1.0 ? c : 1.0) : 0.0;
 }
 
+/// The fade of downhillSlopeWeight(): min(1, sin(slope) / sin(full_slope_rad)), the slope being the plane's
+/// inclination (sin = the normal's horizontal length over its length); 1 for full_slope_rad <= 0 (no fade).
+inline double downhillSlopeFade(const Eigen::Vector3d& n_plane_W, double full_slope_rad) {
+  if (!(full_slope_rad > 0.0)) return 1.0;
+  const double n = n_plane_W.norm();
+  const double s = n > 0.0 ? std::hypot(n_plane_W.x(), n_plane_W.y()) / n : 0.0;
+  const double r = s / std::sin(full_slope_rad < 1.5707963267948966 ? full_slope_rad : 1.5707963267948966);
+  return r < 1.0 ? r : 1.0;
+}
+
+/// downhillWeight() faded in with the slope (downhillSlopeFade()): a nearly level plane then weighs nearly 0
+/// however its fall line points; full_slope_rad <= 0 gives downhillWeight() itself.
+inline double downhillSlopeWeight(const Eigen::Vector3d& n_plane_W, const Eigen::Vector3d& heading_W,
+                                  double full_slope_rad) {
+  return downhillWeight(n_plane_W, heading_W) * downhillSlopeFade(n_plane_W, full_slope_rad);
+}
+
 inline double kappaForHeading(double kappa_uphill, double kappa_downhill, const Eigen::Vector3d& n_plane_W,
                               const Eigen::Vector3d& heading_W) {
   return kappa_uphill + downhillWeight(n_plane_W, heading_W) * (kappa_downhill - kappa_uphill);

@@ -13,6 +13,7 @@
 /// direction lifted vertically onto the plane (so its yaw equals the heading exactly), z_C = n_plane and
 /// y_C = z_C x x_C. Everything here is allocation free and never throws.
 #include <array>
+#include <cmath>
 
 #include <Eigen/Core>
 
@@ -56,6 +57,22 @@ inline Eigen::Vector3d swingTorsoPlanePoint(const Eigen::Vector3d& p_W_liftoff, 
                                             double phase) {
   const double phi = phase > 0.0 ? (phase < 1.0 ? phase : 1.0) : 0.0;
   return p_W_liftoff + (phi * phi * (3.0 - 2.0 * phi)) * (p_W_foothold - p_W_liftoff);
+}
+
+/// The plane with its slope along the heading (yaw_rad) scaled by `scale` where it falls along the heading
+/// (TorsoConfig::downhill_pitch_scale): with s = a cos(yaw) + b sin(yaw) < 0 (downhill), (a, b) loses
+/// (1 − scale) s (cos(yaw), sin(yaw)), so the slope across the heading is kept; level or uphill (s >= 0) the
+/// plane is returned unchanged, as it is for scale >= 1. c is unchanged (only the orientation is used).
+inline TerrainPlane torsoPlaneWithDownhillScale(const TerrainPlane& plane, double yaw_rad, double scale) {
+  const double cy = std::cos(yaw_rad);
+  const double sy = std::sin(yaw_rad);
+  const double s = plane.a * cy + plane.b * sy;
+  if (!(s < 0.0) || !(scale < 1.0)) return plane;
+  const double k = (1.0 - (scale > 0.0 ? scale : 0.0)) * s;
+  TerrainPlane out = plane;
+  out.a -= k * cy;
+  out.b -= k * sy;
+  return out;
 }
 
 /// Control-frame orientation R_WC (columns x_C, y_C, z_C in W): x_C = normalise(cos(yaw),
