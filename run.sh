@@ -34,7 +34,7 @@ case "$mode" in
     # foothold search on that map, lockstep; prints the trial report. Options are run_trial's; the scene
     # is stairs_steep_up unless one of them names another (--scenario or --scene).
     # Sim seed 1 (camera noise) unless --seed is given: the seed of the CI trial of the same scene
-    # (PaperScenesClosedLoop); from the default start seed 0 falls (docs/results.md, sixth round on #13).
+    # (PaperScenesClosedLoop); seed 0 climbs as well since the seventh round on #13 (docs/results.md).
     scene_given=0
     seed_given=0
     for a in "$@"; do

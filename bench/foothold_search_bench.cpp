@@ -4,10 +4,14 @@
 //     swinging with a previous optimum (every term active, eq. (6) included), robot trotting at 0.3 m/s at
 //     the map centre. scene 0 flat, 1 stairs (0.17 m rise, 0.29 m tread), 2 rough (random bumps ±5 cm);
 //     mode 0 pruned (search()), 1 brute force (bruteForce()). The score layer is TerrainLayers' eq. (5).
+//     The configuration is config/foothold.yaml without the leg-model constraints (shank clearance and
+//     the late-swing commitment off; the pit and drop checks as shipped): the search of the paper's terms.
 //   BM_FootholdSearchRandomStates/<scene>/<resolution mm>: the pruned search over 256 random states (thigh
 //     predictions ±10 cm, velocity errors, previous optima, swinging or not), each call timed; counters
 //     p50_us, p99_us, max_us: median, 99th percentile and worst single call (the paper's "about twice the
-//     mean" worst case); on a loaded machine the max measures preemption, the p99 the search.
+//     mean" worst case); on a loaded machine the max measures preemption, the p99 the search. ik 0: as
+//     BM_FootholdSearch; ik 1: config/foothold.yaml as shipped, the shank clearance at touch-down and
+//     lift-off (ANYmal C's URDF collision capsules, analytic leg IK per candidate) included.
 // After the runs a table prints the speed-up (brute / pruned) per scene and resolution from this run.
 #include <benchmark/benchmark.h>
 
@@ -24,6 +28,7 @@
 #include "perceptive/config/foothold_config.hpp"
 #include "perceptive/foothold/foothold_optimizer.hpp"
 #include "perceptive/map/terrain_layers.hpp"
+#include "perceptive/model/robot_model.hpp"
 
 namespace {
 
@@ -76,21 +81,40 @@ struct Setup {
       l.p_stance = Vector3d(sx[i] - 0.1, sy[i], map.height(Vector2d(sx[i] - 0.1, sy[i])));
       l.has_previous = true;
       l.p_previous = Vector3d(sx[i] + 0.12, sy[i] + 0.02, ground);
+      l.t_touchdown_s = 0.2;
+      // For the optional constraints of the shipped config (shank clearance at touch-down and lift-off):
+      // the base at touch-down above the map centre, the legs in ANYmal C's trotting posture.
+      l.p_base_touchdown = Vector3d(vx * 0.2, 0.0, map.height(Vector2d::Zero()) + 0.55);
+      l.q_leg = i < 2 ? Vector3d(0.0, 0.6, -0.9) : Vector3d(0.0, -0.6, 0.9);
       query.p_feet_measured[i] = l.p_stance;
     }
   }
   static FootholdOptimizerParams params(const FootholdConfig& fc) {
+    static const RobotModel model = RobotModel::fromUrdfFile(kRoot + "/models/anymal_c/anymal_c.urdf");
     FootholdOptimizerParams p;
     p.foothold = fc;
+    for (std::size_t i = 0; i < kNumLegs; ++i) p.legs[i] = model.legGeometry(static_cast<Leg>(i));
     return p;
   }
 };
+
+/// config/foothold.yaml; without the leg-model constraints unless `ik`.
+FootholdConfig benchConfig(bool ik) {
+  FootholdConfig fc = loadFootholdConfig(kRoot + "/config/foothold.yaml");
+  if (!ik) {
+    fc.constraints.reachability = false;
+    fc.constraints.shank_clearance = false;
+    fc.constraints.check_liftoff = false;
+    fc.constraints.late_swing_window_s = 0.0;
+  }
+  return fc;
+}
 
 void BM_FootholdSearch(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const double res = 1e-3 * static_cast<double>(state.range(1));
   const bool brute = state.range(2) != 0;
-  const FootholdConfig fc = loadFootholdConfig(kRoot + "/config/foothold.yaml");
+  const FootholdConfig fc = benchConfig(false);
   Setup s(scene, res, fc);
   FootholdSearchResult r;
   for (auto _ : state) {
@@ -117,7 +141,7 @@ void BM_FootholdSearch(benchmark::State& state) {
 void BM_FootholdSearchRandomStates(benchmark::State& state) {
   const int scene = static_cast<int>(state.range(0));
   const double res = 1e-3 * static_cast<double>(state.range(1));
-  const FootholdConfig fc = loadFootholdConfig(kRoot + "/config/foothold.yaml");
+  const FootholdConfig fc = benchConfig(state.range(2) != 0);
   Setup s(scene, res, fc);
   std::mt19937 rng(9);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -148,12 +172,13 @@ void BM_FootholdSearchRandomStates(benchmark::State& state) {
   state.counters["p50_us"] = us.empty() ? 0.0 : us[us.size() / 2];
   state.counters["p99_us"] = us.empty() ? 0.0 : us[us.size() * 99 / 100];
   state.counters["max_us"] = us.empty() ? 0.0 : us.back();
-  state.SetLabel(std::string(kScenes[scene]) + " pruned, 256 random states");
+  state.SetLabel(std::string(kScenes[scene]) + " pruned, 256 random states" +
+                 (state.range(2) != 0 ? ", shipped (shank clearance)" : ""));
 }
 
 BENCHMARK(BM_FootholdSearchRandomStates)
-    ->ArgNames({"scene", "res_mm"})
-    ->ArgsProduct({{0, 1, 2}, {35, 10}})
+    ->ArgNames({"scene", "res_mm", "ik"})
+    ->ArgsProduct({{0, 1, 2}, {35, 10}, {0, 1}})
     ->UseManualTime()
     ->Unit(benchmark::kMicrosecond);
 

@@ -34,12 +34,15 @@ dlc_vertical_scale: 0.0
 # with mapping.yaml's upper_bound, stair gap down 0/6 -> 5/6 and random_gaps 3/8 -> 8/8; docs/results.md).
 constraints:
   reachability: false      # the candidate within the joint limits
-  shank_clearance: false   # the knee-foot segment above the map ...
+  shank_clearance: true    # the knee-foot segment above the map ...
   shank_clearance_m: 0.03  # ... by this much (shank radius 0.0175 m + margin)
   shank_skip_m: 0.05       # the part next to the foot that is not checked
   collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius
-  check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance
+  check_liftoff: true      # also at the predicted base pose of the lift-off that ends the stance
+  liftoff_base_rises: false # ... where that pose may lie higher than touch-down (false: the climb is not the hip's)
   pit_radius_m: 0.07       # pit check: no map cell within this radius higher than the candidate ... (0 = off)
   pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)
   drop_radius_m: 0.04      # drop check: no map cell within this radius lower than the candidate ... (0 = off)
   drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)
+  late_swing_window_s: 0.15 # late-swing commitment: this close to touch-down a swinging foot keeps ... (0 = off)
+  late_swing_max_height_change_m: 0.05 # ... its target's height within this (no retarget onto another tread)

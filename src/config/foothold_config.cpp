@@ -51,10 +51,14 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
     o.shank_skip_m = k.numberOr("shank_skip_m", o.shank_skip_m, ValueRange::nonNegative());
     o.collision_margin_m = k.numberOr("collision_margin_m", o.collision_margin_m, ValueRange::nonNegative());
     o.check_liftoff = k.booleanOr("check_liftoff", o.check_liftoff);
+    o.liftoff_base_rises = k.booleanOr("liftoff_base_rises", o.liftoff_base_rises);
     o.pit_radius_m = k.numberOr("pit_radius_m", o.pit_radius_m, ValueRange::closed(0.0, 0.5));
     o.pit_depth_m = k.numberOr("pit_depth_m", o.pit_depth_m, ValueRange::nonNegative());
     o.drop_radius_m = k.numberOr("drop_radius_m", o.drop_radius_m, ValueRange::closed(0.0, 0.5));
     o.drop_depth_m = k.numberOr("drop_depth_m", o.drop_depth_m, ValueRange::nonNegative());
+    o.late_swing_window_s = k.numberOr("late_swing_window_s", o.late_swing_window_s, ValueRange::closed(0.0, 1.0));
+    o.late_swing_max_height_change_m =
+        k.numberOr("late_swing_max_height_change_m", o.late_swing_max_height_change_m, ValueRange::nonNegative());
   }
 
   file.checkNoUnknownKeys();

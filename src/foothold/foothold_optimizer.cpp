@@ -106,6 +106,10 @@ FootholdOptimizer::FootholdOptimizer(const FootholdOptimizerParams& params, doub
         f.constraints.drop_radius_m);
   check(nonNegative(f.constraints.drop_depth_m), "constraints.drop_depth_m", "a finite number >= 0 [m]",
         f.constraints.drop_depth_m);
+  check(nonNegative(f.constraints.late_swing_window_s), "constraints.late_swing_window_s", "a finite number >= 0 [s]",
+        f.constraints.late_swing_window_s);
+  check(nonNegative(f.constraints.late_swing_max_height_change_m), "constraints.late_swing_max_height_change_m",
+        "a finite number >= 0 [m]", f.constraints.late_swing_max_height_change_m);
   if (f.constraints.reachability || f.constraints.shank_clearance) {
     for (const LegGeometry& g : params_.legs) {
       check(g.p_HFE_KFE.norm() > 0.0 && g.p_KFE_FOOT.norm() > 0.0, "legs",
@@ -317,6 +321,13 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
     map.forEachInCircle(nom_xy, f.search_radius_m, evaluate);
   }
   if (!std::isfinite(best.cost)) {
+    if (out.cells_visited > 0 && lateSwingCommitted(lq) && lq.p_previous.allFinite()) {
+      // Committed to its tread and nothing feasible around: the swing keeps its foothold.
+      out.status = FootholdStatus::kOk;
+      out.p = lq.p_previous;
+      out.kept_previous = true;
+      return;
+    }
     // No known cell in S_i: no terrain there; known cells but all infeasible: no feasible cell. Either
     // way out.p is the nominal.
     out.status = out.cells_visited == 0 ? FootholdStatus::kNoTerrain : FootholdStatus::kNoFeasibleCell;
@@ -325,6 +336,10 @@ void FootholdOptimizer::searchLeg(const FootholdQuery& q, const GridMap& map, st
   out.status = FootholdStatus::kOk;
   out.p = best_p;
   out.cost = best_cost;
+}
+
+bool FootholdOptimizer::lateSwingCommitted(const FootholdLegQuery& lq) const noexcept {
+  return lq.swinging && lq.has_previous && lq.t_touchdown_s < params_.foothold.constraints.late_swing_window_s;
 }
 
 bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev,
@@ -339,6 +354,10 @@ bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, cons
     });
     return found;
   };
+  // The late-swing height commitment: close to touch-down, no other tread than the one swung to now.
+  if (lateSwingCommitted(lq) && std::abs(p.z() - lq.p_previous.z()) > k.late_swing_max_height_change_m) {
+    return false;
+  }
   const double top = p.z() + k.pit_depth_m, bottom = p.z() - k.drop_depth_m;
   // The pit check: no known cell near p higher than p + pit_depth_m.
   if (k.pit_radius_m > 0.0 && knownCellNear(k.pit_radius_m, [top](double h) { return h > top; })) return false;
@@ -355,7 +374,9 @@ bool FootholdOptimizer::optionalConstraintsHold(const FootholdLegQuery& lq, cons
   if (!k.shank_clearance) return true;
   if (!legClearsMap(map, elev, g, ik, lq.p_base_touchdown, R)) return false;
   if (!k.check_liftoff) return true;
-  const Eigen::Vector3d p_base_liftoff = lq.p_base_touchdown + (lq.p_thigh_liftoff - lq.p_thigh_touchdown);
+  Eigen::Vector3d travel = lq.p_thigh_liftoff - lq.p_thigh_touchdown;
+  if (!k.liftoff_base_rises) travel.z() = std::fmin(travel.z(), 0.0);  // a climb of the plane is not the hip's
+  const Eigen::Vector3d p_base_liftoff = lq.p_base_touchdown + travel;
   return legClearsMap(map, elev, g, solveLegIk(g, R.transpose() * (p_foot - p_base_liftoff), ik.q), p_base_liftoff, R);
 }
 
@@ -457,6 +478,7 @@ void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
     l.p_stance = query.p_W_stance[i] - up;
     l.p_previous = query.p_W_previous[i] - up;
     l.has_previous = query.has_previous[i];
+    l.t_touchdown_s = query.t_touchdown_s[i];
     l.p_base_touchdown = query.p_W_base_touchdown[i];
     l.R_base_touchdown = query.R_W_base_touchdown[i];
     l.q_leg = query.q_leg[i];

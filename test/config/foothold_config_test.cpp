@@ -29,16 +29,19 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_EQ(c.max_step_height_m, 0.25);
   EXPECT_EQ(c.min_foot_distance_m, 0.10);
   EXPECT_EQ(c.k_o, 0.5);
-  EXPECT_FALSE(c.constraints.reachability);  // optional constraints off by default
-  EXPECT_FALSE(c.constraints.shank_clearance);
+  EXPECT_FALSE(c.constraints.reachability);
+  EXPECT_TRUE(c.constraints.shank_clearance);  // on in the shipped config (#13, seventh round)
   EXPECT_EQ(c.constraints.shank_clearance_m, 0.03);
   EXPECT_EQ(c.constraints.shank_skip_m, 0.05);
   EXPECT_EQ(c.constraints.collision_margin_m, 0.01);
-  EXPECT_FALSE(c.constraints.check_liftoff);
+  EXPECT_TRUE(c.constraints.check_liftoff);
+  EXPECT_FALSE(c.constraints.liftoff_base_rises);
   EXPECT_EQ(c.constraints.pit_radius_m, 0.07);  // the pit and drop checks are on in the shipped config
   EXPECT_EQ(c.constraints.pit_depth_m, 0.03);
   EXPECT_EQ(c.constraints.drop_radius_m, 0.04);
   EXPECT_EQ(c.constraints.drop_depth_m, 0.03);
+  EXPECT_EQ(c.constraints.late_swing_window_s, 0.15);
+  EXPECT_EQ(c.constraints.late_swing_max_height_change_m, 0.05);
   EXPECT_EQ(c.dlc_vertical_scale, 0.0);
 }
 
@@ -47,19 +50,31 @@ TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
   const std::string without = mutatedConfig(
       "foothold.yaml",
       "constraints:\n  reachability: false      # the candidate within the joint limits\n"
-      "  shank_clearance: false   # the knee-foot segment above the map ...\n"
+      "  shank_clearance: true    # the knee-foot segment above the map ...\n"
       "  shank_clearance_m: 0.03  # ... by this much (shank radius 0.0175 m + margin)\n"
       "  shank_skip_m: 0.05       # the part next to the foot that is not checked\n"
       "  collision_margin_m: 0.01 # with the URDF's shank collision capsules: clearance beyond their radius\n"
-      "  check_liftoff: false     # also at the predicted base pose of the lift-off that ends the stance\n"
+      "  check_liftoff: true      # also at the predicted base pose of the lift-off that ends the stance\n"
+      "  liftoff_base_rises: false # ... where that pose may lie higher than touch-down (false: the climb is not the "
+      "hip's)\n"
       "  pit_radius_m: 0.07       # pit check: no map cell within this radius higher than the candidate ... (0 = off)\n"
       "  pit_depth_m: 0.03        # ... by more than this (a trench between beams, the foot of a riser)\n"
       "  drop_radius_m: 0.04      # drop check: no map cell within this radius lower than the candidate ... (0 = off)\n"
-      "  drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)",
+      "  drop_depth_m: 0.03       # ... by more than this (a cell straddling the top edge of a step or beam)\n"
+      "  late_swing_window_s: 0.15 # late-swing commitment: this close to touch-down a swinging foot keeps ... (0 = "
+      "off)\n"
+      "  late_swing_max_height_change_m: 0.05 # ... its target's height within this (no retarget onto another "
+      "tread)",
       "");
   const FootholdConfig c = loadFootholdConfig(without);
   EXPECT_FALSE(c.constraints.reachability);
+  EXPECT_FALSE(c.constraints.shank_clearance);
+  EXPECT_FALSE(c.constraints.check_liftoff);
+  EXPECT_EQ(c.constraints.late_swing_window_s, 0.0);
   EXPECT_EQ(c.constraints.shank_clearance_m, 0.03);
+  EXPECT_FALSE(c.constraints.liftoff_base_rises);
+  const std::string rises = mutatedConfig("foothold.yaml", "  liftoff_base_rises: false", "  liftoff_base_rises: true");
+  EXPECT_TRUE(loadFootholdConfig(rises).constraints.liftoff_base_rises);
   // Inside it, unknown keys and out-of-range values fail loudly.
   const std::string unknown = mutatedConfig("foothold.yaml", "  reachability: false", "  reachable: false");
   EXPECT_NE(configError([&] { loadFootholdConfig(unknown); }).find("key 'constraints.reachable': unknown key"),

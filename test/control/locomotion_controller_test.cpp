@@ -46,6 +46,14 @@ const Fixture& fixture() {
   return f;
 }
 
+/// The search as perceptive_controller builds it: the shipped foothold.yaml (its shank-clearance check
+/// needs the leg geometry) and controller.yaml's torso.
+FootholdOptimizerParams shippedSearchParams() {
+  FootholdOptimizerParams p = makeFootholdOptimizerParams(fixture().foothold, fixture().config.torso);
+  for (std::size_t i = 0; i < kNumLegs; ++i) p.legs[i] = fixture().model.legGeometry(static_cast<Leg>(i));
+  return p;
+}
+
 GaitPattern trot() {
   GaitPattern g;
   g.name = "trot";
@@ -549,7 +557,7 @@ TEST(LocomotionControllerTest, PerceptiveTickWithGridMapHandOffAndFootholdSearch
   LockstepPlanner planner(*c, 2);
   const GridMap prototype(1.6, 1.6, 0.035, {"elevation", "score", "normal_x", "normal_y", "normal_z"});
   LatestTerrain<GridMap> terrain(prototype);
-  FootholdSearchProvider provider(makeFootholdOptimizerParams(fixture().foothold, fixture().config.torso), 0.035,
+  FootholdSearchProvider provider(shippedSearchParams(), 0.035,
                                   c->params().foot_point_height_m);
   c->setTerrainSource(&terrain);
   c->setFootholdProvider(&provider);
@@ -611,7 +619,7 @@ TEST(LocomotionControllerTest, StaleMapRunsBlindAndAllNanMapFallsBackToNominal) 
   LockstepPlanner planner(*c, 2);
   const GridMap prototype(1.6, 1.6, 0.035, {"elevation", "score", "normal_x", "normal_y", "normal_z"});
   LatestTerrain<GridMap> terrain(prototype);
-  FootholdSearchProvider provider(makeFootholdOptimizerParams(fixture().foothold, fixture().config.torso), 0.035,
+  FootholdSearchProvider provider(shippedSearchParams(), 0.035,
                                   c->params().foot_point_height_m);
   c->setTerrainSource(&terrain);
   c->setFootholdProvider(&provider);

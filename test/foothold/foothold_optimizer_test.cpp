@@ -454,6 +454,9 @@ TEST(FootholdOptimizer, InvalidParametersThrow) {
   p = defaultParams();
   p.kappa = 1.5;
   EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
+  p = defaultParams();
+  p.foothold.constraints.late_swing_window_s = -0.1;
+  EXPECT_THROW(FootholdOptimizer(p, 0.035), ConfigError);
   EXPECT_THROW(FootholdOptimizer(defaultParams(), 0.0), ConfigError);
 }
 
@@ -557,13 +560,15 @@ FootholdQuery robotQuery(double base_height, double vx = 0.0) {
 }
 
 TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
-  // Also with the lift-off pose checked, the pit and drop checks and a scaled eq. (2) (the second optimizer, every other pair of
-  // trials).
+  // Also with the lift-off pose checked, the pit and drop checks, the late-swing height commitment and a
+  // scaled eq. (2) (the second optimizer, every other pair of trials).
   FootholdOptimizerParams p2 = constrainedParams(true, true);
   p2.foothold.constraints.check_liftoff = true;
   p2.foothold.dlc_vertical_scale = 0.3;
   p2.foothold.constraints.pit_radius_m = 0.07;
   p2.foothold.constraints.drop_radius_m = 0.04;
+  p2.foothold.constraints.late_swing_window_s = 0.15;
+  p2.foothold.constraints.late_swing_max_height_change_m = 0.03;
   const FootholdOptimizer opt1(constrainedParams(true, true), 0.035), opt2(p2, 0.035);
   GridMap m = makeMap(0.035);
   std::mt19937 rng(4);
@@ -577,6 +582,7 @@ TEST(FootholdOptimizerConstraints, ConstrainedPrunedSearchEqualsBruteForce) {
       l.swinging = u(rng) < 0.5;
       l.has_previous = u(rng) < 0.5;
       l.p_previous = l.p_stance + Vector3d(0.2 * u(rng), 0.0, 0.0);
+      l.t_touchdown_s = 0.3 * u(rng);
     }
     FootholdSearchResult pruned, brute;
     const FootholdOptimizer& opt = (trial / 2) % 2 ? opt2 : opt1;
@@ -753,6 +759,119 @@ TEST(FootholdOptimizerConstraints, LiftoffCheckWithTheShankCapsulesKeepsAFrontSh
 // the top of a 0.2 m step under the nominal cost as much as a foothold 0.2 m short of it, so the search
 // stays on the floor; without the vertical part the foot goes onto the step. 1 is the default and gives
 // the unscaled distance exactly.
+// A hind leg (RH: its knee points forward on ANYmal C) in front of a platform while the front feet stand on
+// it: the thigh prediction of Sec. IV-A follows the control plane, which climbs, so the predicted lift-off
+// pose lies higher than the touch-down pose although the hind hip stays as low as long as its foot is on
+// the floor (the parkour trial of #13: RH's knee flange on the platform's edge mid-stance). The check is
+// independent: the URDF capsules by the rigid-body model's forward kinematics at the lift-off pose the
+// body really takes, moved on horizontally at the touch-down height.
+TEST(FootholdOptimizerConstraints, LiftoffCheckDoesNotTrustAClimbOfThePlaneForAHindKneeBeforeAPlatform) {
+  const std::size_t rh = 3;
+  const double kPlatformFaceAheadM = 0.06, kPlatformHeightM = 0.22;  // the face ahead of RH's nominal
+  FootholdQuery q = robotQuery(0.52, 0.3);
+  for (auto& l : q.legs) {
+    l.p_thigh_liftoff = l.p_thigh_touchdown + Vector3d(0.15, 0, 0.05);  // the plane climbs 0.05 m
+    l.swinging = true;
+  }
+  const FootholdLegQuery& leg = q.legs[rh];
+  const Vector3d base_td = leg.p_base_touchdown;
+  const Vector3d base_level = base_td + Vector3d(0.15, 0, 0.0);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdSearchResult r;
+  FootholdOptimizer(constrainedParams(false, false), 0.035).search(q, m, r);
+  const double face = r.legs[rh].p_nom.x() + kPlatformFaceAheadM;
+  fill(m, [&](const Vector2d& p) { return p.x() > face ? kPlatformHeightM : 0.0; });
+  double clearance_level[2], x[2];
+  for (int rises = 0; rises < 2; ++rises) {
+    FootholdOptimizerParams p = constrainedParams(false, true);
+    p.foothold.constraints.check_liftoff = true;
+    p.foothold.constraints.liftoff_base_rises = rises == 1;
+    FootholdOptimizer(p, 0.035).search(q, m, r);
+    ASSERT_EQ(r.legs[rh].status, FootholdStatus::kOk);
+    const double margin = p.foothold.constraints.collision_margin_m, skip = p.foothold.constraints.shank_skip_m;
+    x[rises] = r.legs[rh].p.x();
+    clearance_level[rises] = shankClearanceByFk(m, rh, r.legs[rh].p, base_level, leg.q_leg, margin, skip);
+    std::printf("liftoff_base_rises %d: foothold x - face %+.3f m, z %.2f; knee clearance at touch-down %+.3f, "
+                "at the level lift-off %+.3f m\n",
+                rises, x[rises] - face, r.legs[rh].p.z(),
+                shankClearanceByFk(m, rh, r.legs[rh].p, base_td, leg.q_leg, margin, skip), clearance_level[rises]);
+  }
+  // Trusting the climb: the foot stays on the floor before the face and the knee would cut into the edge.
+  EXPECT_LT(x[1], face);
+  EXPECT_LT(clearance_level[1], -0.01);
+  // Keeping the touch-down height: a foothold whose shank clears the map at the level lift-off pose.
+  EXPECT_GT(clearance_level[0], -0.005);
+  EXPECT_NE(x[0], x[1]);
+  EXPECT_GT(x[0], face);  // here: onto the platform
+}
+
+// The late-swing height commitment (constraints.late_swing_window_s): a swinging LF whose foothold lies on
+// the floor 0.1 m before a 0.17 m step (a stair's riser) while the nominal has moved onto the step's top.
+// Early in the swing the search retargets onto the top; within the window before touch-down it keeps the
+// floor's height and moves the foot along it only. The score layer is zero (no edge term, no push-over), so
+// the commitment alone keeps the foot down.
+TEST(FootholdOptimizerConstraints, LateSwingCommitmentKeepsASwingOnItsTreadNearTouchDown) {
+  FootholdQuery q = robotQuery(0.52, 0.3);
+  GridMap m = makeMap(0.035);
+  fill(m, [](const Vector2d&) { return 0.0; });
+  FootholdSearchResult r;
+  FootholdOptimizer(defaultParams(), 0.035).search(q, m, r);
+  const double face = r.legs[0].p_nom.x() - 0.1;
+  const int e = m.layerIndex("elevation"), sc = m.layerIndex("score");
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) {
+      m.at(e, {ix, iy}) = m.position({ix, iy}).x() > face ? 0.17f : 0.0f;
+      m.at(sc, {ix, iy}) = 0.0f;
+    }
+  }
+  FootholdLegQuery& lf = q.legs[0];
+  lf.swinging = true;
+  lf.has_previous = true;
+  lf.p_previous = Vector3d(face - 0.1, lf.p_stance.y(), 0.0);
+  FootholdOptimizerParams p = defaultParams();
+  p.foothold.dlc_vertical_scale = 0.0;  // as shipped: the predicted thighs keep today's height
+  p.foothold.constraints.late_swing_window_s = 0.15;
+  p.foothold.constraints.late_swing_max_height_change_m = 0.05;
+  const FootholdOptimizer opt(p, 0.035);
+  lf.t_touchdown_s = 0.3;  // early: outside the window
+  opt.search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_EQ(r.legs[0].p.z(), static_cast<double>(0.17f));
+  EXPECT_GT(r.legs[0].p.x(), face);
+  lf.t_touchdown_s = 0.1;  // late: within the window
+  opt.search(q, m, r);
+  ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+  EXPECT_EQ(r.legs[0].p.z(), 0.0);
+  EXPECT_LT(r.legs[0].p.x(), face);
+  EXPECT_GT(r.legs[0].cells_infeasible, 0u);
+  EXPECT_FALSE(r.legs[0].kept_previous);
+  {  // no cell of its height left around the nominal (the search area all on the top): it keeps p*_prev
+    FootholdQuery q2 = q;
+    q2.legs[0].p_previous = Vector3d(face - 0.5, lf.p_stance.y(), 0.0);
+    GridMap top = m;
+    fill(top, [&](const Vector2d& xy) { return xy.x() > face - 0.45 ? 0.17 : 0.0; });
+    opt.search(q2, top, r);
+    ASSERT_EQ(r.legs[0].status, FootholdStatus::kOk);
+    EXPECT_TRUE(r.legs[0].kept_previous);
+    EXPECT_EQ(r.legs[0].p, q2.legs[0].p_previous);
+    FootholdSearchResult brute;
+    opt.bruteForce(q2, top, brute);
+    expectSameResult(r.legs[0], brute.legs[0], "kept previous");
+  }
+  lf.has_previous = false;  // nothing to commit to
+  opt.search(q, m, r);
+  EXPECT_EQ(r.legs[0].p.z(), static_cast<double>(0.17f));
+  lf.has_previous = true;
+  FootholdOptimizerParams off = p;  // the window 0: off
+  off.foothold.constraints.late_swing_window_s = 0.0;
+  FootholdOptimizer(off, 0.035).search(q, m, r);
+  EXPECT_EQ(r.legs[0].p.z(), static_cast<double>(0.17f));
+  lf.swinging = false;  // a grounded leg's next foothold: not committed
+  opt.search(q, m, r);
+  EXPECT_EQ(r.legs[0].p.z(), static_cast<double>(0.17f));
+}
+
 TEST(FootholdOptimizer, DlcVerticalScaleDecidesBetweenTheStepTopAndTheFloorBeforeIt) {
   FootholdQuery q = robotQuery(0.52, 0.3);
   GridMap m = makeMap(0.035);

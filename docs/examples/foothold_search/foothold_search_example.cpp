@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   }
   perceptive::FootholdConfig fc;  // the library's defaults, or a config file of the layout of config/foothold.yaml
   if (argc > 4) fc = perceptive::loadFootholdConfig(argv[4]);
+  // This example has no leg model: the constraints that need one (reachability, the shank clearance of
+  // the shipped config, checked with RobotModel::legGeometry's collision capsules) are switched off.
+  fc.constraints.reachability = false;
+  fc.constraints.shank_clearance = false;
 
   // The map: one cell per pixel, its lower corner at the origin.
   const Eigen::Vector2d center(0.5 * img.cols * res, 0.5 * img.rows * res);

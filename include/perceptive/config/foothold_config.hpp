@@ -48,6 +48,13 @@ struct FootholdOptionalConstraints {
   /// only at touch-down: the body moves on over the foot, and a front shank tilts forward over an edge
   /// ahead of the foot late in stance.
   bool check_liftoff = false;
+  /// With check_liftoff: whether the predicted lift-off pose may lie higher than the touch-down pose. The
+  /// thigh prediction of Sec. IV-A moves along the control plane (eq. (3)), which climbs wherever the
+  /// front feet stand higher than the hind feet; but a hind hip rises only once its own foot has climbed,
+  /// so a hind knee in front of a platform stays as low as at touch-down while the body moves on. false
+  /// (the default) keeps the touch-down height when the prediction climbs (a descent is kept): the
+  /// conservative pose for a clearance check.
+  bool liftoff_base_rises = false;
   /// Pit check: the candidate is infeasible if a known cell whose centre lies within pit_radius_m of it
   /// is higher than it by more than pit_depth_m: a trench between beams or the foot of a riser, where
   /// the foot fits but its shank meets the wall (a foot in a 0.12 m gap between beams scores like the
@@ -61,6 +68,14 @@ struct FootholdOptionalConstraints {
   /// cell is near an edge and eq. (5) cannot tell the straddling cell from the middle). 0 = off [m], >= 0.
   double drop_radius_m = 0.0;
   double drop_depth_m = 0.03;  ///< [m], >= 0
+  /// Late-swing height commitment: while a swinging leg is less than late_swing_window_s from its
+  /// touch-down, a candidate must lie within late_swing_max_height_change_m (vertically) of the foothold it
+  /// swings to now (p*_prev). The continuous updates during swing (Sec. IV) may still move the foot along
+  /// its tread, but not onto another one: a swing retargeted from one stair tread to the next (0.17 m
+  /// higher) in its last 0.1 s meets the riser below the new tread's edge and its shank the edge. 0 = off
+  /// [s], >= 0.
+  double late_swing_window_s = 0.0;
+  double late_swing_max_height_change_m = 0.05;  ///< [m], >= 0
 };
 
 struct FootholdConfig {

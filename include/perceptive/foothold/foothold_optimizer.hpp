@@ -50,6 +50,7 @@
 /// After construction nothing allocates and nothing throws.
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -77,6 +78,9 @@ struct FootholdLegQuery {
   Eigen::Vector3d p_stance = Eigen::Vector3d::Zero();  ///< current or previous stance foot (eq. (10)) [m]
   Eigen::Vector3d p_previous = Eigen::Vector3d::Zero();  ///< previous optimum p*_prev (eqs. (6), (8)) [m]
   bool has_previous = false;
+  /// Time to this swing's touch-down (eq. (1)) [s], for the late-swing height commitment only
+  /// (constraints.late_swing_window_s); +∞: not known.
+  double t_touchdown_s = std::numeric_limits<double>::infinity();
   /// For the optional constraints only (FootholdConfig::constraints): the predicted base pose at
   /// touch-down and the leg's current joint angles (HAA, HFE, KFE) [rad] (the IK keeps their knee branch).
   Eigen::Vector3d p_base_touchdown = Eigen::Vector3d::Zero();
@@ -117,6 +121,9 @@ struct FootholdLegResult {
   std::uint32_t cells_visited = 0;
   std::uint32_t cells_pruned = 0;    ///< visited cells abandoned by the early exit
   std::uint32_t cells_infeasible = 0;  ///< visited cells rejected by eq. (10), (11) or an optional constraint
+  /// kOk with p = p*_prev: within the late-swing window no cell was feasible, so the swing keeps the
+  /// foothold it is committed to (the nominal would be a retarget no swing can follow that late).
+  bool kept_previous = false;
 };
 
 struct FootholdSearchResult {
@@ -164,8 +171,11 @@ class FootholdOptimizer {
              FootholdLegResult& out) const noexcept;
   void searchLeg(const FootholdQuery& query, const GridMap& map, std::size_t leg, bool prune,
                  FootholdLegResult& out) const noexcept;
-  /// The optional constraints for candidate p (terrain point) of leg i (pit check, reachability, shank
-  /// clearance); true if none is enabled.
+  /// Leg query lq swings, has a previous optimum and is within constraints.late_swing_window_s of its
+  /// touch-down: its height is committed.
+  bool lateSwingCommitted(const FootholdLegQuery& lq) const noexcept;
+  /// The optional constraints for candidate p (terrain point) of leg i (late-swing commitment, pit and
+  /// drop checks, reachability, shank clearance); true if none is enabled.
   bool optionalConstraintsHold(const FootholdLegQuery& lq, const GridMap& map, const float* elev, std::size_t i,
                                const Eigen::Vector3d& p) const noexcept;
   /// The shank (and knee) clearance of a leg in the IK solution `ik` (base frame) with the base at (p_B, R).
