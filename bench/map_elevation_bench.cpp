@@ -81,10 +81,18 @@ void BM_ElevationMapTerrainLayers(benchmark::State& state) {
   ElevationMapping m(config(1e-3 * static_cast<double>(state.range(0))), Eigen::Vector2d(0.8, 0.0));
   Scene s = staircaseCloud(m, 61624);
   m.update(s.in);
-  TerrainLayers layers(m.map(), loadFootholdConfig(kRoot + "/config/foothold.yaml"));
+  NormalsConfig normals;  // second argument: the slope-limited normals (shipped, 1) or plain Sobel (0)
+  normals.slope_limited = state.range(1) != 0;
+  TerrainLayers layers(m.map(), loadFootholdConfig(kRoot + "/config/foothold.yaml"), EdgeSharpeningConfig{},
+                       normals);
   for (auto _ : state) layers.compute(m.map());
 }
-BENCHMARK(BM_ElevationMapTerrainLayers)->Arg(35)->Arg(10)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ElevationMapTerrainLayers)
+    ->Args({35, 1})
+    ->Args({35, 0})
+    ->Args({10, 1})
+    ->Args({10, 0})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_ElevationMapPipeline(benchmark::State& state) {
   ElevationMapping m(config(1e-3 * static_cast<double>(state.range(1))), Eigen::Vector2d(0.8, 0.0));

@@ -58,3 +58,11 @@ edge_sharpening:
   laplacian_threshold_m: 0.005   # 4-neighbour Laplacian of the smoothed layer [m]
   blur_sigma_cells: 1.0
   window_radius_cells: 3         # strips up to ~6 cells wide
+
+# Surface normals (layers normal_x/y/z: the directions of the WBC's friction cones at the feet).
+# slope_limited: per axis the minmod of the one-sided differences (Sobel-weighted over 3 rows): exact on
+# planes, and a cell next to a step edge keeps its own level's normal. Off: the plain 3x3 Sobel gradient,
+# which tilts both sides of an edge by atan(step / 2 r) (68 deg at a 0.17 m step). Slope and score
+# (eq. (5)) use Sobel either way.
+normals:
+  slope_limited: true

@@ -73,7 +73,7 @@ MapperNode::MapperNode(lcm::LCM& lcm, const MappingConfig& mapping, const Footho
     : lcm_(lcm),
       max_points_(max_points),
       mapping_(mapping),
-      layers_(mapping_.map(), foothold, mapping.edge_sharpening),
+      layers_(mapping_.map(), foothold, mapping.edge_sharpening, mapping.normals),
       center_ahead_m_(mapping.grid.center_ahead_m),
       body_(model),
       clouds_(makeSlot(max_points)) {

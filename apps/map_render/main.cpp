@@ -133,8 +133,9 @@ int main(int argc, char** argv) {
         if (map.layerIndex("elevation") < 0) {
           throw ConfigError(map_in + ": key 'layers': expected an 'elevation' layer (or score and normals), got none");
         }
-        TerrainLayers(map, loadFootholdConfig(repo + "/config/foothold.yaml"),
-                      loadMappingConfig(repo + "/config/mapping.yaml").edge_sharpening)
+        const MappingConfig mapping = loadMappingConfig(repo + "/config/mapping.yaml");
+        TerrainLayers(map, loadFootholdConfig(repo + "/config/foothold.yaml"), mapping.edge_sharpening,
+                      mapping.normals)
             .compute(map);
       }
       std::cout << "map_render: " << map_in << ", " << map.sizeX() << " x " << map.sizeY() << " cells of "

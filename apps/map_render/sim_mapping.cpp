@@ -133,7 +133,7 @@ SimMapping::SimMapping(const mjModel& m, const sim::SceneIndex& index, const Sim
       options_(options),
       camera_(m, index, options.camera),
       mapping_(options.mapping, Eigen::Vector2d(options.ahead_m, 0.0)),
-      layers_(mapping_.map(), options.foothold, options.mapping.edge_sharpening) {}
+      layers_(mapping_.map(), options.foothold, options.mapping.edge_sharpening, options.mapping.normals) {}
 
 Eigen::Vector2d SimMapping::mapCentre(const Eigen::Vector3d& p_WB, double yaw) const {
   return p_WB.head<2>() + options_.ahead_m * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));

@@ -56,6 +56,11 @@ MappingConfig loadMappingConfig(const std::string& path) {
     e.window_radius_cells = es.integerOr("window_radius_cells", e.window_radius_cells, ValueRange::closed(1, 20));
   }
 
+  if (root.has("normals")) {
+    const YamlSection ns = root.section("normals");
+    c.normals.slope_limited = ns.booleanOr("slope_limited", c.normals.slope_limited);
+  }
+
   file.checkNoUnknownKeys();
   return c;
 }

@@ -140,13 +140,18 @@ Eigen::Vector3d GridMap::normal(const Eigen::Vector2d& p_xy) const {
     const Eigen::Vector3d n(at(normal_[0], i), at(normal_[1], i), at(normal_[2], i));
     if (n.allFinite() && n.norm() > 0.5 && n.z() > 0.0) return n.normalized();  // an upward normal only
   }
-  // Central differences of the elevation (one-sided at the border or next to unknown cells).
+  // The minmod of the one-sided differences of the elevation (the slope limiter of TerrainLayers' normals:
+  // exact on a plane, 0 across a step edge); one-sided at the border or next to unknown cells.
   const auto slope = [&](int dx, int dy) {
     const GridIndex lo{i.ix - dx, i.iy - dy}, hi{i.ix + dx, i.iy + dy};
     const double h0 = elevationAt(i);
     const double hl = contains(lo) ? elevationAt(lo) : std::nan("");
     const double hh = contains(hi) ? elevationAt(hi) : std::nan("");
-    if (std::isfinite(hl) && std::isfinite(hh)) return (hh - hl) / (2.0 * res_);
+    if (std::isfinite(hl) && std::isfinite(hh)) {
+      const double fwd = (hh - h0) / res_, back = (h0 - hl) / res_;
+      if (fwd * back <= 0.0) return 0.0;
+      return std::abs(fwd) <= std::abs(back) ? fwd : back;
+    }
     if (std::isfinite(hh)) return (hh - h0) / res_;
     if (std::isfinite(hl)) return (h0 - hl) / res_;
     return 0.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 
@@ -12,7 +13,32 @@ namespace perceptive {
 
 namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+/// The slope limiter: the smaller of two one-sided differences of the same sign, else 0.
+inline double minmod(double a, double b) noexcept {
+  if (a * b <= 0.0) return 0.0;
+  return std::abs(a) <= std::abs(b) ? a : b;
 }
+
+/// ∂h/∂x at (ix, iy) of the row-major image f (rows × cols, cell size r): the minmod of the forward and the
+/// backward difference, each a 1-2-1 weighted mean over rows iy − 1, iy, iy + 1 (rows clamped at the
+/// border); at the first / last column only the side inside the image. ∂h/∂y is the same on the transpose
+/// (the strides swapped).
+inline double limitedDerivative(const float* f, int i, int j, int n_i, int n_j, std::ptrdiff_t stride_i,
+                                std::ptrdiff_t stride_j, double r) noexcept {
+  // i: the index along the derivative's axis, j: across it.
+  const auto at = [&](int ii, int jj) { return static_cast<double>(f[ii * stride_i + jj * stride_j]); };
+  const int jm = std::max(j - 1, 0), jp = std::min(j + 1, n_j - 1);
+  const auto diff = [&](int i0, int i1) {  // 1-2-1 mean of f(i1) − f(i0) over the three lines
+    return (at(i1, jm) - at(i0, jm) + 2.0 * (at(i1, j) - at(i0, j)) + at(i1, jp) - at(i0, jp)) / (4.0 * r);
+  };
+  const bool has_back = i > 0, has_fwd = i + 1 < n_i;
+  if (has_back && has_fwd) return minmod(diff(i, i + 1), diff(i - 1, i));
+  if (has_fwd) return diff(i, i + 1);
+  if (has_back) return diff(i - 1, i);
+  return 0.0;
+}
+}  // namespace
 
 struct TerrainLayers::Images {
   cv::Mat h_, unknown_mask_, filled_, gx_, gy_, s_, mean_s_, mean_s2_, mean_h_, tmp_;
@@ -22,8 +48,9 @@ struct TerrainLayers::Images {
 
 TerrainLayers::~TerrainLayers() = default;
 
-TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold, const EdgeSharpeningConfig& sharpening)
-    : score_(foothold.score), sharpening_(sharpening), max_step_m_(foothold.max_step_height_m) {
+TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold, const EdgeSharpeningConfig& sharpening,
+                             const NormalsConfig& normals)
+    : score_(foothold.score), sharpening_(sharpening), normals_(normals), max_step_m_(foothold.max_step_height_m) {
   elevation_ = map.layerIndex("elevation");
   if (elevation_ < 0) throw std::invalid_argument("TerrainLayers: the map has no 'elevation' layer");
   inpainted_ = map.addLayer("elevation_inpainted");
@@ -151,9 +178,13 @@ void TerrainLayers::compute(GridMap& map) noexcept {
       }
     }
     const double r = map.resolution();
-    // 2. Normals from Sobel gradients (a 3x3 Sobel of a plane is 8 r times its slope).
+    // 2./3. Sobel gradients (a 3x3 Sobel of a plane is 8 r times its slope): the slope and score layers,
+    //    and the normals unless they are slope-limited (below).
     cv::Sobel(filled_, gx_, CV_32F, 1, 0, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
     cv::Sobel(filled_, gy_, CV_32F, 0, 1, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
+    const bool limited = normals_.slope_limited;
+    const float* f0 = filled_.ptr<float>(0);
+    const std::ptrdiff_t row_stride = static_cast<std::ptrdiff_t>(filled_.step1());
     // 3. Slope normalised by π/2.
     for (int iy = 0; iy < rows; ++iy) {
       const float* gxr = gx_.ptr<float>(iy);
@@ -181,9 +212,12 @@ void TerrainLayers::compute(GridMap& map) noexcept {
       for (int ix = 0; ix < cols; ++ix) {
         const GridIndex i{ix, iy};
         map.at(inpainted_, i) = fr[ix];
-        const double nrm = std::sqrt(1.0 + gxr[ix] * gxr[ix] + gyr[ix] * gyr[ix]);
-        map.at(nx_, i) = static_cast<float>(-gxr[ix] / nrm);
-        map.at(ny_, i) = static_cast<float>(-gyr[ix] / nrm);
+        // 2. The normal: slope-limited (minmod) or Sobel partial derivatives.
+        const double dhx = limited ? limitedDerivative(f0, ix, iy, cols, rows, 1, row_stride, r) : gxr[ix];
+        const double dhy = limited ? limitedDerivative(f0, iy, ix, rows, cols, row_stride, 1, r) : gyr[ix];
+        const double nrm = std::sqrt(1.0 + dhx * dhx + dhy * dhy);
+        map.at(nx_, i) = static_cast<float>(-dhx / nrm);
+        map.at(ny_, i) = static_cast<float>(-dhy / nrm);
         map.at(nz_, i) = static_cast<float>(1.0 / nrm);
         map.at(slope_, i) = static_cast<float>(sr[ix] * 0.5 * M_PI);
         const double sigma = std::sqrt(std::max(0.0, static_cast<double>(ms2r[ix]) - msr[ix] * msr[ix]));

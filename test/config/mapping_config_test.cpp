@@ -42,6 +42,21 @@ TEST(MappingConfig, ShippedFileLoads) {
   EXPECT_EQ(c.edge_sharpening.blur_sigma_cells, 1.0);
   EXPECT_EQ(c.edge_sharpening.window_radius_cells, 3);
   EXPECT_EQ(c.grid.center_ahead_m, 0.3);
+  EXPECT_TRUE(c.normals.slope_limited);
+}
+
+TEST(MappingConfig, NormalsSectionIsOptionalAndChecked) {
+  const std::string absent = mutatedConfig("mapping.yaml", "normals:\n  slope_limited: true\n", "");
+  EXPECT_TRUE(loadMappingConfig(absent).normals.slope_limited);  // the default
+  const std::string off = mutatedConfig("mapping.yaml", "  slope_limited: true\n", "  slope_limited: false\n");
+  EXPECT_FALSE(loadMappingConfig(off).normals.slope_limited);
+  const std::string bad = mutatedConfig("mapping.yaml", "  slope_limited: true\n", "  slope_limited: 1\n");
+  EXPECT_EQ(configError([&] { loadMappingConfig(bad); }),
+            bad + ": key 'normals.slope_limited': expected a boolean (true or false), got 1");
+  const std::string unknown = mutatedConfig("mapping.yaml", "  slope_limited: true\n",
+                                            "  slope_limited: true\n  method: sobel\n");
+  EXPECT_EQ(configError([&] { loadMappingConfig(unknown); }),
+            unknown + ": key 'normals.method': unknown key (allowed: slope_limited)");
 }
 
 TEST(MappingConfig, EdgeSharpeningWindowMustBeAtLeastOneCell) {

@@ -90,7 +90,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const Setup& s = setup();
   FuzzedDataProvider in(data, size);
   ElevationMapping mapping(s.mapping);
-  perceptive::TerrainLayers layers(mapping.map(), s.foothold, s.mapping.edge_sharpening);
+  perceptive::TerrainLayers layers(mapping.map(), s.foothold, s.mapping.edge_sharpening, s.mapping.normals);
 
   std::vector<float> points;
   std::vector<Eigen::Vector3d> body;

@@ -485,7 +485,7 @@ TEST(ElevationMappingTest, RaysOverAnOccludedGapBoundItsInPaintingFromAbove) {
     c.visibility_cleanup.upper_bound = bound;
     c.visibility_cleanup.upper_bound_margin_m = 0.01;
     ElevationMapping m(c);
-    TerrainLayers layers(m.map(), fc, c.edge_sharpening);
+    TerrainLayers layers(m.map(), fc, c.edge_sharpening, c.normals);
     for (int k = 0; k < 3; ++k) integrate(m, cam, pts, k / 6.0);
     layers.compute(m.map());
     const GridMap& g = m.map();

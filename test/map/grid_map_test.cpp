@@ -297,7 +297,7 @@ TEST(GridMapTest, TerrainQueriesMatchAnalyticTerrainsSampledIntoTheGrid) {
             -std::numeric_limits<double>::infinity());
   EXPECT_FALSE(m.isValid(m.center() + Eigen::Vector2d(5.0, 0.0)));  // off the map
 
-  // A 20 deg slope: central differences of a plane give its normal; normal layers take precedence.
+  // A 20 deg slope: the differences of a plane give its normal; normal layers take precedence.
   const perceptive::SlopeTerrain slope(20.0 * M_PI / 180.0, Eigen::Vector2d(1.0, 1.0));
   for (int iy = 0; iy < m.sizeY(); ++iy) {
     for (int ix = 0; ix < m.sizeX(); ++ix) m.at(e, {ix, iy}) = static_cast<float>(slope.height(m.position({ix, iy})));
@@ -308,6 +308,13 @@ TEST(GridMapTest, TerrainQueriesMatchAnalyticTerrainsSampledIntoTheGrid) {
   for (const Eigen::Vector2d& p : probes) {
     const Eigen::Vector3d n = m.normal(p);
     EXPECT_LT(std::acos(std::min(1.0, n.dot(n_true))), 1e-3) << p.transpose();  // float heights: < 0.06 deg
+  }
+  // A 0.17 m step along x: both cells beside the edge keep their level's (vertical) normal.
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) m.at(e, {ix, iy}) = ix < m.sizeX() / 2 ? 0.0f : 0.17f;
+  }
+  for (int ix : {m.sizeX() / 2 - 1, m.sizeX() / 2}) {
+    EXPECT_NEAR((m.normal(m.position({ix, 5})) - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-12) << ix;
   }
   const int nx = m.addLayer("normal_x"), ny = m.addLayer("normal_y"), nz = m.addLayer("normal_z");
   m.fill(nx, 0.0f);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
@@ -65,6 +66,101 @@ TEST(TerrainLayersTest, SlopeOfTwentyDegreesGivesItsNormalAndAngleWithinOneDegre
   // Eq. (5) on a plane: no edges, no roughness, the slope term λ2 (20/90)² only.
   const double expected = foothold().score.lambda_slope * std::pow(20.0 / 90.0, 2);
   EXPECT_NEAR(m.at(s, {20, 20}), expected, 2e-3);
+}
+
+// The angle [deg] between the map's normal at a cell and the vertical.
+double tiltDeg(const GridMap& m, const GridIndex& i) {
+  const Eigen::Vector3d n(m.at(m.layerIndex("normal_x"), i), m.at(m.layerIndex("normal_y"), i),
+                          m.at(m.layerIndex("normal_z"), i));
+  return std::acos(std::clamp(n.normalized().z(), -1.0, 1.0)) * 180.0 / M_PI;
+}
+
+TEST(TerrainLayersTest, SlopeLimitedNormalsAreVerticalOnBothSidesOfAStepEdgeAndSobelOnesTilt) {
+  // A 0.17 m step (the steep stairs' rise) with the edge between two columns: the cells right and left of
+  // it are on flat ground; Sobel tilts each by atan(0.17 / (2 · 0.035)) = 67.6 deg, the slope limiter
+  // (the shipped NormalsConfig) by nothing. The slope layer keeps Sobel's gradient (eq. (5)'s edge term).
+  GridIndex low, high;
+  const GridMap lattice = sampled([](const Eigen::Vector2d&) { return 0.0; });
+  ASSERT_TRUE(lattice.index(Eigen::Vector2d::Zero(), low));
+  const double edge = lattice.position(low).x() + 0.0175;  // half-way between two cell centres
+  GridMap m = sampled([&](const Eigen::Vector2d& p) { return p.x() < edge ? 0.0 : 0.17; });
+  ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.0175, 0.0), high));
+  ASSERT_EQ(std::abs(high.ix - low.ix), 1);  // neighbours (the index runs against x, as grid_map's)
+  TerrainLayers limited(m, foothold());
+  limited.compute(m);
+  EXPECT_NEAR(tiltDeg(m, low), 0.0, 1e-6);
+  EXPECT_NEAR(tiltDeg(m, high), 0.0, 1e-6);
+  const double slope_deg = m.at(m.layerIndex("slope"), high) * 180.0 / M_PI;
+  EXPECT_NEAR(slope_deg, std::atan(0.17 / 0.07) * 180.0 / M_PI, 0.1);
+  NormalsConfig sobel;
+  sobel.slope_limited = false;
+  TerrainLayers plain(m, foothold(), EdgeSharpeningConfig{}, sobel);
+  plain.compute(m);
+  EXPECT_NEAR(tiltDeg(m, low), std::atan(0.17 / 0.07) * 180.0 / M_PI, 0.1);
+  EXPECT_NEAR(tiltDeg(m, high), std::atan(0.17 / 0.07) * 180.0 / M_PI, 0.1);
+}
+
+TEST(TerrainLayersTest, SlopeLimitedNormalsOnANarrowBeamAreTheBeamsOnEveryCell) {
+  // A 0.12 m beam (the stair gap's) 0.05 m above the floor in front and 0.25 m above a gap behind it,
+  // tilted 10 deg about x so that its top is a plane with a normal of its own: every beam cell (3-4 cells
+  // at 0.035 m) has that normal with the limiter; with Sobel the cells at both edges tilt far off it.
+  const double tilt = 10.0 * M_PI / 180.0, x0 = -0.06 + 0.0175 * 0.0, x1 = 0.06;
+  const auto top = [&](const Eigen::Vector2d& p) { return 0.3 + std::tan(tilt) * p.y(); };
+  GridMap m = sampled([&](const Eigen::Vector2d& p) {
+    if (p.x() < x0) return top(p) - 0.05;
+    if (p.x() <= x1) return top(p);
+    return top(p) - 0.25;
+  });
+  const Eigen::Vector3d n_true = Eigen::Vector3d(0.0, -std::tan(tilt), 1.0).normalized();
+  const auto worstOnBeam = [&](const GridMap& g) {
+    double worst = 0.0;
+    int cells = 0;
+    for (int ix = 0; ix < g.sizeX(); ++ix) {
+      for (int iy = 1; iy + 1 < g.sizeY(); ++iy) {
+        const Eigen::Vector2d p = g.position({ix, iy});
+        if (p.x() < x0 || p.x() > x1) continue;
+        const GridIndex i{ix, iy};
+        const Eigen::Vector3d n(g.at(g.layerIndex("normal_x"), i), g.at(g.layerIndex("normal_y"), i),
+                                g.at(g.layerIndex("normal_z"), i));
+        worst = std::max(worst, std::acos(std::min(1.0, n.normalized().dot(n_true))) * 180.0 / M_PI);
+        if (iy == g.sizeY() / 2) ++cells;
+      }
+    }
+    EXPECT_GE(cells, 3);
+    return worst;
+  };
+  TerrainLayers limited(m, foothold());
+  limited.compute(m);
+  const double worst_limited = worstOnBeam(m);
+  EXPECT_LT(worst_limited, 0.5);
+  NormalsConfig sobel;
+  sobel.slope_limited = false;
+  TerrainLayers plain(m, foothold(), EdgeSharpeningConfig{}, sobel);
+  plain.compute(m);
+  const double worst_sobel = worstOnBeam(m);
+  EXPECT_GT(worst_sobel, 30.0);
+  std::printf("0.12 m beam: worst normal error on the beam %.3f deg slope-limited, %.1f deg Sobel\n", worst_limited,
+              worst_sobel);
+}
+
+TEST(TerrainLayersTest, SlopeLimitedNormalsAreExactOnATwentyDegreeSlopeUpToTheMapBorder) {
+  // Sobel with a replicated border halves the slope in the border cells; the limiter takes the one side
+  // inside the map there.
+  const SlopeTerrain slope(20.0 * M_PI / 180.0, Eigen::Vector2d(1.0, 0.5));
+  GridMap m = sampled([&](const Eigen::Vector2d& p) { return slope.height(p); });
+  TerrainLayers layers(m, foothold());
+  layers.compute(m);
+  const Eigen::Vector3d n_true = slope.normal(Eigen::Vector2d::Zero());
+  double worst = 0.0;
+  for (int iy = 0; iy < m.sizeY(); ++iy) {
+    for (int ix = 0; ix < m.sizeX(); ++ix) {
+      const GridIndex i{ix, iy};
+      const Eigen::Vector3d n(m.at(m.layerIndex("normal_x"), i), m.at(m.layerIndex("normal_y"), i),
+                              m.at(m.layerIndex("normal_z"), i));
+      worst = std::max(worst, std::acos(std::min(1.0, n.normalized().dot(n_true))));
+    }
+  }
+  EXPECT_LT(worst * 180.0 / M_PI, 0.01);
 }
 
 TEST(TerrainLayersTest, StepEdgeScoresHighAndTheGroundOneWindowAwayScoresZero) {

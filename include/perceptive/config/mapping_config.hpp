@@ -88,6 +88,18 @@ struct EdgeSharpeningConfig {
   std::int64_t window_radius_cells = 3;   ///< neighbourhood of the max / min [cells], >= 1 (the widest strip / 2)
 };
 
+/// Surface normals of the map (TerrainLayers, the layers "normal_x/y/z" that the WBC's friction cones are
+/// aligned with). slope_limited: the gradient along each axis is the minmod of the one-sided differences
+/// (each averaged over the three rows / columns with Sobel's weights 1, 2, 1): on a plane both sides agree
+/// and the normal is the plane's, exactly as Sobel's; next to a step edge the side across the edge is
+/// discarded and the normal is that of the cell's own level. Off: the 3x3 Sobel gradient, which tilts
+/// the cells on either side of an edge by atan(step / 2 r): 35 deg at a 0.05 m step, 68 deg at a 0.17 m
+/// one (r = 0.035 m), and on a 0.12 m beam leaves one or two of its 3-4 cells with the beam's normal. The slope and score layers (eq. (5)) keep the
+/// Sobel gradient either way: their edge term needs the edges. Optional section; key optional.
+struct NormalsConfig {
+  bool slope_limited = true;
+};
+
 /// Immutable elevation mapping parameters.
 struct MappingConfig {
   GridConfig grid;
@@ -96,11 +108,12 @@ struct MappingConfig {
   DriftCompensationConfig drift_compensation;
   VisibilityCleanupConfig visibility_cleanup;
   EdgeSharpeningConfig edge_sharpening;
+  NormalsConfig normals;
 };
 
 /// Loads config/mapping.yaml (or a file of the same layout: sections grid, sensor, variance,
-/// drift_compensation, visibility_cleanup, edge_sharpening whose keys mirror the fields above). Optional:
-/// `sensor.body_margin_m`, `drift_compensation.enabled` (default true), `.min_cells`, `.max_offset_m`, and the section `edge_sharpening` and each of its keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
+/// drift_compensation, visibility_cleanup, edge_sharpening, normals whose keys mirror the fields above). Optional:
+/// `sensor.body_margin_m`, `drift_compensation.enabled` (default true), `.min_cells`, `.max_offset_m`, the sections `edge_sharpening` and `normals` and each of their keys. Cross-field checks: `sensor.max_range_m` > `sensor.min_range_m`, `variance.max_m2` >
 /// `variance.min_m2`.
 /// \throws ConfigError (see yaml_reader.hpp for the message format) if the file is missing or malformed,
 ///   a key is missing, of the wrong type, out of range or unknown.

@@ -18,7 +18,8 @@
 /// Terrain: the layer named by elevationLayer() (default "elevation") is the height; maxHeightAlongSegment
 /// is the maximum over exactly the cells the closed segment passes through (supercover traversal);
 /// normal() uses the layers "normal_x", "normal_y", "normal_z" where they exist and are finite, else the
-/// central differences of the elevation, else (0, 0, 1). Every query is allocation free and never throws.
+/// elevation's differences along x and y, each the minmod of the forward and the backward one (exact on a
+/// plane, 0 beside a step edge; one-sided at the border or next to an unknown cell), else (0, 0, 1). Every query is allocation free and never throws.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -11,9 +11,17 @@
 ///     layer "upper_bound" (ElevationMapping's free-space bound), an in-painted cell is capped by it before
 ///     the sharpening. The result feeds 2.–4. and is what the controller and the
 ///     foothold search read; "elevation" stays the measured map.
-///  2. Normals "normal_x", "normal_y", "normal_z": n = (−∂h/∂x, −∂h/∂y, 1) / ‖·‖ from 3×3 Sobel gradients
-///     (divided by 8 r; exact on planes).
-///  3. Slope "slope" [rad]: the angle between the normal and the gravity axis, atan ‖∇h‖.
+///  2. Normals "normal_x", "normal_y", "normal_z": n = (−∂h/∂x, −∂h/∂y, 1) / ‖·‖. With
+///     NormalsConfig::slope_limited (the default) each partial derivative is the minmod of the forward and
+///     the backward difference, each averaged over the three neighbouring rows (columns) with Sobel's
+///     weights 1, 2, 1: minmod(a, b) = a if |a| ≤ |b| and ab > 0, b if |b| < |a| and ab > 0, else 0 (the
+///     slope limiter of TVD schemes). On a plane a = b = the Sobel value, so the normal is the plane's;
+///     next to a step edge the difference across the edge is discarded and the cell keeps its own level's
+///     normal (the WBC aligns its friction cones with it, Sec. V). At the map border the one side that
+///     exists is used. Off: ∂h from 3×3 Sobel gradients (divided by 8 r; exact on planes, but both sides of
+///     an edge tilt by atan(step / 2 r)).
+///  3. Slope "slope" [rad]: atan ‖∇h‖ of the Sobel gradient (not limited: the edge term of eq. (5) is the
+///     spread of this slope over the window, so edges must show in it).
 ///  4. Foothold score "score", eq. (5), over a square window of radius window_radius_m (box filters):
 ///       s_f = λ1 σ(s) + λ2 s̄² + λ3 |h − h̄|,
 ///     with the slope s normalised by π/2 and the roughness |h − h̄| by max_step_height_m, each term and
@@ -37,7 +45,8 @@ class TerrainLayers {
  public:
   /// Adds the output layers to `map` (if missing) and sizes the images for it. The map must have an
   /// "elevation" layer. \throws std::invalid_argument otherwise.
-  TerrainLayers(GridMap& map, const FootholdConfig& foothold, const EdgeSharpeningConfig& sharpening = {});
+  TerrainLayers(GridMap& map, const FootholdConfig& foothold, const EdgeSharpeningConfig& sharpening = {},
+                const NormalsConfig& normals = {});
   ~TerrainLayers();
   TerrainLayers(const TerrainLayers&) = delete;
   TerrainLayers& operator=(const TerrainLayers&) = delete;
@@ -49,6 +58,7 @@ class TerrainLayers {
  private:
   FootholdScoreConfig score_;
   EdgeSharpeningConfig sharpening_;
+  NormalsConfig normals_;
   double max_step_m_;
   int window_ = 3;
   int elevation_, inpainted_, nx_, ny_, nz_, slope_, score_layer_;
