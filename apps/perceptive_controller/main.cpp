@@ -434,6 +434,7 @@ int main(int argc, char** argv) {
         fs[footholdStatusName(static_cast<FootholdStatus>(k))] = c.foothold_status_counts[k];
       }
       l["foothold_status_counts"] = fs;
+      l["foothold_kept_previous"] = c.foothold_kept_previous;  // of the "ok" leg-ticks: p*_prev kept
       // Touch-downs whose foothold the search moved off the nominal of eq. (12) (horizontal distance).
       Json disp = Json::object();
       disp["touchdowns"] = c.touchdowns;

@@ -642,7 +642,10 @@ void LocomotionController::stageFootholds(const RobotState& state) noexcept {
   FootholdBatchResult& result = foothold_result_;
   const bool ask = provider_ != nullptr;
   if (ask) {
-    for (std::size_t i = 0; i < kNumLegs; ++i) result.status[i] = FootholdStatus::kFailed;
+    for (std::size_t i = 0; i < kNumLegs; ++i) {
+      result.status[i] = FootholdStatus::kFailed;
+      result.kept_previous[i] = false;
+    }
     {
       ScopedStage stage(timer_, stage_ids_[kStageFootholdSearch]);
       provider_->selectFootholds(query, result);
@@ -655,7 +658,10 @@ void LocomotionController::stageFootholds(const RobotState& state) noexcept {
     if (ask) {
       const auto k = static_cast<std::size_t>(result.status[i]);
       if (k < kNumFootholdStatus) ++counters_.foothold_status_counts[k];
-      if (result.status[i] == FootholdStatus::kOk && result.p_W[i].allFinite()) p = result.p_W[i];
+      if (result.status[i] == FootholdStatus::kOk && result.p_W[i].allFinite()) {
+        p = result.p_W[i];
+        if (result.kept_previous[i]) ++counters_.foothold_kept_previous;
+      }
     }
     if (p.allFinite()) {
       p_W_foothold_[i] = p;

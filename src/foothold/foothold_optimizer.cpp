@@ -460,6 +460,7 @@ void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
   if (map == nullptr) {
     for (std::size_t i = 0; i < kNumLegs; ++i) {
       result.status[i] = query.requested[i] ? FootholdStatus::kNoTerrain : FootholdStatus::kNotRequested;
+      result.kept_previous[i] = false;
       last_.legs[i] = FootholdLegResult{};
       last_.legs[i].status = result.status[i];
     }
@@ -489,6 +490,7 @@ void FootholdSearchProvider::selectFootholds(const FootholdBatchQuery& query,
   optimizer_.search(q_, *map, last_);
   for (std::size_t i = 0; i < kNumLegs; ++i) {
     result.status[i] = last_.legs[i].status;
+    result.kept_previous[i] = last_.legs[i].kept_previous;
     if (result.status[i] == FootholdStatus::kOk) result.p_W[i] = last_.legs[i].p + up;
   }
 }

@@ -899,10 +899,12 @@ class FakeProvider final : public FootholdProvider {
         case Leg::LF:  // a foothold of its own, 5 cm ahead and 2 cm inward of the nominal one
           r.p_W[i] = q.nominal[i].p_W + Eigen::Vector3d(0.05, -0.02, 0.0);
           r.status[i] = FootholdStatus::kOk;
+          r.kept_previous[i] = true;  // counted: ok and used
           break;
         case Leg::RF:  // failure with a point that must not be used
           r.p_W[i] = Eigen::Vector3d(100.0, 100.0, 100.0);
           r.status[i] = FootholdStatus::kNoFeasibleCell;
+          r.kept_previous[i] = true;  // not counted: the status is not ok
           break;
         case Leg::LH:  // "ok" but not finite: rejected, nominal used
           r.p_W[i] = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
@@ -964,6 +966,7 @@ TEST(FootholdSeamTest, ControllerUsesTheProvidersFootholdsAndFallsBackToNominalO
   EXPECT_EQ(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kOk)], 2u * b);
   EXPECT_EQ(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kNoFeasibleCell)], b);
   EXPECT_EQ(n.foothold_status_counts[static_cast<std::size_t>(FootholdStatus::kNoTerrain)], b);
+  EXPECT_EQ(n.foothold_kept_previous, b);  // LF only (RF's flag comes with a failure)
   // The provider's foothold reaches the swing and the ZMP plan: LF's next stance in the support phases is
   // at the provider's point.
   bool found = false;

@@ -481,11 +481,14 @@ TEST(FootholdSearchProvider, ConvertsFootPointsAndRejectsOtherTerrains) {
     ASSERT_EQ(res.status[i], FootholdStatus::kOk);
     EXPECT_NEAR(res.p_W[i].z(), 0.1 + foot, 1e-6);  // a foot point above the cell's height
     EXPECT_EQ(provider.lastResult().legs[i].p.head<2>(), res.p_W[i].head<2>());
+    EXPECT_FALSE(res.kept_previous[i]);  // a free search (FootholdOptimizerConstraints.LateSwing...: kept)
   }
   const FlatTerrain flat(0.0);
   q.terrain = &flat;
+  res.kept_previous.fill(true);
   provider.selectFootholds(q, res);
   EXPECT_EQ(res.status[0], FootholdStatus::kNoTerrain);
+  for (std::size_t i = 0; i < kNumLegs; ++i) EXPECT_FALSE(res.kept_previous[i]);
   q.terrain = nullptr;
   provider.selectFootholds(q, res);
   EXPECT_EQ(res.status[0], FootholdStatus::kNoTerrain);

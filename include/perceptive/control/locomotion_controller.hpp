@@ -137,6 +137,9 @@ struct LocomotionCounters {
   /// Foothold provider: per status, the leg-ticks it returned that status for (index: FootholdStatus).
   std::array<std::uint64_t, kNumFootholdStatus> foothold_status_counts{};
   std::uint64_t foothold_provider_calls = 0;  ///< ticks the provider was called
+  /// Leg-ticks whose kOk foothold (used) was the previous optimum kept by the provider because no candidate
+  /// was feasible (FootholdBatchResult::kept_previous; counted in foothold_status_counts' "ok" as well).
+  std::uint64_t foothold_kept_previous = 0;
   /// At each touch-down, the horizontal distance of the foothold the swing aimed at from the leg's nominal
   /// foothold of eq. (12) (both of the last tick the foothold was chosen): sum, maximum, and the number of
   /// touch-downs displaced by more than kDisplacedFootholdM (the foothold search moved the foot).

@@ -75,6 +75,11 @@ inline const char* footholdStatusName(FootholdStatus status) noexcept {
 struct FootholdBatchResult {
   std::array<Eigen::Vector3d, kNumLegs> p_W{};  ///< foothold (foot point in W [m]) where status == kOk
   std::array<FootholdStatus, kNumLegs> status{};
+  /// kOk and p_W is the previous optimum p*_i,prev, kept because no candidate was feasible (the late-swing
+  /// commitment of config/foothold.yaml: a swing near touch-down keeps the foothold it swings to rather
+  /// than falling back to the nominal). For the reports only; the caller sets it false before each call,
+  /// a provider without such a rule leaves it alone.
+  std::array<bool, kNumLegs> kept_previous{};
 };
 
 /// The foothold optimiser seam (see the file comment).
