@@ -21,7 +21,7 @@ wbc:
   force_regularization_weight: 1.0e-4
   min_normal_force_N: 5.0
   joint_damping_feedforward: true   # tau_ff += robot.yaml joint damping x qd_des (off: inverse dynamics without it) ...
-  joint_damping_feedforward_downhill_only: true  # ... faded by the downhill weight: only where the plane falls along the heading (everywhere it cost the steep stairs up, docs/results.md)
+  joint_damping_feedforward_downhill_only: true  # ... faded by the downhill weight: only where the plane falls along the heading (everywhere it cost the steep stairs up, docs/results.md); with the impedance on only (off: everywhere, the only damping compensation left)
 
 # Joint impedance on top of the WBC torques, eq. (15); gains per joint type.
 impedance:

@@ -867,8 +867,13 @@ ControlStatus LocomotionController::stageImpedance(const RobotState& state, WbcS
   imp_in_.p_WF_des = wbc_in_.p_WF_des;
   imp_in_.v_WF_des = wbc_in_.v_WF_des;
   imp_in_.q_j = state.q_j;
-  // wbc.joint_damping_feedforward_downhill_only: the damping feed-forward faded by the downhill weight.
-  const double ff_scale = config_.wbc.joint_damping_feedforward_downhill_only ? w_downhill_ : 1.0;
+  // wbc.joint_damping_feedforward_downhill_only: with the joint impedance on, the damping feed-forward is
+  // faded by the downhill weight (eq. (15)'s K_d q̇_des already pushes the joints along their reference).
+  // With the impedance off the feed-forward is the only compensation of the joint damping and acts
+  // everywhere: without it a swing up a step lagged below its apex and touched down in the air
+  // (docs/results.md, eighth round on #13).
+  const double ff_scale =
+      config_.wbc.joint_damping_feedforward_downhill_only && config_.impedance.enabled ? w_downhill_ : 1.0;
   const auto ik = impedance_.writeCommand(imp_in_, tau_hold_, out, ff_scale);
   for (const LegIkStatus s : ik) {
     if (hasFlag(s, LegIkStatus::kUnreachable)) ++counters_.ik_unreachable;

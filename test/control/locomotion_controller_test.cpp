@@ -420,6 +420,47 @@ TEST(LocomotionControllerTest, DownhillPitchScaleFlattensTheTorsoTargetOnlyWhere
   EXPECT_EQ(f.config.torso.downhill_pitch_scale, 1.0);  // shipped: off
 }
 
+// wbc.joint_damping_feedforward(_downhill_only): tau_ff = τ_wbc + s · b ⊙ q̇_des with b robot.yaml's joint
+// damping. Trotting on flat ground (downhill weight 0): with the impedance on (shipped) s = 0; with it off
+// s = 1 (the feed-forward is the only damping compensation left); with the feed-forward off, s = 0 either way.
+TEST(LocomotionControllerTest, JointDampingFeedForwardActsEverywhereWithTheImpedanceOffOnly) {
+  const Fixture& f = fixture();
+  ASSERT_TRUE(f.config.wbc.joint_damping_feedforward);
+  ASSERT_TRUE(f.config.wbc.joint_damping_feedforward_downhill_only);
+  JointVector b;
+  for (std::size_t j = 0; j < kNumJoints; ++j) b(j) = f.robot.joint_damping_Nms_per_rad[j % kJointsPerLeg];
+  ASSERT_GT(b.minCoeff(), 0.0);
+  // Largest |tau_ff − τ_wbc − s b ⊙ q̇_des| over the walking ticks, and the largest |b ⊙ q̇_des| seen.
+  auto run = [&](bool impedance, bool feedforward, double s_expected, double& max_ff) {
+    ControllerConfig cfg = f.config;
+    cfg.impedance.enabled = impedance;
+    cfg.wbc.joint_damping_feedforward = feedforward;
+    LocomotionController c(f.model, f.robot, cfg, f.gaits, f.foothold, harnessParams());
+    LockstepPlanner planner(c, 2);
+    JointCommand cmd;
+    OperatorCommand walk;
+    walk.vx_mps = 0.3;
+    c.reset(standingState(0.0));
+    double worst = 0.0;
+    max_ff = 0.0;
+    for (int k = 1; k <= 1000; ++k) {
+      const ControlStatus st = lockstepTick(c, planner, standingState(k * kDt), walk, cmd);
+      if (k <= 420 || st != ControlStatus::kOk || c.wbcOutput().status != perceptive::WbcStatus::kOk) continue;
+      const JointVector ff = b.cwiseProduct(cmd.qd_des);
+      max_ff = std::max(max_ff, ff.cwiseAbs().maxCoeff());
+      worst = std::max(worst, (cmd.tau_ff - c.wbcOutput().tau - s_expected * ff).cwiseAbs().maxCoeff());
+      EXPECT_EQ(cmd.kd.isZero(), !impedance);
+    }
+    return worst;
+  };
+  double max_ff = 0.0;
+  EXPECT_LT(run(true, true, 0.0, max_ff), 1e-9);
+  EXPECT_GT(max_ff, 0.5);  // the swings move the joints: b q̇_des above 0.5 N m somewhere
+  EXPECT_LT(run(false, true, 1.0, max_ff), 1e-9);
+  EXPECT_GT(max_ff, 0.5);
+  EXPECT_LT(run(false, false, 0.0, max_ff), 1e-9);
+}
+
 // Stance-reach speed limit (locomotion.reach_limit_m): a stance foot already farther than the limit from its
 // hip (LH stretched to 0.62 m) leaves no travel, so while LH stands with a lift-off ahead the smoothed
 // command is driven toward reach_limit_min_speed_mps; off it is not limited, and the standing pose only

@@ -36,7 +36,9 @@ struct WbcConfig {
   /// With the feed-forward on: scale it by the downhill weight of the control plane along the heading,
   /// faded in with the plane's slope (downhillSlopeWeight() with TorsoConfig::downhill_full_slope_deg, the
   /// weight of the downhill-only swing blend), so that it acts only where the plane falls along the heading.
-  /// Optional key, default false.
+  /// Only with the joint impedance on (ImpedanceConfig::enabled): its K_d q̇_des of eq. (15) moves the joints
+  /// along their reference as well. With the impedance off the feed-forward acts everywhere (the only
+  /// damping compensation left; docs/results.md, eighth round on #13). Optional key, default false.
   bool joint_damping_feedforward_downhill_only = false;
 };
 
