@@ -5,6 +5,7 @@
 // re-plans. The closed loop in MuJoCo is tested through run_trial (test/apps/trot_integration_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -16,6 +17,7 @@
 #include "perceptive/config/foothold_config.hpp"
 #include "perceptive/config/gait_config.hpp"
 #include "perceptive/config/robot_config.hpp"
+#include "perceptive/control/joint_impedance.hpp"
 #include "perceptive/control/locomotion_controller.hpp"
 #include "perceptive/control/locomotion_planning.hpp"
 #include "perceptive/foothold/foothold_optimizer.hpp"
@@ -427,8 +429,8 @@ TEST(LocomotionControllerTest, JointDampingFeedForwardActsEverywhereWithTheImped
   const Fixture& f = fixture();
   ASSERT_TRUE(f.config.wbc.joint_damping_feedforward);
   ASSERT_TRUE(f.config.wbc.joint_damping_feedforward_downhill_only);
-  JointVector b;
-  for (std::size_t j = 0; j < kNumJoints; ++j) b(j) = f.robot.joint_damping_Nms_per_rad[j % kJointsPerLeg];
+  // b per joint, expanded from robot.yaml's per-type values as the controller does.
+  const JointVector b = makeJointImpedanceParams(f.config.impedance, f.robot.joint_damping_Nms_per_rad).damping_ff;
   ASSERT_GT(b.minCoeff(), 0.0);
   // Largest |tau_ff − τ_wbc − s b ⊙ q̇_des| over the walking ticks, and the largest |b ⊙ q̇_des| seen.
   auto run = [&](bool impedance, bool feedforward, double s_expected, double& max_ff) {
