@@ -37,6 +37,7 @@ FootholdConfig loadFootholdConfig(const std::string& path) {
   }
   c.score.window_radius_m = s.number("window_radius_m", ValueRange::positive());
   c.score.unobserved_score = s.numberOr("unobserved_score", c.score.unobserved_score, ValueRange::unitInterval());
+  c.score.scale_to_max_step_edge = s.booleanOr("scale_to_max_step_edge", c.score.scale_to_max_step_edge);
 
   c.max_step_height_m = root.number("max_step_height_m", ValueRange::positive());      // eq. (10)
   c.min_foot_distance_m = root.number("min_foot_distance_m", ValueRange::positive());  // eq. (11)

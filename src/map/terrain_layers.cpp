@@ -38,6 +38,60 @@ inline double limitedDerivative(const float* f, int i, int j, int n_i, int n_j, 
   if (has_back) return diff(i - 1, i);
   return 0.0;
 }
+
+inline double clamp01(double x) noexcept { return std::clamp(x, 0.0, 1.0); }
+
+/// Steps 3. and 4.'s images from the height image `filled` (cell size r): Sobel gradients gx, gy (a 3x3
+/// Sobel of a plane is 8 r times its slope), the slope s normalised by π/2 and the window × window box
+/// means of s, s² and h. The outputs are (re)allocated only if their size or type differs.
+void slopeAndWindowMeans(const cv::Mat& filled, double r, int window, cv::Mat& gx, cv::Mat& gy, cv::Mat& s,
+                         cv::Mat& mean_s, cv::Mat& mean_s2, cv::Mat& mean_h, cv::Mat& tmp) {
+  cv::Sobel(filled, gx, CV_32F, 1, 0, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
+  cv::Sobel(filled, gy, CV_32F, 0, 1, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
+  s.create(filled.rows, filled.cols, CV_32F);
+  for (int iy = 0; iy < filled.rows; ++iy) {
+    const float* gxr = gx.ptr<float>(iy);
+    const float* gyr = gy.ptr<float>(iy);
+    float* sr = s.ptr<float>(iy);
+    for (int ix = 0; ix < filled.cols; ++ix) {
+      sr[ix] = static_cast<float>(std::atan(std::hypot(gxr[ix], gyr[ix])) / (0.5 * M_PI));
+    }
+  }
+  const cv::Size w(window, window);
+  cv::blur(s, mean_s, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
+  cv::multiply(s, s, tmp);
+  cv::blur(tmp, mean_s2, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
+  cv::blur(filled, mean_h, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
+}
+
+/// Eq. (5) unscaled, each term normalised to [0, 1]: λ1 · 2σ(s) + λ2 · s̄² + λ3 · |h − h̄| / h_max, from the
+/// cell's height h and the window means h̄, s̄ and mean(s²).
+inline double eq5(const FootholdScoreConfig& c, double max_step_m, double h, double mean_h, double mean_s,
+                  double mean_s2) noexcept {
+  const double sigma = std::sqrt(std::max(0.0, mean_s2 - mean_s * mean_s));
+  const double rough = std::abs(h - mean_h) / max_step_m;
+  return c.lambda_edges * clamp01(2.0 * sigma) + c.lambda_slope * clamp01(mean_s * mean_s) +
+         c.lambda_roughness * clamp01(rough);
+}
+
+/// Eq. (5) at the edge of a straight step of height max_step_m at cell size r and this window: the
+/// highest unscaled score over an image across the step, computed by the same image operations as the map.
+double maxStepEdgeScore(const FootholdScoreConfig& c, double max_step_m, double r, int window) {
+  const int rows = window + 2, cols = 2 * window + 4;
+  cv::Mat f(rows, cols, CV_32F), gx, gy, s, mean_s, mean_s2, mean_h, tmp;
+  for (int iy = 0; iy < rows; ++iy) {
+    for (int ix = 0; ix < cols; ++ix) f.at<float>(iy, ix) = ix < cols / 2 ? 0.0f : static_cast<float>(max_step_m);
+  }
+  slopeAndWindowMeans(f, r, window, gx, gy, s, mean_s, mean_s2, mean_h, tmp);
+  double best = 0.0;
+  for (int iy = 0; iy < rows; ++iy) {
+    for (int ix = 0; ix < cols; ++ix) {
+      best = std::max(best, eq5(c, max_step_m, f.at<float>(iy, ix), mean_h.at<float>(iy, ix), mean_s.at<float>(iy, ix),
+                                mean_s2.at<float>(iy, ix)));
+    }
+  }
+  return best;
+}
 }  // namespace
 
 struct TerrainLayers::Images {
@@ -61,6 +115,10 @@ TerrainLayers::TerrainLayers(GridMap& map, const FootholdConfig& foothold, const
   score_layer_ = map.addLayer("score");
   upper_bound_ = map.layerIndex("upper_bound");
   window_ = 2 * std::max(1, static_cast<int>(std::lround(score_.window_radius_m / map.resolution()))) + 1;
+  if (score_.scale_to_max_step_edge) {
+    const double ref = maxStepEdgeScore(score_, max_step_m_, map.resolution(), window_);
+    score_scale_ = ref > 1e-9 ? 1.0 / ref : 1.0;
+  }
   // Images in map order: rows = y index, columns = x index.
   const int rows = map.sizeY(), cols = map.sizeX();
   im_ = std::make_unique<Images>();
@@ -178,29 +236,12 @@ void TerrainLayers::compute(GridMap& map) noexcept {
       }
     }
     const double r = map.resolution();
-    // 2./3. Sobel gradients (a 3x3 Sobel of a plane is 8 r times its slope): the slope and score layers,
-    //    and the normals unless they are slope-limited (below).
-    cv::Sobel(filled_, gx_, CV_32F, 1, 0, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
-    cv::Sobel(filled_, gy_, CV_32F, 0, 1, 3, 1.0 / (8.0 * r), 0.0, cv::BORDER_REPLICATE);
+    // 2./3./4. Sobel gradients, the slope normalised by π/2 and the window means (box filters) s̄, mean of
+    //    s², h̄; the normals from the Sobel gradients unless they are slope-limited (below).
+    slopeAndWindowMeans(filled_, r, window_, gx_, gy_, s_, mean_s_, mean_s2_, mean_h_, tmp_);
     const bool limited = normals_.slope_limited;
     const float* f0 = filled_.ptr<float>(0);
     const std::ptrdiff_t row_stride = static_cast<std::ptrdiff_t>(filled_.step1());
-    // 3. Slope normalised by π/2.
-    for (int iy = 0; iy < rows; ++iy) {
-      const float* gxr = gx_.ptr<float>(iy);
-      const float* gyr = gy_.ptr<float>(iy);
-      float* sr = s_.ptr<float>(iy);
-      for (int ix = 0; ix < cols; ++ix) {
-        sr[ix] = static_cast<float>(std::atan(std::hypot(gxr[ix], gyr[ix])) / (0.5 * M_PI));
-      }
-    }
-    // 4. Window means (box filters): s̄, mean of s², h̄.
-    const cv::Size w(window_, window_);
-    cv::blur(s_, mean_s_, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    cv::multiply(s_, s_, tmp_);
-    cv::blur(tmp_, mean_s2_, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    cv::blur(filled_, mean_h_, w, cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    const auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
     for (int iy = 0; iy < rows; ++iy) {
       const float* fr = filled_.ptr<float>(iy);
       const float* gxr = gx_.ptr<float>(iy);
@@ -220,10 +261,7 @@ void TerrainLayers::compute(GridMap& map) noexcept {
         map.at(ny_, i) = static_cast<float>(-dhy / nrm);
         map.at(nz_, i) = static_cast<float>(1.0 / nrm);
         map.at(slope_, i) = static_cast<float>(sr[ix] * 0.5 * M_PI);
-        const double sigma = std::sqrt(std::max(0.0, static_cast<double>(ms2r[ix]) - msr[ix] * msr[ix]));
-        const double rough = std::abs(fr[ix] - mhr[ix]) / max_step_m_;
-        double sf = score_.lambda_edges * clamp01(2.0 * sigma) + score_.lambda_slope * clamp01(msr[ix] * msr[ix]) +
-                    score_.lambda_roughness * clamp01(rough);  // eq. (5)
+        double sf = score_scale_ * eq5(score_, max_step_m_, fr[ix], mhr[ix], msr[ix], ms2r[ix]);  // eq. (5)
         if (unknown_mask_.ptr<unsigned char>(iy)[ix] != 0) sf = std::max(sf, score_.unobserved_score);  // in-painted
         map.at(score_layer_, i) = static_cast<float>(clamp01(sf));
       }

@@ -16,8 +16,8 @@ TEST(FootholdConfig, ShippedFileLoads) {
   const FootholdConfig c = loadFootholdConfig(test::repoPath("config/foothold.yaml"));
   EXPECT_EQ(c.search_radius_m, 0.35);  // paper Sec. IV-B
   EXPECT_EQ(c.weights.default_leg_configuration, 10.0);
-  EXPECT_EQ(c.weights.foothold_score, 8.0);
-  EXPECT_EQ(c.weights.push_over, 2.0);
+  EXPECT_EQ(c.weights.foothold_score, 3.8);
+  EXPECT_EQ(c.weights.push_over, 1.1);
   EXPECT_EQ(c.weights.support_area, 1.0);
   EXPECT_EQ(c.weights.previous_foothold, 0.5);
   EXPECT_EQ(c.weights.leg_over_extension, 0.1);
@@ -26,6 +26,7 @@ TEST(FootholdConfig, ShippedFileLoads) {
   EXPECT_EQ(c.score.lambda_roughness, 0.3);
   EXPECT_EQ(c.score.window_radius_m, 0.07);
   EXPECT_EQ(c.score.unobserved_score, 0.0);
+  EXPECT_TRUE(c.score.scale_to_max_step_edge);
   EXPECT_EQ(c.max_step_height_m, 0.25);
   EXPECT_EQ(c.min_foot_distance_m, 0.10);
   EXPECT_EQ(c.k_o, 0.5);
@@ -87,6 +88,19 @@ TEST(FootholdConfig, OptionalConstraintsSectionIsOptionalAndStrict) {
             bad + ": key 'constraints.shank_clearance_m': expected a number >= 0, got -0.01");
 }
 
+TEST(FootholdConfig, ScoreScaleIsAnOptionalStrictBoolean) {
+  const std::string off = mutatedConfig("foothold.yaml", "  scale_to_max_step_edge: true",
+                                        "  scale_to_max_step_edge: false");
+  EXPECT_FALSE(loadFootholdConfig(off).score.scale_to_max_step_edge);
+  const std::string absent = mutatedConfig("foothold.yaml", "  scale_to_max_step_edge: true", "");
+  EXPECT_TRUE(loadFootholdConfig(absent).score.scale_to_max_step_edge);  // the default
+  const std::string bad = mutatedConfig("foothold.yaml", "  scale_to_max_step_edge: true",
+                                        "  scale_to_max_step_edge: 2");
+  const std::string e = configError([&] { loadFootholdConfig(bad); });
+  EXPECT_NE(e.find(bad + ": key 'score.scale_to_max_step_edge': expected a boolean (true or false)"), std::string::npos)
+      << e;
+}
+
 TEST(FootholdConfig, ShippedWeightsFollowThePapersOrder) {
   // Sec. IV-C lists the objectives (2), (5), (6), (7), (8), (9) in descending order of weight.
   const FootholdConfig c = loadFootholdConfig(test::repoPath("config/foothold.yaml"));
@@ -127,7 +141,7 @@ TEST(FootholdConfig, UnknownTopLevelKey) {
 }
 
 TEST(FootholdConfig, NegativeWeight) {
-  const std::string p = mutatedConfig("foothold.yaml", "push_over: 2.0", "push_over: -2.0");
+  const std::string p = mutatedConfig("foothold.yaml", "push_over: 1.1", "push_over: -2.0");
   EXPECT_EQ(configError([&] { loadFootholdConfig(p); }),
             p + ": key 'weights.push_over': expected a number >= 0, got -2.0");
 }

@@ -372,7 +372,12 @@ TEST(FootholdOptimizer, MinimumDistanceToTheOtherFeetIsRespected) {
 }
 
 TEST(FootholdOptimizer, PushOverKeepsASwingingFootFromJumpingAcrossAnEdge) {
-  const FootholdOptimizer opt(defaultParams(), 0.035);
+  // The line below scores 1 (at least the edge of a max_step_height_m step); with a push-over weight of 2
+  // crossing it costs more than staying 2 cells behind the nominal (the default 1.1 weighs a real edge,
+  // whose score is below 1, and does not outweigh those 2 cells here).
+  FootholdOptimizerParams params = defaultParams();
+  params.foothold.weights.push_over = 2.0;
+  const FootholdOptimizer opt(params, 0.035);
   GridMap m = makeMap(0.035);
   fill(m, [](const Vector2d&) { return 0.0; });
   FootholdQuery q = standingQuery();

@@ -63,8 +63,9 @@ TEST(TerrainLayersTest, SlopeOfTwentyDegreesGivesItsNormalAndAngleWithinOneDegre
   EXPECT_LT(worst_slope * 180.0 / M_PI, 1.0);
   std::printf("20 deg slope: worst normal error %.4f deg, slope error %.4f deg, score %.4f\n",
               worst_normal * 180.0 / M_PI, worst_slope * 180.0 / M_PI, m.at(s, {20, 20}));
-  // Eq. (5) on a plane: no edges, no roughness, the slope term λ2 (20/90)² only.
-  const double expected = foothold().score.lambda_slope * std::pow(20.0 / 90.0, 2);
+  // Eq. (5) on a plane: no edges, no roughness, the slope term λ2 (20/90)² only, times the scale that
+  // makes a max-step edge score 1.
+  const double expected = foothold().score.lambda_slope * std::pow(20.0 / 90.0, 2) * layers.scoreScale();
   EXPECT_NEAR(m.at(s, {20, 20}), expected, 2e-3);
 }
 
@@ -163,30 +164,62 @@ TEST(TerrainLayersTest, SlopeLimitedNormalsAreExactOnATwentyDegreeSlopeUpToTheMa
   EXPECT_LT(worst * 180.0 / M_PI, 0.01);
 }
 
-TEST(TerrainLayersTest, StepEdgeScoresHighAndTheGroundOneWindowAwayScoresZero) {
+// The score at a straight step edge (between two columns) of height `step`, the map's highest score, and
+// the scores one window away on either side.
+struct StepScores {
+  float edge, best, away_low, away_high;
+  double scale;
+};
+StepScores stepScores(double step, const FootholdConfig& f) {
   const double edge = 0.0175;  // on a lattice line between two columns
-  GridMap m = sampled([&](const Eigen::Vector2d& p) { return p.x() < edge ? 0.0 : 0.17; });
-  TerrainLayers layers(m, foothold());
+  GridMap m = sampled([&](const Eigen::Vector2d& p) { return p.x() < edge ? 0.0 : step; });
+  TerrainLayers layers(m, f);
   layers.compute(m);
   const int s = m.layerIndex("score");
   GridIndex at_edge, away_low, away_high;
-  ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.001, 0.0), at_edge));
-  ASSERT_TRUE(m.index(Eigen::Vector2d(edge - 0.035 * 5.5, 0.0), away_low));   // beyond the window
-  ASSERT_TRUE(m.index(Eigen::Vector2d(edge + 0.035 * 5.5, 0.0), away_high));
-  const float s_edge = m.at(s, at_edge);
-  // 0.403: λ1 · 2σ (the edge term normalised to [0, 1], see terrain_layers.hpp) + slope + roughness. The
-  // literal σ gave 0.256; eq. (5) cannot reach 1 on a single step edge with λ1 = 0.4 either way.
-  EXPECT_GT(s_edge, 0.38f);
-  EXPECT_NEAR(m.at(s, away_low), 0.0f, 1e-6f);
-  EXPECT_NEAR(m.at(s, away_high), 0.0f, 1e-6f);
-  // The maximum score across the map is at the edge.
+  EXPECT_TRUE(m.index(Eigen::Vector2d(edge + 0.001, 0.0), at_edge));
+  EXPECT_TRUE(m.index(Eigen::Vector2d(edge - 0.035 * 5.5, 0.0), away_low));  // beyond the window
+  EXPECT_TRUE(m.index(Eigen::Vector2d(edge + 0.035 * 5.5, 0.0), away_high));
   float best = 0.0f;
   for (int iy = 0; iy < m.sizeY(); ++iy) {
     for (int ix = 0; ix < m.sizeX(); ++ix) best = std::max(best, m.at(s, {ix, iy}));
   }
-  EXPECT_NEAR(best, s_edge, 0.05f);
-  std::printf("0.17 m step: score at the edge %.3f, one window away %.3g / %.3g\n", s_edge, m.at(s, away_low),
-              m.at(s, away_high));
+  return {m.at(s, at_edge), best, m.at(s, away_low), m.at(s, away_high), layers.scoreScale()};
+}
+
+TEST(TerrainLayersTest, StepEdgeScoresNearOneAndTheGroundOneWindowAwayScoresZero) {
+  const FootholdConfig f = foothold();
+  ASSERT_TRUE(f.score.scale_to_max_step_edge);
+  ASSERT_DOUBLE_EQ(f.max_step_height_m, 0.25);
+  // The 0.17 m step of issue #11 (the steep stairs' rise): near 1 at the edge, 0 one window away, and the
+  // edge is the map's maximum.
+  const StepScores s17 = stepScores(0.17, f);
+  EXPECT_GT(s17.edge, 0.8f);
+  EXPECT_LT(s17.edge, 1.0f);  // below a step of h_max: the ranking of eq. (5) is kept below 1
+  EXPECT_NEAR(s17.best, s17.edge, 0.05f);
+  EXPECT_NEAR(s17.away_low, 0.0f, 1e-6f);
+  EXPECT_NEAR(s17.away_high, 0.0f, 1e-6f);
+  // A step of h_max scores 1 at its edge (the definition of the scale), a higher one too (clamped), a
+  // lower one less, in the order of the heights.
+  const StepScores s25 = stepScores(0.25, f), s30 = stepScores(0.30, f), s05 = stepScores(0.05, f);
+  EXPECT_NEAR(s25.best, 1.0f, 1e-5f);
+  EXPECT_FLOAT_EQ(s30.best, 1.0f);
+  EXPECT_LT(s05.edge, s17.edge);
+  EXPECT_GT(s05.edge, 0.3f);
+  // Unscaled (the literal eq. (5), every term normalised to [0, 1]): 0.403 at the 0.17 m edge, which is
+  // the scaled figure times the reference λ1 · 2σ + λ2 s̄² + λ3 |h − h̄| / h_max of the h_max edge.
+  FootholdConfig raw = f;
+  raw.score.scale_to_max_step_edge = false;
+  const StepScores r17 = stepScores(0.17, raw);
+  EXPECT_DOUBLE_EQ(r17.scale, 1.0);
+  EXPECT_NEAR(r17.edge, 0.403f, 0.005f);
+  EXPECT_NEAR(r17.edge * s17.scale, s17.edge, 1e-5);
+  EXPECT_GT(s17.scale, 2.0);  // the reference: 0.47
+  EXPECT_LT(s17.scale, 2.3);
+  std::printf("step edge scores (scaled by %.4f = 1 / %.4f): 0.05 m %.3f, 0.17 m %.3f (unscaled %.3f), 0.25 m %.3f, "
+              "0.30 m %.3f; 0.17 m one window away %.3g / %.3g\n",
+              s17.scale, 1.0 / s17.scale, s05.edge, s17.edge, r17.edge, s25.best, s30.best, s17.away_low,
+              s17.away_high);
 }
 
 TEST(TerrainLayersTest, AnOccludedStripIsInpaintedFromItsSurroundings) {

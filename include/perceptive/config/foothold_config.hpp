@@ -9,8 +9,10 @@ namespace perceptive {
 /// Each >= 0 [-]; the objectives have their own units (m, score, 1/m), the weights make them comparable.
 struct FootholdWeights {
   double default_leg_configuration = 10.0;  ///< eq. (2), distance to the default foothold pattern
-  double foothold_score = 8.0;              ///< foothold score s_f of eq. (5) at the cell
-  double push_over = 2.0;                   ///< eq. (6), max score between consecutive footholds
+  /// Foothold score s_f of eq. (5) at the cell. 3.8 with s_f scaled to a max-step edge = 1
+  /// (FootholdScoreConfig::scale_to_max_step_edge): the costs of 8.0 on the unscaled eq. (5).
+  double foothold_score = 3.8;
+  double push_over = 1.1;  ///< eq. (6), max score between consecutive footholds (≈ 2.0 unscaled)
   double support_area = 1.0;                ///< eq. (7), inverse distance sum to the other feet
   double previous_foothold = 0.5;           ///< eq. (8), distance to the previous optimum
   double leg_over_extension = 0.1;          ///< eq. (9), distance to the predicted thigh positions
@@ -28,6 +30,14 @@ struct FootholdScoreConfig {
   /// map in-paints occlusions, its eq. (5) then scores them like the surface around). 0: off. Optional
   /// key, default 0.
   double unobserved_score = 0.0;
+  /// Sec. IV-C.2: "a value close to 1 indicates edges, slopes, or roughness". With each term normalised
+  /// to [0, 1], the convex combination of eq. (5) scores a sharp step edge only ~0.4 (0.47 at a step of
+  /// max_step_height_m), since its slope term is small there. true: s_f is divided by the value eq. (5)
+  /// takes at the edge of a step of max_step_height_m (same map resolution and window, computed once
+  /// when the layers are set up) and clamped to [0, 1], so 1 = the edge of the highest step the robot may
+  /// take (eq. (10)'s h_max) and everything at least as hostile; the ranking of cells below it is eq. (5)'s.
+  /// false: the unscaled eq. (5). Optional key, default true.
+  bool scale_to_max_step_edge = true;
 };
 
 /// Immutable foothold optimisation parameters.

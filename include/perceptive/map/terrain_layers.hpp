@@ -30,6 +30,10 @@
 ///     unit interval" (Sec. IV-C.2) is applied to σ too: the standard deviation of a quantity in [0, 1] is
 ///     at most 1/2, so the edge term is λ1 · 2σ (with σ itself, a vertical edge scored at most λ1 / 2 and
 ///     a 0.17 m step 0.26 in all, too little for the search to leave it at the paper's weight order).
+///     With FootholdScoreConfig::scale_to_max_step_edge (the default) the sum is then divided by its value
+///     at the edge of a step of max_step_height_m (computed at set-up by these same operations on a
+///     synthetic step; 0.47 at 0.035 m cells and a 2-cell window) and clamped: Sec. IV-C.2's "close to 1
+///     indicates edges" (a 0.17 m step's edge scores 0.86, the edge of a step of h_max 1).
 /// Cells that stay unknown after in-painting (a map with no known cell) are NaN in every output layer.
 /// Set-up allocates the images once; compute() reuses them (OpenCV may still allocate internal buffers,
 /// e.g. inpaint's; this runs on the mapping thread, never in the 400 Hz loop).
@@ -54,6 +58,9 @@ class TerrainLayers {
   void compute(GridMap& map) noexcept;
   /// Window of eq. (5) in cells: 2 k + 1 with k = round(window_radius_m / resolution), at least 3.
   int windowCells() const noexcept { return window_; }
+  /// The factor s_f is scaled by before clamping: 1 / (eq. (5) at the edge of a max_step_height_m step)
+  /// with FootholdScoreConfig::scale_to_max_step_edge, else 1.
+  double scoreScale() const noexcept { return score_scale_; }
 
  private:
   FootholdScoreConfig score_;
@@ -61,6 +68,7 @@ class TerrainLayers {
   NormalsConfig normals_;
   double max_step_m_;
   int window_ = 3;
+  double score_scale_ = 1.0;  // 1 / eq. (5) at a max_step_height_m step's edge (scale_to_max_step_edge), else 1
   int elevation_, inpainted_, nx_, ny_, nz_, slope_, score_layer_;
   int upper_bound_ = -1;  // "upper_bound" if the map has it (ElevationMapping), else -1
   struct Images;  // OpenCV images (private: OpenCV stays out of the public headers)

@@ -6,8 +6,8 @@ search_radius_m: 0.35   # Sec. IV-B: circle about the nominal foothold
 # Objective weights, Sec. IV-C, in the paper's descending order of weight.
 weights:
   default_leg_configuration: 10.0   # eq. (2)
-  foothold_score: 8.0               # eq. (5); a sharp step edge scores ~0.4: worth ~16 cm of eq. (2)
-  push_over: 2.0                    # eq. (6)
+  foothold_score: 3.8               # eq. (5); a 0.17 m step's edge scores 0.85 (0.4 unscaled at 8.0): ~16 cm of eq. (2)
+  push_over: 1.1                    # eq. (6)
   support_area: 1.0                 # eq. (7)
   previous_foothold: 0.5            # eq. (8)
   leg_over_extension: 0.1           # eq. (9)
@@ -19,6 +19,7 @@ score:
   lambda_roughness: 0.3
   window_radius_m: 0.07   # neighbourhood (2 cells) for the slope std. dev. and the means
   unobserved_score: 0.0   # a cell never measured (in-painted) scores at least this (0: off, the paper)
+  scale_to_max_step_edge: true  # s_f / (eq. (5) at the edge of a max_step_height_m step), clamped: that edge = 1
 
 max_step_height_m: 0.25    # h_max, eq. (10); also normalises the roughness term of eq. (5)
 min_foot_distance_m: 0.10  # d_min, eq. (11)
