@@ -13,7 +13,11 @@
 # controller thread pinned to CPU 1; lockstep has no deadline, so its reports carry no overruns).
 # EXTRA_ARGS (environment): run_trial arguments added to every trial, e.g. the simulator's more honest
 # robot of issue #15: EXTRA_ARGS="--sim-arg --actuator-model --sim-arg on --sim-arg --command-latency --sim-arg 1".
-# Names: --controller perceptive|blind is the pipeline, --controller-kind trot|stand the controller. The camera is off: the blind trot does not use it.
+# Names: --controller perceptive|blind is the pipeline, --controller-kind trot|stand the controller. The
+# camera is off in the blind trials (the blind trot does not use it); the perceptive ones run the whole
+# pipeline (camera, elevation mapper, foothold search; in lockstep the map sync of run_trial). CAMERA=off
+# (environment) turns the camera off in the perceptive trials too (the pipeline without a map, as before
+# 2026-12-25).
 set -u
 ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
 BUILD="${1:-}"
@@ -62,8 +66,10 @@ n_ok=0
 n_all=0
 for t in "${TRIALS[@]}"; do
   IFS='|' read -r name expect args <<< "$t"
+  camera=off
+  [[ $args == *"--controller perceptive"* ]] && camera="${CAMERA:-on}"
   # shellcheck disable=SC2086
-  "$RUN" --controller-kind trot --sim-arg --camera --sim-arg off $args ${EXTRA_ARGS:-} --report "$OUT/$name.json" \
+  "$RUN" --controller-kind trot --sim-arg --camera --sim-arg "$camera" $args ${EXTRA_ARGS:-} --report "$OUT/$name.json" \
     > /dev/null 2> "$OUT/$name.log"
   n_all=$((n_all + 1))
   if python3 - "$OUT/$name.json" "$name" "$expect" <<'PY'; then n_ok=$((n_ok + 1)); else all_ok=1; fi
