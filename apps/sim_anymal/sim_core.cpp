@@ -239,6 +239,16 @@ SimCore::BodyContact SimCore::bodyContact() const {
       out.robot_geom = robot_geom;
       out.other_geom = r1 ? g2 : g1;
       out.p_W = Eigen::Map<const Eigen::Vector3d>(d_->contact[c].pos);
+      out.depth_m = -d_->contact[c].dist;
+      // The same body's foot against the same geom (a shank adapter's contact where its foot is on the edge).
+      const int body = scene_.model->geom_bodyid[robot_geom];
+      for (int c2 = 0; c2 < d_->ncon; ++c2) {
+        const int a = d_->contact[c2].geom1, b = d_->contact[c2].geom2;
+        const int foot = a == out.other_geom ? b : (b == out.other_geom ? a : -1);
+        if (foot < 0 || scene_.model->geom_bodyid[foot] != body) continue;
+        if (std::find(ix.foot_geom.begin(), ix.foot_geom.end(), foot) == ix.foot_geom.end()) continue;
+        out.foot_depth_m = std::max(out.foot_depth_m, -d_->contact[c2].dist);
+      }
       return out;
     }
   }

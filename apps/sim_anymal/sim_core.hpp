@@ -118,6 +118,10 @@ class SimCore {
     int robot_geom = -1;
     int other_geom = -1;
     Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
+    double depth_m = 0.0;  ///< penetration of that contact (−mjContact::dist) [m]
+    /// Deepest penetration of a foot geom on the same body as robot_geom into other_geom at this instant
+    /// [m], or −1 if that foot does not touch other_geom (or robot_geom's body has no foot).
+    double foot_depth_m = -1.0;
   };
   BodyContact bodyContact() const;
   /// Positions of the four foot geoms in W [m], legs in the order LF, RF, LH, RH.

@@ -283,7 +283,8 @@ RunSummary runSimulation(SimCore& core, lcm::LCM& lcm, const RunConfig& config, 
       if (contact.robot_geom >= 0 && monitor.outcome() == Outcome::kFall) {
         summary.failure_contact = RunSummary::FailureContact{geomName(contact.robot_geom),
                                                              geomName(contact.other_geom), contact.p_W,
-                                                             core.footPositions()};
+                                                             core.footPositions(), contact.depth_m,
+                                                             contact.foot_depth_m};
       }
       break;
     }
@@ -484,7 +485,9 @@ app::Json summaryJson(const RunSummary& s) {
     j["failure_contact"] = {{"robot_geom", c.robot_geom},
                             {"other_geom", c.other_geom},
                             {"p_W", Json::array({c.p_W.x(), c.p_W.y(), c.p_W.z()})},
-                            {"p_W_feet", feet}};
+                            {"p_W_feet", feet},
+                            {"depth_m", c.depth_m},
+                            {"foot_depth_m", c.foot_depth_m >= 0.0 ? Json(c.foot_depth_m) : Json(nullptr)}};
   } else {
     j["failure_contact"] = nullptr;
   }

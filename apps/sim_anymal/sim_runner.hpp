@@ -116,6 +116,8 @@ struct RunSummary {
     std::string robot_geom, other_geom;
     Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
     std::array<Eigen::Vector3d, 4> p_W_feet{};
+    double depth_m = 0.0;        ///< penetration of the contact [m]
+    double foot_depth_m = -1.0;  ///< the same leg's foot into the same geom [m], −1: not touching it
   };
   std::optional<FailureContact> failure_contact;
 };

@@ -134,6 +134,8 @@ TEST(RunTrialIntegrationTest, FallIsReportedWithExitZero) {
     EXPECT_EQ("body_contact:" + fc.at("robot_geom").get<std::string>(), reason);
     EXPECT_FALSE(fc.at("other_geom").get<std::string>().empty());
     EXPECT_EQ(fc.at("p_W_feet").size(), 4u);
+    EXPECT_GE(fc.at("depth_m").get<double>(), 0.0);
+    EXPECT_TRUE(fc.at("foot_depth_m").is_null() || fc.at("foot_depth_m").get<double>() >= 0.0);
     EXPECT_LT(std::abs(fc.at("p_W").at(2).get<double>()), 0.6);  // on or near the ground
   } else {
     EXPECT_TRUE(fc.is_null());

@@ -235,9 +235,56 @@ TEST(SimLockstep, BodyContactWithTerrainEndsTheRunAsFall) {
   EXPECT_NEAR(s.failure_contact->p_W.z(), 0.4, 0.01);
   EXPECT_LE(std::abs(s.failure_contact->p_W.x() - 0.47), 0.08 + 1e-3);
   for (const Eigen::Vector3d& foot : s.failure_contact->p_W_feet) EXPECT_LT(foot.z(), 0.1);
+  EXPECT_GE(s.failure_contact->depth_m, 0.0);
+  EXPECT_LT(s.failure_contact->depth_m, 0.05);
+  EXPECT_EQ(s.failure_contact->foot_depth_m, -1.0);  // the base has no foot
   EXPECT_EQ(s.camera_frames, 0);
   std::printf("[ info ] damped robot: %s (%s) at t = %.4f s\n", outcomeName(s.outcome), s.failure_reason.c_str(),
               s.sim_time_s);
+}
+
+// A shank adapter contact where the adapter lies inside its own foot sphere (the terrain has gone into the
+// foot that deep): the contact names the adapter, its depth, and how deep the same leg's foot is in the
+// same geom. Without a foot on that geom (the base on the bump above) foot_depth_m is -1.
+TEST(SimLockstep, BodyContactReportsItsDepthAndTheSameLegsFootDepth) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("sim_lockstep_depth_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  StartPose start;
+  start.p_WB = Eigen::Vector3d(0.0, 0.0, kStandingZ);
+  SimCoreConfig core_cfg;
+  core_cfg.watchdog_enabled = false;
+  // A point 1.5 cm up the LF adapter's axis from its foot sphere's centre: inside the sphere (radius 3 cm)
+  // and inside the adapter (radius 1.75 cm, its end 0.55 cm above the centre).
+  Eigen::Vector3d probe;
+  {
+    const SimCore flat(loadScene(SceneConfig{}, kRepo), start, core_cfg);
+    const mjModel& m = flat.model();
+    const int foot = mj_name2id(&m, mjOBJ_GEOM, "LF_foot"), adapter = mj_name2id(&m, mjOBJ_GEOM, "LF_shank_adapter");
+    ASSERT_GE(foot, 0);
+    ASSERT_GE(adapter, 0);
+    const mjData& d = flat.data();
+    const Eigen::Vector3d axis(d.geom_xmat[9 * adapter + 2], d.geom_xmat[9 * adapter + 5], d.geom_xmat[9 * adapter + 8]);
+    probe = Eigen::Map<const Eigen::Vector3d>(d.geom_xpos + 3 * foot) + 0.015 * axis;
+  }
+  char pos[96];
+  std::snprintf(pos, sizeof pos, "%.6f %.6f %.6f", probe.x(), probe.y(), probe.z());
+  std::ofstream(dir / "probe.xml") << "<mujoco><worldbody><geom name=\"probe\" type=\"box\" size=\"0.004 0.004 0.004\" pos=\""
+                                   << pos << "\"/></worldbody></mujoco>";
+  SceneConfig scene;
+  scene.kind = SceneConfig::Kind::kMjcf;
+  scene.mjcf = (dir / "probe.xml").string();
+  const SimCore core(loadScene(scene, kRepo), start, core_cfg);
+  fs::remove_all(dir);
+  const SimCore::BodyContact c = core.bodyContact();
+  ASSERT_GE(c.robot_geom, 0);
+  EXPECT_STREQ(mj_id2name(&core.model(), mjOBJ_GEOM, c.robot_geom), "LF_shank_adapter");
+  EXPECT_STREQ(mj_id2name(&core.model(), mjOBJ_GEOM, c.other_geom), "probe");
+  // The 8 mm cube sits on the adapter's axis (1.75 cm from its surface) and 1.5 cm inside the foot's surface.
+  EXPECT_GT(c.depth_m, 0.0);
+  EXPECT_GT(c.foot_depth_m, 0.01);
+  EXPECT_GT(c.foot_depth_m, c.depth_m);
+  std::printf("[ info ] probe inside the LF foot: adapter depth %.4f m, foot depth %.4f m\n", c.depth_m, c.foot_depth_m);
 }
 
 // ---- map synchronisation (issue #11) ----
