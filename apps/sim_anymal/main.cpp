@@ -117,6 +117,11 @@ int main(int argc, char** argv) {
   std::string payload_arg, actuator = "on";
   std::int64_t command_latency = -1;
   double depth_noise_scale = 1.0;
+  std::string inside_feet = "body";
+  app.add_option("--contacts-inside-feet", inside_feet,
+                 "a leg geom's terrain contact whose point lies inside its own foot sphere: 'body' (a body "
+                 "contact, a fall: the default criterion) or 'foot' (left to the foot)")
+      ->check(CLI::IsMember({"body", "foot"}));
   app.add_option("--friction", core_config.friction, "sliding friction of every contact (terrain and feet); 0: the scene's")
       ->check(CLI::Range(0.0, 10.0));
   app.add_option("--payload", payload_arg, "a rigid payload on the base: mass [kg], position x, y, z in the base frame [m]")
@@ -194,6 +199,7 @@ int main(int argc, char** argv) {
   core_config.watchdog_timeout_s = 1e-3 * watchdog_ms;
   run.camera.noise_a_m *= depth_noise_scale;
   run.camera.noise_b_per_m *= depth_noise_scale;
+  core_config.contacts_inside_feet_are_foot_contacts = inside_feet == "foot";
   core_config.torque_speed_limit = actuator == "on";
   core_config.actuator_time_constant_s = actuator == "on" ? actuator_tc : 0.0;
   Payload payload;
@@ -323,7 +329,8 @@ int main(int argc, char** argv) {
             {"torque_speed_limit", cc.torque_speed_limit},
             {"no_load_speed_radps", cc.torque_speed_limit ? app::Json(cc.no_load_speed_radps) : app::Json(nullptr)},
             {"actuator_time_constant_s", cc.actuator_time_constant_s},
-            {"command_latency_ticks", cc.command_latency_ticks}};
+            {"command_latency_ticks", cc.command_latency_ticks},
+            {"contacts_inside_feet", inside_feet}};
         json["faults"] = {
             {"drift_z_mps", cc.drift_z_mps},
             {"pushes", static_cast<int>(cc.pushes.size())},

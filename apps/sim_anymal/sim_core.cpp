@@ -236,6 +236,7 @@ SimCore::BodyContact SimCore::bodyContact() const {
     if (r1 == r2) continue;
     const int robot_geom = r1 ? g1 : g2;
     if (std::find(ix.foot_geom.begin(), ix.foot_geom.end(), robot_geom) == ix.foot_geom.end()) {
+      if (config_.contacts_inside_feet_are_foot_contacts && insideOwnFoot(robot_geom, d_->contact[c].pos)) continue;
       out.robot_geom = robot_geom;
       out.other_geom = r1 ? g2 : g1;
       out.p_W = Eigen::Map<const Eigen::Vector3d>(d_->contact[c].pos);
@@ -253,6 +254,16 @@ SimCore::BodyContact SimCore::bodyContact() const {
     }
   }
   return out;
+}
+
+bool SimCore::insideOwnFoot(int robot_geom, const mjtNum* p) const {
+  const mjModel& m = *scene_.model;
+  for (const int foot : scene_.index.foot_geom) {
+    if (m.geom_bodyid[foot] != m.geom_bodyid[robot_geom]) continue;
+    const Eigen::Map<const Eigen::Vector3d> c(d_->geom_xpos + 3 * foot), q(p);
+    return (q - c).norm() < m.geom_size[3 * foot];
+  }
+  return false;
 }
 
 std::array<Eigen::Vector3d, 4> SimCore::footPositions() const {

@@ -65,6 +65,12 @@ struct SimCoreConfig {
   static constexpr std::int64_t kMaxCommandLatency = 8;
   /// Sliding friction of every geom (terrain and feet) [-], so every contact has it; 0: the scene's own.
   double friction = 0.0;
+  /// false (the default, the fall criterion of issue #7): every contact of a non-foot robot geom with the
+  /// terrain is a body contact. true: a contact of a leg geom whose point lies inside its own foot sphere
+  /// is left to the foot (the lower end of the shank adapter's collision cylinder runs inside the foot
+  /// sphere; on the robot that part is enclosed by the foot, so the terrain reaches it only through the
+  /// foot). An option for measuring that criterion beside the default (docs/results.md, #10).
+  bool contacts_inside_feet_are_foot_contacts = false;
 };
 
 /// The torque a drive produces for the demand `tau` [N·m] (already within ±torque_limit_Nm) at joint speed
@@ -124,6 +130,8 @@ class SimCore {
     double foot_depth_m = -1.0;
   };
   BodyContact bodyContact() const;
+  /// Whether point p (W) lies inside the foot sphere on robot_geom's body (false if that body has none).
+  bool insideOwnFoot(int robot_geom, const mjtNum* p) const;
   /// Positions of the four foot geoms in W [m], legs in the order LF, RF, LH, RH.
   std::array<Eigen::Vector3d, 4> footPositions() const;
   /// Height of the base origin above the terrain below it [m] (baseHeightAboveTerrain).

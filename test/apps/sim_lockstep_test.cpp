@@ -245,7 +245,8 @@ TEST(SimLockstep, BodyContactWithTerrainEndsTheRunAsFall) {
 
 // A shank adapter contact where the adapter lies inside its own foot sphere (the terrain has gone into the
 // foot that deep): the contact names the adapter, its depth, and how deep the same leg's foot is in the
-// same geom. Without a foot on that geom (the base on the bump above) foot_depth_m is -1.
+// same geom. Without a foot on that geom (the base on the bump above) foot_depth_m is -1. With
+// contacts_inside_feet_are_foot_contacts the contact is the foot's: no body contact.
 TEST(SimLockstep, BodyContactReportsItsDepthAndTheSameLegsFootDepth) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("sim_lockstep_depth_" + std::to_string(::getpid()));
@@ -275,7 +276,11 @@ TEST(SimLockstep, BodyContactReportsItsDepthAndTheSameLegsFootDepth) {
   scene.kind = SceneConfig::Kind::kMjcf;
   scene.mjcf = (dir / "probe.xml").string();
   const SimCore core(loadScene(scene, kRepo), start, core_cfg);
+  SimCoreConfig inside_cfg = core_cfg;
+  inside_cfg.contacts_inside_feet_are_foot_contacts = true;  // the optional criterion: left to the foot
+  const SimCore inside(loadScene(scene, kRepo), start, inside_cfg);
   fs::remove_all(dir);
+  EXPECT_EQ(inside.bodyContact().robot_geom, -1);
   const SimCore::BodyContact c = core.bodyContact();
   ASSERT_GE(c.robot_geom, 0);
   EXPECT_STREQ(mj_id2name(&core.model(), mjOBJ_GEOM, c.robot_geom), "LF_shank_adapter");
