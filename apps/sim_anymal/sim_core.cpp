@@ -242,13 +242,12 @@ SimCore::BodyContact SimCore::bodyContact() const {
       out.p_W = Eigen::Map<const Eigen::Vector3d>(d_->contact[c].pos);
       out.depth_m = -d_->contact[c].dist;
       // The same body's foot against the same geom (a shank adapter's contact where its foot is on the edge).
-      const int body = scene_.model->geom_bodyid[robot_geom];
-      for (int c2 = 0; c2 < d_->ncon; ++c2) {
+      const int foot = footOnBodyOf(robot_geom);
+      for (int c2 = 0; foot >= 0 && c2 < d_->ncon; ++c2) {
         const int a = d_->contact[c2].geom1, b = d_->contact[c2].geom2;
-        const int foot = a == out.other_geom ? b : (b == out.other_geom ? a : -1);
-        if (foot < 0 || scene_.model->geom_bodyid[foot] != body) continue;
-        if (std::find(ix.foot_geom.begin(), ix.foot_geom.end(), foot) == ix.foot_geom.end()) continue;
-        out.foot_depth_m = std::max(out.foot_depth_m, -d_->contact[c2].dist);
+        if ((a == foot && b == out.other_geom) || (b == foot && a == out.other_geom)) {
+          out.foot_depth_m = std::max(out.foot_depth_m, -d_->contact[c2].dist);
+        }
       }
       return out;
     }
@@ -256,14 +255,19 @@ SimCore::BodyContact SimCore::bodyContact() const {
   return out;
 }
 
-bool SimCore::insideOwnFoot(int robot_geom, const mjtNum* p) const {
+int SimCore::footOnBodyOf(int geom) const {
   const mjModel& m = *scene_.model;
   for (const int foot : scene_.index.foot_geom) {
-    if (m.geom_bodyid[foot] != m.geom_bodyid[robot_geom]) continue;
-    const Eigen::Map<const Eigen::Vector3d> c(d_->geom_xpos + 3 * foot), q(p);
-    return (q - c).norm() < m.geom_size[3 * foot];
+    if (m.geom_bodyid[foot] == m.geom_bodyid[geom]) return foot;
   }
-  return false;
+  return -1;
+}
+
+bool SimCore::insideOwnFoot(int robot_geom, const mjtNum* p) const {
+  const int foot = footOnBodyOf(robot_geom);
+  if (foot < 0) return false;
+  const Eigen::Map<const Eigen::Vector3d> c(d_->geom_xpos + 3 * foot), q(p);
+  return (q - c).norm() < scene_.model->geom_size[3 * foot];
 }
 
 std::array<Eigen::Vector3d, 4> SimCore::footPositions() const {

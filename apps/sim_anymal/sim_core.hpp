@@ -130,8 +130,6 @@ class SimCore {
     double foot_depth_m = -1.0;
   };
   BodyContact bodyContact() const;
-  /// Whether point p (W) lies inside the foot sphere on robot_geom's body (false if that body has none).
-  bool insideOwnFoot(int robot_geom, const mjtNum* p) const;
   /// Positions of the four foot geoms in W [m], legs in the order LF, RF, LH, RH.
   std::array<Eigen::Vector3d, 4> footPositions() const;
   /// Height of the base origin above the terrain below it [m] (baseHeightAboveTerrain).
@@ -154,6 +152,10 @@ class SimCore {
 
  private:
   void applyActuatorLaw(DriveMode mode, const perceptive_lcm::joint_command_t& command);
+  /// The foot geom on the same body as `geom` (the shank of its leg), or −1.
+  int footOnBodyOf(int geom) const;
+  /// Whether point p (W) lies inside the foot sphere on robot_geom's body (false if that body has none).
+  bool insideOwnFoot(int robot_geom, const mjtNum* p) const;
 
   SimScene scene_;
   SimCoreConfig config_;
